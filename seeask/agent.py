@@ -1,0 +1,208 @@
+"""The Agent: the instruct / answer loop a robot stack drives.
+
+    agent = Agent(scene)
+    action = agent.instruct("give me the cup")
+    while action.kind != "grasp":
+        action = agent.answer(input(action.text + " "))
+
+``instruct`` grounds the instruction into a belief over objects and plans; ``answer`` parses the reply to
+the pending question, updates the belief from its response and its description, and plans again. Every
+Action carries structured fields (question type, target, args) so a program can answer without reading
+the text, and the belief is always available as {object_id: probability}.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any, Literal
+
+import numpy as np
+
+from seeask.config import AgentConfig
+from seeask.errors import AnswerError, DialogueError, InstructionError
+from seeask.grounding import Grounder, NothingMatchesError
+from seeask.language.answer import Answer, parse_answer
+from seeask.language.expression import parse_expression
+from seeask.perception.scorer import Scorer
+from seeask.pomdp.belief import description_likelihood, update
+from seeask.pomdp.planner import Plan, Planner
+from seeask.pomdp.questions import YES_NO, Question, build_questions
+from seeask.pomdp.referring import ReferringExpressionGenerator
+from seeask.scene import Scene
+from seeask.vocabulary import REGIONS
+
+
+@dataclass(frozen=True)
+class Action:
+    """What the robot does next: ask a question, point at an object and ask, or grasp."""
+
+    kind: Literal["ask", "point", "grasp"]
+    text: str
+    question: str | None = None  # what_color | is_color | where | is_location | where_relative | ...
+    target: str | None = None  # object grasped, pointed at, or asked about by do_you_mean
+    args: dict[str, Any] = field(default_factory=dict)  # color, location, relation, reference, options
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "text": self.text, "question": self.question, "target": self.target,
+                "args": dict(self.args)}
+
+
+@dataclass(frozen=True)
+class Turn:
+    speaker: Literal["user", "robot"]
+    text: str
+
+
+class Agent:
+    """SeeAsk's interactive disambiguation for one scene (defaults: the paper's SeeAsk)."""
+
+    def __init__(self, scene: Scene, config: AgentConfig | None = None, scorer: Scorer | None = None):
+        self.scene = scene
+        self.config = config or AgentConfig()
+        self.grounder = Grounder(scene, scorer, self.config.viewpoint)
+        self.history: list[Turn] = []
+        self._belief: np.ndarray | None = None
+        self._asked: list[int] = []
+        self._pending: Question | None = None
+        self._grasped: int | None = None
+        self.last_plan: Plan | None = None
+
+    # -- the scene's decision model, built once ---------------------------------------------------------
+
+    @cached_property
+    def referring(self) -> ReferringExpressionGenerator:
+        return ReferringExpressionGenerator(self.scene, self.grounder.concepts, self.grounder.scorer)
+
+    @cached_property
+    def questions(self) -> list[Question]:
+        return build_questions(self.grounder.concepts, self.referring, self.config)
+
+    @cached_property
+    def planner(self) -> Planner:
+        c = self.config
+        return Planner(self.questions, reward_correct=c.reward_correct, reward_wrong=c.reward_wrong,
+                       depth=c.depth, beam=c.beam, min_outcome_probability=c.min_outcome_probability)
+
+    # -- state ----------------------------------------------------------------------------------------
+
+    @property
+    def belief(self) -> dict[str, float]:
+        """{object_id: probability}; uniform over the prior before any instruction."""
+        b = self._belief if self._belief is not None else self.scene.prior / self.scene.prior.sum()
+        return dict(zip(self.scene.ids, b.tolist(), strict=True))
+
+    @property
+    def belief_vector(self) -> np.ndarray:
+        return np.array(list(self.belief.values()))
+
+    @property
+    def questions_asked(self) -> int:
+        return len(self._asked)
+
+    @property
+    def finished(self) -> bool:
+        return self._grasped is not None
+
+    # -- the loop -------------------------------------------------------------------------------------
+
+    def instruct(self, text: str) -> Action:
+        """Start a dialogue with an instruction ("give me the cup"); returns the first action."""
+        if not isinstance(text, str):
+            raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
+        belief = self.grounder.ground(text)  # raises InstructionError for empty or nonsense text
+        self.history = [Turn("user", text)]
+        self._belief = belief
+        self._asked = []
+        self._pending = None
+        self._grasped = None
+        return self._act()
+
+    def answer(self, text: str) -> Action:
+        """Reply to the pending question; returns the next action."""
+        if self._belief is None:
+            raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
+        if self._grasped is not None:
+            raise DialogueError(
+                f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); call instruct() to start anew"
+            )
+        question = self._pending
+        options = None if question.outcomes == YES_NO else question.outcomes
+        parsed = parse_answer(text, options)
+        if parsed.unsure:
+            self.history.append(Turn("user", text))
+            return self._act()
+        likelihoods = self._evidence(parsed, question)
+        self.history.append(Turn("user", text))
+        self._belief = update(self._belief, *likelihoods)
+        return self._act()
+
+    # -- internals ------------------------------------------------------------------------------------
+
+    def _evidence(self, parsed: Answer, question: Question) -> list[np.ndarray]:
+        """Likelihood vectors of the response and the description; AnswerError when neither is usable."""
+        eps = self.config.user_error
+        out: list[np.ndarray] = []
+        if parsed.response in question.outcomes:
+            out.append(question.likelihood[question.outcomes.index(parsed.response)])
+        elif parsed.response in REGIONS:  # a coarser place than the cell asked for, e.g. "on the left"
+            region = list(REGIONS).index(parsed.response)
+            out.append(description_likelihood(self.grounder.concepts.regions[:, region], eps))
+        problem = None
+        if parsed.description is not None:
+            antecedent = question.target if question.target is not None else question.reference
+            try:
+                entity = parse_expression(parsed.description, allow_anaphora=True)
+                fit = self.grounder.likelihood(entity, antecedent)
+                out.append(description_likelihood(fit, eps))
+            except NothingMatchesError as exc:
+                problem = str(exc)
+            except InstructionError:
+                problem = None
+        if not out:
+            expected = "yes or no" if question.outcomes == YES_NO else ", ".join(question.outcomes)
+            why = f" ({problem})" if problem else ""
+            raise AnswerError(
+                f"could not use {parsed.text.strip()!r} as an answer to {question.text!r}{why}: "
+                f"answer {expected}, or describe the object you mean"
+            )
+        return out
+
+    def _act(self) -> Action:
+        remaining = self.config.max_questions - len(self._asked)
+        depth = min(self.config.depth, remaining) if self.config.interaction else 0
+        plan = self.planner.plan(self._belief, self._asked, depth=depth)
+        self.last_plan = plan
+        if plan.question is None:
+            return self._grasp(plan.grasp)
+        question = self.questions[plan.question]
+        self._asked.append(plan.question)
+        self._pending = question
+        action = _action_for(question, self.scene)
+        self.history.append(Turn("robot", action.text))
+        return action
+
+    def _grasp(self, target: int) -> Action:
+        self._grasped = target
+        self._pending = None
+        expression = self.referring.describe(target).text
+        action = Action("grasp", f"Grasping {expression}.", target=self.scene.ids[target],
+                        args={"expression": expression})
+        self.history.append(Turn("robot", action.text))
+        return action
+
+
+def _action_for(question: Question, scene: Scene) -> Action:
+    args: dict[str, Any] = {"options": list(question.outcomes)}
+    if question.color is not None:
+        args["color"] = question.color
+    if question.region is not None:
+        args["location"] = question.region
+    if question.relation is not None:
+        args["relation"] = question.relation
+    if question.reference is not None:
+        args["reference"] = scene.ids[question.reference]
+    target = scene.ids[question.target] if question.target is not None else None
+    if question.kind == "point":
+        return Action("point", question.text, question=None, target=target, args=args)
+    return Action("ask", question.text, question=question.kind, target=target, args=args)

@@ -1,0 +1,50 @@
+"""AgentConfig: every knob of the agent in one validated place, so baselines are configurations.
+
+The defaults are SeeAsk as in the paper: all seven question types of Table I and pointing, rewards
++10 / -10 / -1, a depth-3 search, at most five questions. Ablations and baselines switch parts off
+(``interaction=False`` grounds and grasps, ``pointing=False``, ``relations=False``...).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+QUESTION_TYPES: tuple[str, ...] = (
+    "what_color", "is_color", "where", "is_location", "where_relative", "is_relative", "do_you_mean",
+)
+RELATIONAL_QUESTIONS = frozenset({"where_relative", "is_relative"})
+
+
+class AgentConfig(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    question_types: tuple[str, ...] = QUESTION_TYPES
+    pointing: bool = True  # may point at an object and ask "this one?"
+    relations: bool = True  # relational questions and relational referring expressions
+    interaction: bool = True  # False: ground the instruction and grasp without asking
+    max_questions: int = Field(5, ge=0)
+    depth: int = Field(3, ge=1, le=5)
+    reward_correct: float = 10.0
+    reward_wrong: float = -10.0
+    ask_cost: float = Field(1.0, ge=0.0)  # the paper's -1 per question
+    point_cost: float = Field(1.2, ge=0.0)  # pointing moves the arm: a spoken question wins a tie
+    user_error: float = Field(0.05, ge=0.0, lt=0.5)  # the planner's model of a wrong yes/no or option
+    viewpoint: Literal["robot", "user"] = "robot"
+    beam: tuple[int, int] | None = (8, 4)  # actions expanded at the first two levels; None: exact search
+    min_outcome_probability: float = Field(1e-3, ge=0.0, lt=1.0)  # answers rarer than this are not searched
+
+    @field_validator("question_types")
+    @classmethod
+    def _known_types(cls, types: tuple[str, ...]) -> tuple[str, ...]:
+        unknown = [t for t in types if t not in QUESTION_TYPES]
+        if unknown:
+            raise ValueError(f"unknown question types {unknown}; choose from {list(QUESTION_TYPES)}")
+        return types
+
+    @property
+    def enabled_questions(self) -> tuple[str, ...]:
+        if not self.interaction:
+            return ()
+        return tuple(t for t in self.question_types if self.relations or t not in RELATIONAL_QUESTIONS)

@@ -1,0 +1,1 @@
+"""Language: the spaCy pipeline, sentence embeddings, instruction decomposition and answer parsing."""

@@ -1,0 +1,126 @@
+"""The simulated scorer: the Scorer interface answered from annotations instead of pixels.
+
+It plays CLIP's role for scenes that come from annotations or the simulator: an object is known by its
+labels, its description and its attributes. Text matching is open-vocabulary on the language side: a
+query is compared with the object's names by MiniLM sentence embeddings, so "the mug" fits mugs and cups
+but not bananas, and "something to drink from" fits cups and bottles.
+
+Calibration (cosines of all-MiniLM-L6-v2, measured: cup/mug 0.71, cup/bowl 0.44, cup/banana 0.35):
+a query matches a name with probability sigmoid((cos - c) / WIDTH), where c is SAME_KIND, slid down to
+just under the best match in the scene when the query is vague ("some fruit" best fits an apple at 0.44).
+The result is scaled by how plausible it is that the named thing is on the table at all: a query close to
+nothing (cos < NONSENSE) or naming a household object the table lacks ("the stapler" fits "stapler" at
+1.0 but nothing here above 0.41) scores low on every object, so grounding can say so instead of guessing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import cached_property
+
+import numpy as np
+
+from seeask.language.embeddings import TextEmbedder, default_embedder
+from seeask.scene import Scene
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
+
+SAME_KIND = 0.6  # cosine at which a query and a name are taken to denote the same kind of thing
+WIDTH = 0.04  # softness of that decision, in cosine
+PRESENCE_WIDTH = 0.015  # the is-it-here-at-all decisions are sharper
+SLIDE = 0.12  # a vague query's best match still counts: the threshold slides to this below it
+NONSENSE = 0.37  # best cosine below which a query describes nothing in the scene (measured: "asdf" 0.33)
+NAMED = 0.8  # cosine above which a query names a known household object outright
+ABSENT_GAP = 0.45  # ... and the scene's best must come within this of it, or that object is absent
+COLOR_CONFIDENCE = 0.95  # annotated colours are trusted this much; the rest spreads over all colours
+
+
+def _sigmoid(x: np.ndarray) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-x))
+
+
+class SimulatedScorer:
+    """Scores texts against one scene's labels, descriptions and attributes."""
+
+    def __init__(self, scene: Scene, embedder: TextEmbedder | None = None):
+        self.scene = scene
+        self.embedder = embedder or default_embedder()
+
+    @cached_property
+    def _names(self) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
+        """Every text an object is known by: the text, its object, its label probability, is-a-label.
+
+        Labels are averaged by their probability; a description is combined with them by max (it can
+        only add evidence).
+        """
+        texts, owner, weight, is_label = [], [], [], []
+        for n, obj in enumerate(self.scene.objects):
+            for label, p in obj.label_distribution.items():
+                texts.append(label)
+                owner.append(n)
+                weight.append(p)
+                is_label.append(True)
+            if obj.description:
+                texts.append(obj.description)
+                owner.append(n)
+                weight.append(1.0)
+                is_label.append(False)
+        return texts, np.array(owner), np.array(weight), np.array(is_label)
+
+    def match(self, texts: Sequence[str]) -> np.ndarray:
+        if not texts:
+            return np.zeros((0, len(self.scene)))
+        names, owner, weight, is_label = self._names
+        cos = self.embedder.similarity(list(texts), names)  # (T, K)
+        best = cos.max(axis=1, keepdims=True)
+        threshold = np.minimum(SAME_KIND, best - SLIDE)
+        fit = _sigmoid((cos - threshold) / WIDTH)
+
+        n_objects = len(self.scene)
+        label_fit = np.zeros((len(texts), n_objects))
+        np.add.at(label_fit.T, owner[is_label], (fit[:, is_label] * weight[is_label]).T)
+        desc_fit = np.zeros((len(texts), n_objects))
+        np.maximum.at(desc_fit.T, owner[~is_label], fit[:, ~is_label].T)
+        relative = np.maximum(label_fit, desc_fit)
+        return relative * self._presence(list(texts), best[:, 0])[:, None]
+
+    def _presence(self, texts: list[str], best_in_scene: np.ndarray) -> np.ndarray:
+        """(T,) plausibility that the thing a text names is in this scene at all."""
+        best_known = self.embedder.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
+        sensible = _sigmoid((best_in_scene - NONSENSE) / PRESENCE_WIDTH)
+        named_elsewhere = best_known >= NAMED
+        close_enough = _sigmoid((best_in_scene - (best_known - ABSENT_GAP)) / PRESENCE_WIDTH)
+        return sensible * np.where(named_elsewhere, close_enough, 1.0)
+
+    def attribute_distribution(self, attribute: str, values: Sequence[str]) -> np.ndarray:
+        known = self._attribute_table(attribute, values)
+        return known / known.sum(axis=1, keepdims=True)
+
+    def attribute_yes(self, attribute: str, values: Sequence[str]) -> np.ndarray:
+        # With annotations, "is it red?" is answered from the same belief about the colour.
+        return self.attribute_distribution(attribute, values)
+
+    def _attribute_table(self, attribute: str, values: Sequence[str]) -> np.ndarray:
+        """(N, V) smoothed attribute probabilities: annotated, else read off the object's words."""
+        table = np.full((len(self.scene), len(values)), 1.0 / len(values))
+        index = {v: i for i, v in enumerate(values)}
+        for n, obj in enumerate(self.scene.objects):
+            given = obj.attributes.get(attribute)
+            if isinstance(given, dict):
+                row = np.array([float(given.get(v, 0.0)) for v in values])
+            elif attribute == "color":
+                row = np.zeros(len(values))
+                for word in _words_of(obj):
+                    color = canonical_color(word)
+                    if color in index:
+                        row[index[color]] += 1.0
+            else:
+                continue
+            if row.sum() > 0:
+                table[n] = COLOR_CONFIDENCE * row / row.sum() + (1 - COLOR_CONFIDENCE) / len(values)
+        return table
+
+
+def _words_of(obj) -> list[str]:
+    text = " ".join([*obj.label_distribution, obj.description or ""])
+    return [w.strip(".,;:!?()").lower() for w in text.replace("-", " ").split()]
+

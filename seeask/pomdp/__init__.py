@@ -1,0 +1,1 @@
+"""Decision making (paper, Section IV-C): questions, belief updates, referring expressions, planner."""

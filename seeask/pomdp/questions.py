@@ -1,0 +1,111 @@
+"""The robot's questions (paper, Table I) and pointing, each with its observation model.
+
+A question's observation model is a (K, N) matrix: P(answer k | the target is object n), built from the
+scene's concepts and mixed with the user-error rate (a user says the wrong yes/no, or a wrong option,
+with probability ``user_error``). Columns sum to 1. The planner sees only these matrices; the agent uses
+the same ones to update its belief from a parsed response, so planning and updating agree.
+
+| kind            | text                                   | answers                          |
+|-----------------|----------------------------------------|----------------------------------|
+| what_color      | What colour is it?                     | the 13 colours                   |
+| is_color        | Is it red?                             | yes / no                         |
+| where           | Where is it?                           | the 9 grid cells                 |
+| is_location     | Is it on the left?                     | yes / no                         |
+| where_relative  | Where is it relative to the bowl?      | left / right / front / behind / itself |
+| is_relative     | Is it to the left of the bowl?         | yes / no                         |
+| do_you_mean     | Do you mean the red mug on the left?   | yes / no                         |
+| point           | (points) Is it this one?               | yes / no                         |
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from seeask.config import AgentConfig
+from seeask.perception.concepts import SceneConcepts
+from seeask.pomdp.referring import ReferringExpressionGenerator
+from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS, RELATION_PHRASES, RELATIONS
+
+YES_NO = ("yes", "no")
+RELATIVE_OPTIONS = (*RELATIONS, "itself")
+
+
+@dataclass(frozen=True, eq=False)
+class Question:
+    """One askable question (or pointing gesture) with its observation model."""
+
+    kind: str  # a QUESTION_TYPES entry, or "point"
+    text: str
+    outcomes: tuple[str, ...]
+    likelihood: np.ndarray  # (K, N) P(outcome | target)
+    cost: float
+    color: str | None = None
+    region: str | None = None
+    relation: str | None = None
+    reference: int | None = None  # landmark object index of relational questions
+    target: int | None = None  # object asked about by do_you_mean / pointed at
+
+    @property
+    def key(self) -> tuple:
+        """Identity for "never ask the same question twice"."""
+        return (self.kind, self.color, self.region, self.relation, self.reference, self.target)
+
+
+def _yes_no(p: np.ndarray, error: float) -> np.ndarray:
+    yes = (1 - error) * p + error * (1 - p)
+    return np.stack([yes, 1 - yes])
+
+
+def _options(p: np.ndarray, error: float) -> np.ndarray:
+    """(K, N) from a (N, K) distribution over options: the right option, or a uniform slip."""
+    p = p / p.sum(axis=1, keepdims=True)
+    return ((1 - error) * p + error / p.shape[1]).T
+
+
+def build_questions(
+    concepts: SceneConcepts, referring: ReferringExpressionGenerator, config: AgentConfig
+) -> list[Question]:
+    """Every question the configuration allows in this scene.
+
+    The order breaks ties between equally valuable questions: the plainest to answer comes first.
+    """
+    eps, cost = config.user_error, config.ask_cost
+    enabled = set(config.enabled_questions)
+    n = concepts.n
+    out: list[Question] = []
+    if "what_color" in enabled:
+        out.append(Question("what_color", "What colour is it?", COLORS, _options(concepts.color, eps), cost))
+    if "is_color" in enabled:
+        for c, color in enumerate(COLORS):
+            out.append(Question("is_color", f"Is it {color}?", YES_NO, _yes_no(concepts.color_yes[:, c], eps),
+                                cost, color=color))
+    if "where" in enabled:
+        cells = concepts.cells.reshape(n, 9)
+        out.append(Question("where", "Where is it on the table?", CELL_REGIONS, _options(cells, eps), cost))
+    if "is_location" in enabled:
+        for r, (name, (phrase, _)) in enumerate(REGIONS.items()):
+            out.append(Question("is_location", f"Is it {phrase}?", YES_NO, _yes_no(concepts.regions[:, r], eps),
+                                cost, region=name))
+    if "do_you_mean" in enabled:
+        for x in range(n):
+            expression = referring.describe(x)
+            out.append(Question("do_you_mean", f"Do you mean {expression.text}?", YES_NO,
+                                _yes_no(expression.fit, eps), cost, target=x))
+    for ref, (ref_name, _) in referring.landmarks.items():
+        if "where_relative" in enabled:
+            out.append(Question("where_relative", f"Where is it relative to {ref_name}?", RELATIVE_OPTIONS,
+                                _options(concepts.relation[:, ref, :], eps), cost, reference=ref))
+        if "is_relative" in enabled:
+            for d, rel in enumerate(RELATIONS):
+                out.append(Question(
+                    "is_relative", f"Is it {RELATION_PHRASES[rel]} {ref_name}?", YES_NO,
+                    _yes_no(concepts.relation[:, ref, d], eps), cost, relation=rel, reference=ref,
+                ))
+    if config.pointing and config.interaction:
+        for x in range(n):
+            out.append(Question("point", "Is it this one?", YES_NO, _yes_no(np.arange(n) == x, eps),
+                                config.point_cost, target=x))
+    return out
+

@@ -1,0 +1,264 @@
+"""Scene and SceneObject: the interchange format between perception and everything after it.
+
+A scene is what the robot sees: an image size and a list of objects, each with an id, a pixel box and a
+label (or a distribution over labels). Everything else (3D position, colour attributes, a description)
+is optional, so an annotated photo with ids, labels and boxes alone works end to end. Validation is
+pydantic's; every error is re-raised as a ``SceneError`` whose message names the bad field, e.g.
+``objects[1].box: x1 (300) must be greater than x0 (412)``. Unknown fields are kept and written back.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from seeask.errors import SceneError
+from seeask.vocabulary import COLORS, canonical_color
+
+
+class ImageInfo(BaseModel):
+    """Size of the camera image the boxes live in; ``path`` is relative to the scene file."""
+
+    model_config = ConfigDict(extra="allow")
+
+    width: int = Field(gt=0)
+    height: int = Field(gt=0)
+    path: str | None = None
+
+
+class SceneObject(BaseModel):
+    """One detected or annotated object on the table."""
+
+    model_config = ConfigDict(extra="allow")
+
+    id: str = Field(min_length=1)
+    box: tuple[float, float, float, float]
+    label: str | None = None
+    labels: dict[str, float] | None = None
+    position: tuple[float, float, float] | None = None
+    attributes: dict[str, Any] = Field(default_factory=dict)
+    description: str | None = None
+    score: float | None = Field(default=None, gt=0.0, le=1.0)
+
+    @field_validator("box")
+    @classmethod
+    def _box_is_ordered(cls, box: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+        x0, y0, x1, y1 = box
+        if not all(np.isfinite(box)):
+            raise ValueError(f"coordinates must be finite numbers, got {list(box)}")
+        if x1 <= x0:
+            raise ValueError(f"x1 ({x1:g}) must be greater than x0 ({x0:g})")
+        if y1 <= y0:
+            raise ValueError(f"y1 ({y1:g}) must be greater than y0 ({y0:g})")
+        return box
+
+    @field_validator("labels")
+    @classmethod
+    def _labels_are_a_distribution(cls, labels: dict[str, float] | None) -> dict[str, float] | None:
+        if labels is None:
+            return None
+        if not labels:
+            raise ValueError("must name at least one label")
+        if any(not name.strip() for name in labels):
+            raise ValueError("label names must not be empty")
+        if any(not np.isfinite(p) or p < 0 for p in labels.values()):
+            raise ValueError("probabilities must be finite and non-negative")
+        total = sum(labels.values())
+        if total <= 0:
+            raise ValueError("probabilities must not all be zero")
+        return {name: p / total for name, p in labels.items()}
+
+    @field_validator("attributes")
+    @classmethod
+    def _color_is_known(cls, attributes: dict[str, Any]) -> dict[str, Any]:
+        if "color" not in attributes:
+            return attributes
+        raw = attributes["color"]
+        if isinstance(raw, str):
+            raw = {raw: 1.0}
+        if not isinstance(raw, dict) or not raw:
+            raise ValueError("color must be a colour name or a non-empty {colour: probability} mapping")
+        color: dict[str, float] = {}
+        for name, p in raw.items():
+            canon = canonical_color(str(name))
+            if canon is None:
+                raise ValueError(f"color {name!r} is not one of {', '.join(COLORS)} (or a synonym)")
+            if not isinstance(p, int | float) or not np.isfinite(p) or p < 0:
+                raise ValueError(f"color probability of {name!r} must be a non-negative number")
+            color[canon] = color.get(canon, 0.0) + float(p)
+        total = sum(color.values())
+        if total <= 0:
+            raise ValueError("color probabilities must not all be zero")
+        return {**attributes, "color": {c: p / total for c, p in color.items()}}
+
+    @model_validator(mode="after")
+    def _has_a_label(self) -> SceneObject:
+        if self.label is None and self.labels is None:
+            raise ValueError("needs 'label' or 'labels'")
+        if self.label is not None and not self.label.strip():
+            raise ValueError("label must not be empty")
+        return self
+
+    @property
+    def label_distribution(self) -> dict[str, float]:
+        """Labels with probabilities summing to 1 (``label`` alone counts as certain)."""
+        if self.labels is not None:
+            return self.labels
+        return {self.label: 1.0}
+
+    @property
+    def name(self) -> str:
+        """The most likely label: what the robot calls this object."""
+        if self.label is not None:
+            return self.label
+        return max(self.label_distribution.items(), key=lambda kv: kv[1])[0]
+
+
+class Scene(BaseModel):
+    """A tabletop scene: the objects the robot can grasp and the image they were seen in.
+
+    Numpy views (``boxes``, ``planar``) are indexed like ``objects`` and computed once.
+    """
+
+    model_config = ConfigDict(extra="allow")
+
+    image: ImageInfo | None = None
+    objects: list[SceneObject]
+    _source_dir: Path | None = PrivateAttr(default=None)
+
+    @model_validator(mode="after")
+    def _objects_are_consistent(self) -> Scene:
+        if not self.objects:
+            raise ValueError("objects: a scene needs at least one object")
+        seen: set[str] = set()
+        for i, obj in enumerate(self.objects):
+            if obj.id in seen:
+                raise ValueError(f"objects[{i}].id: {obj.id!r} is used by an earlier object")
+            seen.add(obj.id)
+            if self.image is not None:
+                x0, y0, x1, y1 = obj.box
+                if x1 <= 0 or y1 <= 0 or x0 >= self.image.width or y0 >= self.image.height:
+                    raise ValueError(
+                        f"objects[{i}].box: {list(obj.box)} lies outside the "
+                        f"{self.image.width}x{self.image.height} image"
+                    )
+        return self
+
+    # -- construction and serialisation -------------------------------------------------------------
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str = "scene") -> Scene:
+        """Validate a parsed scene JSON; raises SceneError naming the first bad field."""
+        if not isinstance(data, dict):
+            raise SceneError(f"{source}: a scene must be a JSON object, got {type(data).__name__}")
+        try:
+            return cls.model_validate(data)
+        except ValidationError as exc:
+            raise SceneError(f"{source}: {_describe_validation_error(exc)}") from None
+
+    @classmethod
+    def load(cls, path: str | Path) -> Scene:
+        """Read and validate a scene JSON file."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise SceneError(f"{path}: no such scene file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise SceneError(f"{path}: cannot read scene file ({exc})") from None
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise SceneError(
+                f"{path}: not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
+            ) from None
+        scene = cls.from_dict(data, source=str(path))
+        scene._source_dir = path.parent
+        return scene
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene JSON as a dict, unknown fields included, unset optional fields left out."""
+        return self.model_dump(mode="json", exclude_none=True, exclude_defaults=False)
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
+
+    # -- views over objects -------------------------------------------------------------------------
+
+    def __len__(self) -> int:
+        return len(self.objects)
+
+    @property
+    def image_path(self) -> Path | None:
+        """The image file, resolved against the folder of the scene file it was loaded from."""
+        if self.image is None or self.image.path is None:
+            return None
+        path = Path(self.image.path)
+        return path if path.is_absolute() or self._source_dir is None else self._source_dir / path
+
+    @cached_property
+    def ids(self) -> list[str]:
+        return [obj.id for obj in self.objects]
+
+    def index(self, object_id: str) -> int:
+        """Position of ``object_id`` in ``objects``; SceneError when the scene has no such object."""
+        try:
+            return self.ids.index(object_id)
+        except ValueError:
+            raise SceneError(f"the scene has no object with id {object_id!r}") from None
+
+    @cached_property
+    def boxes(self) -> np.ndarray:
+        """(N, 4) pixel boxes x0 y0 x1 y1."""
+        return np.array([obj.box for obj in self.objects], dtype=float)
+
+    @cached_property
+    def image_size(self) -> tuple[float, float]:
+        """(width, height) of the image; without one, the extent of the boxes stands in."""
+        if self.image is not None:
+            return float(self.image.width), float(self.image.height)
+        return float(self.boxes[:, 2].max()), float(self.boxes[:, 3].max())
+
+    @cached_property
+    def has_positions(self) -> bool:
+        """True when every object has a 3D position, so relations can use the table plane."""
+        return all(obj.position is not None for obj in self.objects)
+
+    @cached_property
+    def prior(self) -> np.ndarray:
+        """P(x): detection confidence where given, else uniform (normalised by the belief code)."""
+        return np.array([obj.score if obj.score is not None else 1.0 for obj in self.objects])
+
+
+def _describe_validation_error(exc: ValidationError) -> str:
+    """First pydantic error as 'objects[1].box: message', the way a person would point at it."""
+    err = exc.errors()[0]
+    where = ""
+    for part in err["loc"]:
+        if isinstance(part, int):
+            where += f"[{part}]"
+        elif part.startswith("function-") or part in {"tuple", "dict", "list"}:
+            continue
+        else:
+            where += f".{part}" if where else part
+    message = err["msg"].removeprefix("Value error, ")
+    box_field = ".box" in where or where.startswith("box")
+    if box_field and err["type"] != "value_error":
+        where = where.split(".box")[0] + ".box"
+        message = f"must be four numbers [x0, y0, x1, y1] in pixels, got {err['input']!r}"
+    elif err["type"] == "missing":
+        message = "this required field is missing"
+    return f"{where}: {message}" if where else message

@@ -1,0 +1,113 @@
+"""The closed word lists SeeAsk reasons with: colours, and the household object names.
+
+The 13 colours are the categorical space of the colour concept (paper, Section IV-A). Synonyms fold onto
+them so "grey", "navy" and "crimson" are understood. The household names are the open-vocabulary
+detector's default query list and the reference SeeAsk compares an instruction against to tell "the
+stapler" (a known thing absent from this table) from "the cup" (a thing on it).
+"""
+
+COLORS: tuple[str, ...] = (
+    "red", "orange", "yellow", "green", "blue", "purple", "pink",
+    "brown", "black", "white", "gray", "beige", "silver",
+)
+
+COLOR_SYNONYMS: dict[str, str] = {
+    "grey": "gray", "violet": "purple", "lilac": "purple", "lavender": "purple", "indigo": "purple",
+    "navy": "blue", "cyan": "blue", "turquoise": "blue", "aqua": "blue", "azure": "blue",
+    "maroon": "red", "crimson": "red", "scarlet": "red", "burgundy": "red",
+    "teal": "green", "lime": "green", "olive": "green", "mint": "green",
+    "magenta": "pink", "fuchsia": "pink", "rose": "pink",
+    "tan": "beige", "cream": "beige", "khaki": "beige", "ivory": "white",
+    "golden": "yellow", "gold": "yellow", "amber": "orange",
+    "charcoal": "gray", "metallic": "silver", "chrome": "silver",
+}
+
+
+def canonical_color(word: str) -> str | None:
+    """The colour of COLORS that ``word`` names, or None when it names no colour."""
+    word = word.lower().strip()
+    if word in COLORS:
+        return word
+    return COLOR_SYNONYMS.get(word)
+
+
+HOUSEHOLD_OBJECTS: tuple[str, ...] = (
+    # drinkware and tableware
+    "cup", "mug", "glass", "wine glass", "teacup", "tumbler", "bottle", "water bottle", "wine bottle",
+    "jug", "pitcher", "thermos", "flask", "can", "soda can", "bowl", "plate", "saucer", "dish", "tray",
+    "teapot", "kettle", "coffee pot", "jar", "lid", "straw", "coaster", "napkin", "placemat",
+    # cutlery and utensils
+    "fork", "knife", "spoon", "chopsticks", "ladle", "spatula", "whisk", "tongs", "peeler", "grater",
+    "rolling pin", "cutting board", "can opener", "corkscrew", "scissors", "colander", "measuring cup",
+    "pan", "frying pan", "pot", "saucepan", "baking tray", "oven mitt", "sponge", "dish brush",
+    # food
+    "apple", "banana", "orange", "lemon", "lime", "pear", "peach", "plum", "grape", "strawberry",
+    "cherry", "kiwi", "mango", "pineapple", "watermelon", "melon", "avocado", "tomato", "potato",
+    "carrot", "cucumber", "onion", "garlic", "pepper", "broccoli", "corn", "mushroom", "eggplant",
+    "egg", "bread", "bagel", "croissant", "donut", "cookie", "cake", "muffin", "sandwich", "pizza",
+    "cheese", "chocolate bar", "candy", "cereal box", "cracker box", "sugar box", "pudding box",
+    "gelatin box", "soup can", "tuna can", "coffee can", "mustard bottle", "ketchup bottle",
+    "sauce bottle", "salt shaker", "pepper shaker", "spice jar", "honey jar", "jam jar", "milk carton",
+    "juice box", "yogurt cup", "tea box", "snack bag", "chips bag",
+    # cleaning and bathroom
+    "soap", "soap bottle", "bleach bottle", "spray bottle", "detergent", "toothbrush", "toothpaste",
+    "comb", "hairbrush", "razor", "towel", "tissue box", "toilet paper", "lotion", "shampoo bottle",
+    "sponge cloth", "glove", "bucket", "brush",
+    # office and school
+    "pen", "pencil", "marker", "highlighter", "crayon", "eraser", "ruler", "stapler", "tape",
+    "glue stick", "notebook", "book", "paper", "envelope", "folder", "binder", "clipboard", "calculator",
+    "paper clip", "pencil case", "sticky notes", "sharpener", "card", "calendar",
+    # electronics
+    "phone", "smartphone", "remote control", "keyboard", "computer mouse", "laptop", "tablet",
+    "headphones", "earbuds", "charger", "cable", "battery", "power bank", "speaker", "camera",
+    "watch", "clock", "alarm clock", "lamp", "flashlight", "light bulb", "game controller", "usb stick",
+    # tools and hardware
+    "hammer", "screwdriver", "wrench", "pliers", "drill", "saw", "tape measure", "level", "clamp",
+    "nail", "screw", "bolt", "nut", "padlock", "key", "chain", "rope", "wood block", "utility knife",
+    # toys and leisure
+    "ball", "tennis ball", "baseball", "softball", "golf ball", "soccer ball", "toy car", "toy airplane",
+    "teddy bear", "doll", "rubber duck", "lego brick", "building block", "puzzle", "dice",
+    "rubik's cube", "playing cards", "marble", "frisbee", "yo-yo",
+    # personal items and containers
+    "wallet", "purse", "bag", "backpack", "box", "basket", "case", "glasses case", "sunglasses",
+    "glasses", "hat", "cap", "scarf", "sock", "shoe", "umbrella", "ring", "bracelet", "necklace",
+    "coin", "candle", "vase", "flower", "plant", "pot plant", "picture frame", "mirror",
+    "figurine", "bell", "pillow", "blanket", "bin", "container", "plastic bag", "paper bag",
+)
+
+
+# -- space -----------------------------------------------------------------------------------------
+# Directions of the binary relation concept, "x is <direction> of y", from the viewer's side of the table.
+# The relation arrays have one more slot, ITSELF, which is 1 exactly when x is y (paper, Section IV-A).
+RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind")
+ITSELF = len(RELATIONS)
+RELATION_PHRASES: dict[str, str] = {
+    "left": "to the left of", "right": "to the right of", "front": "in front of", "behind": "behind",
+}
+
+# The 3x3 grid over the image: rows run back -> front, columns left -> right, seen from the viewer.
+GRID_ROWS: tuple[str, ...] = ("back", "middle", "front")
+GRID_COLS: tuple[str, ...] = ("left", "centre", "right")
+
+
+# Named regions a location question can ask about: the nine cells and the four sides, each with the
+# phrase that asks about it and the (row, col) cells it covers. P(object in region) is the object's soft
+# cell distribution summed over those cells.
+_SIDES = {"left": [(r, 0) for r in range(3)], "right": [(r, 2) for r in range(3)],
+          "back": [(0, c) for c in range(3)], "front": [(2, c) for c in range(3)]}
+REGIONS: dict[str, tuple[str, tuple[tuple[int, int], ...]]] = {
+    "back left": ("at the back on the left", ((0, 0),)),
+    "back centre": ("at the back in the middle", ((0, 1),)),
+    "back right": ("at the back on the right", ((0, 2),)),
+    "middle left": ("on the left in the middle", ((1, 0),)),
+    "centre": ("in the centre", ((1, 1),)),
+    "middle right": ("on the right in the middle", ((1, 2),)),
+    "front left": ("at the front on the left", ((2, 0),)),
+    "front centre": ("at the front in the middle", ((2, 1),)),
+    "front right": ("at the front on the right", ((2, 2),)),
+    "left": ("on the left", tuple(_SIDES["left"])),
+    "right": ("on the right", tuple(_SIDES["right"])),
+    "back": ("at the back", tuple(_SIDES["back"])),
+    "front": ("at the front", tuple(_SIDES["front"])),
+}
+CELL_REGIONS: tuple[str, ...] = tuple(REGIONS)[:9]
