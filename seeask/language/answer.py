@@ -66,8 +66,14 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
         return Answer(raw, None, None, unsure=True)
 
     response, rest = _yes_no(cleaned)
-    if response is None and options:
-        response, rest = _option(cleaned, options)
+    if options:
+        # to a question with options, "no, behind it" answers "behind"; "yes, that one" to "where is it
+        # relative to the bowl?" means it is the bowl itself
+        option, option_rest = _option(rest, options)
+        if option is not None:
+            response, rest = option, option_rest
+        elif response == "yes" and "itself" in options:
+            response = "itself"
     description = _description(rest)
     return Answer(raw, response, description)
 

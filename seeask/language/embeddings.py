@@ -29,6 +29,9 @@ class TextEmbedder:
     def _load(self):
         if self._model is None:
             from sentence_transformers import SentenceTransformer
+            from transformers.utils import logging as hf_logging
+
+            hf_logging.disable_progress_bar()  # no "Loading weights" bar on every start
 
             try:
                 self._model = SentenceTransformer(self.model_name_or_path, device=self.device)
