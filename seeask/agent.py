@@ -44,8 +44,13 @@ class Action:
     args: dict[str, Any] = field(default_factory=dict)  # color, location, relation, reference, options
 
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": self.kind, "text": self.text, "question": self.question, "target": self.target,
-                "args": dict(self.args)}
+        return {
+            "kind": self.kind,
+            "text": self.text,
+            "question": self.question,
+            "target": self.target,
+            "args": dict(self.args),
+        }
 
 
 @dataclass(frozen=True)
@@ -72,7 +77,9 @@ class Agent:
 
     @cached_property
     def referring(self) -> ReferringExpressionGenerator:
-        return ReferringExpressionGenerator(self.scene, self.grounder.concepts, self.grounder.scorer)
+        return ReferringExpressionGenerator(
+            self.scene, self.grounder.concepts, self.grounder.scorer, relations=self.config.relations
+        )
 
     @cached_property
     def questions(self) -> list[Question]:
@@ -81,8 +88,14 @@ class Agent:
     @cached_property
     def planner(self) -> Planner:
         c = self.config
-        return Planner(self.questions, reward_correct=c.reward_correct, reward_wrong=c.reward_wrong,
-                       depth=c.depth, beam=c.beam, min_outcome_probability=c.min_outcome_probability)
+        return Planner(
+            self.questions,
+            reward_correct=c.reward_correct,
+            reward_wrong=c.reward_wrong,
+            depth=c.depth,
+            beam=c.beam,
+            min_outcome_probability=c.min_outcome_probability,
+        )
 
     # -- state ----------------------------------------------------------------------------------------
 
@@ -124,7 +137,8 @@ class Agent:
             raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
         if self._grasped is not None:
             raise DialogueError(
-                f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); call instruct() to start anew"
+                f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); "
+                "call instruct() to start anew"
             )
         question = self._pending
         options = None if question.outcomes == YES_NO else question.outcomes
@@ -186,8 +200,9 @@ class Agent:
         self._grasped = target
         self._pending = None
         expression = self.referring.describe(target).text
-        action = Action("grasp", f"Grasping {expression}.", target=self.scene.ids[target],
-                        args={"expression": expression})
+        action = Action(
+            "grasp", f"Grasping {expression}.", target=self.scene.ids[target], args={"expression": expression}
+        )
         self.history.append(Turn("robot", action.text))
         return action
 

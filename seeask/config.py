@@ -12,7 +12,13 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 QUESTION_TYPES: tuple[str, ...] = (
-    "what_color", "is_color", "where", "is_location", "where_relative", "is_relative", "do_you_mean",
+    "what_color",
+    "is_color",
+    "where",
+    "is_location",
+    "where_relative",
+    "is_relative",
+    "do_you_mean",
 )
 RELATIONAL_QUESTIONS = frozenset({"where_relative", "is_relative"})
 

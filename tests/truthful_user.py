@@ -13,13 +13,20 @@ import seeask
 ROWS = ("back", "middle", "front")
 COLS = ("left", "centre", "right")
 REGION_CELLS = {
-    "left": {(r, 0) for r in range(3)}, "right": {(r, 2) for r in range(3)},
-    "back": {(0, c) for c in range(3)}, "front": {(2, c) for c in range(3)},
+    "left": {(r, 0) for r in range(3)},
+    "right": {(r, 2) for r in range(3)},
+    "back": {(0, c) for c in range(3)},
+    "front": {(2, c) for c in range(3)},
 }
-CELL_NAMES = {(r, c): ("centre" if (r, c) == (1, 1) else f"{ROWS[r]} {COLS[c]}")
-              for r in range(3) for c in range(3)}
-PHRASE = {"left": "to the left of it", "right": "to the right of it", "front": "in front of it",
-          "behind": "behind it"}
+CELL_NAMES = {
+    (r, c): ("centre" if (r, c) == (1, 1) else f"{ROWS[r]} {COLS[c]}") for r in range(3) for c in range(3)
+}
+PHRASE = {
+    "left": "to the left of it",
+    "right": "to the right of it",
+    "front": "in front of it",
+    "behind": "behind it",
+}
 
 
 class TruthfulUser:
@@ -67,7 +74,8 @@ class TruthfulUser:
             return CELL_NAMES[self.cell()]
         if q == "is_location":
             cells = REGION_CELLS.get(args["location"]) or {
-                k for k, v in CELL_NAMES.items() if v == args["location"]}
+                k for k, v in CELL_NAMES.items() if v == args["location"]
+            }
             return "yes" if self.cell() in cells else "no"
         ref = self.scene.index(args["reference"])
         direction = self.direction_from(ref)

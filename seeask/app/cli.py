@@ -17,9 +17,14 @@ from rich.console import Console
 
 from seeask.errors import SeeAskError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="SeeAsk: ground an ambiguous instruction, ask what is worth asking, grasp.")
-bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks; each prints a table and can write it to docs.")
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="SeeAsk: ground an ambiguous instruction, ask what is worth asking, grasp.",
+)
+bench_app = typer.Typer(
+    no_args_is_help=True, help="Benchmarks; each prints a table and can write it to docs."
+)
 app.add_typer(bench_app, name="bench")
 
 console = Console()
@@ -112,7 +117,9 @@ def _viewpoint(value: str) -> str:
 def bench_planner(
     sizes: Annotated[str, typer.Option(help="Comma-separated object counts.")] = "5,10,20,30,50",
     decisions: Annotated[int, typer.Option(help="Timed decisions per size (median reported).")] = 20,
-    exact_sizes: Annotated[str, typer.Option(help="Sizes at which beam search is compared to exact.")] = "4,5,6",
+    exact_sizes: Annotated[
+        str, typer.Option(help="Sizes at which beam search is compared to exact.")
+    ] = "4,5,6",
     seed: int = 0,
     out: Annotated[Path | None, typer.Option(help="Write the Markdown report here.")] = None,
 ) -> None:

@@ -21,11 +21,15 @@ UNSURE = re.compile(
     r"\b(not sure|unsure|don'?t know|do not know|dunno|no idea|can'?t tell|cannot tell|can'?t say|"
     r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b"
 )
-_YES = (r"yes|yeah|yea|yep|yup|ya|sure|correct|exactly|indeed|affirmative|right|true|absolutely|definitely|"
-        r"of course|uh-huh|that'?s (it|right|correct|the one|true)|it is|it does|that is|this is it|bingo|ok|okay")
-_NO = (r"no|nope|nah|negative|wrong|incorrect|false|not really|not quite|not at all|"
-       r"not (that|this) one|not it|not that|not this|that'?s (not|wrong)|that is not|it'?s not|it is not|"
-       r"it isn'?t|isn'?t|wrong one|neither")
+_YES = (
+    r"yes|yeah|yea|yep|yup|ya|sure|correct|exactly|indeed|affirmative|right|true|absolutely|definitely|"
+    r"of course|uh-huh|that'?s (it|right|correct|the one|true)|it is|it does|that is|this is it|bingo|ok|okay"
+)
+_NO = (
+    r"no|nope|nah|negative|wrong|incorrect|false|not really|not quite|not at all|"
+    r"not (that|this) one|not it|not that|not this|that'?s (not|wrong)|that is not|it'?s not|it is not|"
+    r"it isn'?t|isn'?t|wrong one|neither"
+)
 YES_AT_START = re.compile(rf"^(?:{_YES})\b[\s,.!;:-]*")
 NO_AT_START = re.compile(rf"^(?:{_NO})\b[\s,.!;:-]*")
 FILLER_AT_START = re.compile(
@@ -33,12 +37,19 @@ FILLER_AT_START = re.compile(
     r"this is|the one i want is|i said|well|um+|uh+|hmm+|oh|actually|sorry|please|rather|instead|but|and|"
     r"it|one)\b[\s,.!;:-]*)+"
 )
-POINTING_ONLY = re.compile(r"^(?:(?:that|this|the same|it|the one|that'?s the|this'?s the) ?(?:one)?|it is|"
-                           r"the one you (said|mean|pointed at|pointed to))[\s.!]*$")
+POINTING_ONLY = re.compile(
+    r"^(?:(?:that|this|the same|it|the one|that'?s the|this'?s the) ?(?:one)?|it is|"
+    r"the one you (said|mean|pointed at|pointed to))[\s.!]*$"
+)
 
 RELATIVE_WORDS = {
-    "left": "left", "right": "right", "front": "front", "behind": "behind", "back": "behind",
-    "itself": "itself", "same": "itself",
+    "left": "left",
+    "right": "right",
+    "front": "front",
+    "behind": "behind",
+    "back": "behind",
+    "itself": "itself",
+    "same": "itself",
 }
 
 
@@ -62,7 +73,10 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
     cleaned = " ".join(raw.lower().replace("’", "'").split()).strip(" .!?")
     if not cleaned:
         return Answer(raw, None, None)
-    if UNSURE.search(cleaned) and not NO_AT_START.match(cleaned) and not YES_AT_START.match(cleaned):
+    opens_unsure = UNSURE.match(re.sub(r"^(?:i'?m|i am|i|well|sorry|um+|hmm+)\b\s*", "", cleaned))
+    if opens_unsure or (
+        UNSURE.search(cleaned) and not NO_AT_START.match(cleaned) and not YES_AT_START.match(cleaned)
+    ):
         return Answer(raw, None, None, unsure=True)
 
     response, rest = _yes_no(cleaned)
@@ -82,10 +96,14 @@ def _yes_no(text: str) -> tuple[str | None, str]:
     for word, pattern in (("no", NO_AT_START), ("yes", YES_AT_START)):
         m = pattern.match(text)
         if m:
-            rest = text[m.end():]
+            rest = text[m.end() :]
             # "no, it's red" / "yes it is, the red one": drop the rest of the yes/no itself
-            rest = re.sub(r"^(?:it'?s not|it is not|it isn'?t|it is|it'?s|that'?s right|that one|this one)\b"
-                          r"[\s,.!;:-]*", "", rest)
+            rest = re.sub(
+                r"^(?:it'?s not|it is not|it isn'?t|it is|it'?s|that'?s right|that one|this one)\b"
+                r"[\s,.!;:-]*",
+                "",
+                rest,
+            )
             return word, rest
     return None, text
 
@@ -97,12 +115,12 @@ def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
         for i, w in enumerate(words):
             color = canonical_color(w.strip(".,!?"))
             if color in options:
-                return color, " ".join(words[:i] + words[i + 1:])
+                return color, " ".join(words[:i] + words[i + 1 :])
     if set(options) <= set(RELATIVE_WORDS.values()):
         for i, w in enumerate(words):
             rel = RELATIVE_WORDS.get(w.strip(".,!?"))
             if rel in options:
-                return rel, " ".join(words[:i] + words[i + 1:])
+                return rel, " ".join(words[:i] + words[i + 1 :])
     if set(options) <= set(REGIONS):
         region, rest = _region(words)
         if region is not None:
@@ -112,8 +130,13 @@ def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
 
 def _region(words: list[str]) -> tuple[str | None, str]:
     """A grid region named by the words ("front left", "on the left", "in the middle")."""
-    spatial = {"left": ("col", 0), "right": ("col", 2), "middle": ("mid", 1), "centre": ("mid", 1),
-               "center": ("mid", 1)} | {w: ("row", r) for w, r in ROW_WORDS.items()}
+    spatial = {
+        "left": ("col", 0),
+        "right": ("col", 2),
+        "middle": ("mid", 1),
+        "centre": ("mid", 1),
+        "center": ("mid", 1),
+    } | {w: ("row", r) for w, r in ROW_WORDS.items()}
     found = [(i, spatial[w.strip(".,!?")]) for i, w in enumerate(words) if w.strip(".,!?") in spatial]
     if not found:
         return None, " ".join(words)
@@ -125,8 +148,12 @@ def _region(words: list[str]) -> tuple[str | None, str]:
     row = next(iter(rows), 1 if middle and (cols or not rows) else None)
     col = next(iter(cols), 1 if middle and (rows or not cols) else None)
     for name, (_, covered) in REGIONS.items():
-        want = {(r, c) for r in range(3) for c in range(3)
-                if (row is None or r == row) and (col is None or c == col)}
+        want = {
+            (r, c)
+            for r in range(3)
+            for c in range(3)
+            if (row is None or r == row) and (col is None or c == col)
+        }
         if set(covered) == want:
             used = {i for i, _ in found}
             rest = [w for i, w in enumerate(words) if i not in used and w not in ("on", "the", "at", "in")]
@@ -142,8 +169,10 @@ def _description(rest: str) -> str | None:
         entity = parse_expression(rest, allow_anaphora=True)
     except InstructionError:
         return None
-    if entity.anaphor and entity.phrase is None and not (entity.colors or entity.locations or entity.relations
-                                                         or entity.superlatives):
+    if (
+        entity.anaphor
+        and entity.phrase is None
+        and not (entity.colors or entity.locations or entity.relations or entity.superlatives)
+    ):
         return None  # "that one": nothing beyond the yes/no
     return rest
-

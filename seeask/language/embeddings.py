@@ -21,7 +21,9 @@ class TextEmbedder:
     """Encodes phrases to unit vectors with one batched call for all phrases not seen before."""
 
     def __init__(self, model_name_or_path: str | None = None, device: str = "cpu"):
-        self.model_name_or_path = model_name_or_path or os.environ.get("SEEASK_EMBEDDINGS") or _packaged_model()
+        self.model_name_or_path = (
+            model_name_or_path or os.environ.get("SEEASK_EMBEDDINGS") or _packaged_model()
+        )
         self.device = device
         self._model = None
         self._cache: dict[str, np.ndarray] = {}
@@ -48,7 +50,10 @@ class TextEmbedder:
         missing = list(dict.fromkeys(t for t in texts if t not in self._cache))
         if missing:
             vectors = self._load().encode(
-                missing, batch_size=128, normalize_embeddings=True, convert_to_numpy=True,
+                missing,
+                batch_size=128,
+                normalize_embeddings=True,
+                convert_to_numpy=True,
                 show_progress_bar=False,
             )
             self._cache.update(zip(missing, vectors.astype(np.float64), strict=True))

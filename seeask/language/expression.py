@@ -24,40 +24,122 @@ from seeask.vocabulary import canonical_color
 # -- lexicons --------------------------------------------------------------------------------------
 
 GENERIC_NOUNS = frozenset(
-    "one ones thing things object objects item items something anything stuff piece bit".split()
+    [
+        "one",
+        "ones",
+        "thing",
+        "things",
+        "object",
+        "objects",
+        "item",
+        "items",
+        "something",
+        "anything",
+        "stuff",
+        "piece",
+        "bit",
+    ]
 )
-TABLE_WORDS = frozenset("table desk surface workspace counter picture image scene photo view frame".split())
-VIEWER_WORDS = frozenset("me you robot myself yourself us".split())
-ANAPHORS = frozenset("it its that this same".split())
-OTHER_WORDS = frozenset("other another different else".split())
-NEGATIONS = frozenset("not n't never no nor without except".split())
-FILLER = frozenset("the a an on at in to of side hand corner end edge part very far".split())
+TABLE_WORDS = frozenset(
+    [
+        "table",
+        "desk",
+        "surface",
+        "workspace",
+        "counter",
+        "picture",
+        "image",
+        "scene",
+        "photo",
+        "view",
+        "frame",
+    ]
+)
+VIEWER_WORDS = frozenset(["me", "you", "robot", "myself", "yourself", "us"])
+OTHER_WORDS = frozenset(["other", "another", "different", "else"])
+NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+FILLER = frozenset(
+    [
+        "the",
+        "a",
+        "an",
+        "on",
+        "at",
+        "in",
+        "to",
+        "of",
+        "side",
+        "hand",
+        "corner",
+        "end",
+        "edge",
+        "part",
+        "very",
+        "far",
+    ]
+)
 
 ROW_WORDS = {"front": 2, "bottom": 2, "near": 2, "nearer": 2, "back": 0, "rear": 0, "top": 0, "behind": 0}
 COL_WORDS = {"left": 0, "right": 2}
-MIDDLE_WORDS = frozenset("middle center centre central".split())
+MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
 DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
 
 # superlative word -> (measure, sign): the object with the largest sign * measure is meant
 SUPERLATIVES: dict[str, tuple[str, int]] = {
-    "leftmost": ("x", -1), "rightmost": ("x", +1), "frontmost": ("y", -1), "backmost": ("y", +1),
-    "rearmost": ("y", +1), "topmost": ("y", +1), "bottommost": ("y", -1),
-    "biggest": ("area", +1), "largest": ("area", +1), "big": ("area", +1), "large": ("area", +1),
-    "bigger": ("area", +1), "larger": ("area", +1), "huge": ("area", +1),
-    "smallest": ("area", -1), "small": ("area", -1), "little": ("area", -1), "tiny": ("area", -1),
+    "leftmost": ("x", -1),
+    "rightmost": ("x", +1),
+    "frontmost": ("y", -1),
+    "backmost": ("y", +1),
+    "rearmost": ("y", +1),
+    "topmost": ("y", +1),
+    "bottommost": ("y", -1),
+    "biggest": ("area", +1),
+    "largest": ("area", +1),
+    "big": ("area", +1),
+    "large": ("area", +1),
+    "bigger": ("area", +1),
+    "larger": ("area", +1),
+    "huge": ("area", +1),
+    "smallest": ("area", -1),
+    "small": ("area", -1),
+    "little": ("area", -1),
+    "tiny": ("area", -1),
     "smaller": ("area", -1),
-    "tallest": ("height", +1), "tall": ("height", +1), "taller": ("height", +1),
-    "shortest": ("height", -1), "short": ("height", -1), "shorter": ("height", -1),
+    "tallest": ("height", +1),
+    "tall": ("height", +1),
+    "taller": ("height", +1),
+    "shortest": ("height", -1),
+    "short": ("height", -1),
+    "shorter": ("height", -1),
 }
-EXTREME_WORDS = frozenset("furthest farthest most extreme".split())
-CLOSEST_WORDS = frozenset("closest nearest".split())
+EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme"])
+CLOSEST_WORDS = frozenset(["closest", "nearest"])
 DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
-    "left": ("x", -1), "right": ("x", +1), "front": ("y", -1), "bottom": ("y", -1), "near": ("y", -1),
-    "back": ("y", +1), "rear": ("y", +1), "top": ("y", +1), "behind": ("y", +1), "far": ("y", +1),
+    "left": ("x", -1),
+    "right": ("x", +1),
+    "front": ("y", -1),
+    "bottom": ("y", -1),
+    "near": ("y", -1),
+    "back": ("y", +1),
+    "rear": ("y", +1),
+    "top": ("y", +1),
+    "behind": ("y", +1),
+    "far": ("y", +1),
 }
 ORDINALS = {
-    "first": 1, "1st": 1, "second": 2, "2nd": 2, "third": 3, "3rd": 3, "fourth": 4, "4th": 4,
-    "fifth": 5, "5th": 5, "sixth": 6, "6th": 6, "last": -1,
+    "first": 1,
+    "1st": 1,
+    "second": 2,
+    "2nd": 2,
+    "third": 3,
+    "3rd": 3,
+    "fourth": 4,
+    "4th": 4,
+    "fifth": 5,
+    "5th": 5,
+    "sixth": 6,
+    "6th": 6,
+    "last": -1,
 }
 
 
@@ -82,7 +164,7 @@ class LocationTerm:
 
 @dataclass
 class RelationTerm:
-    """"x is <kind> of landmark", kind one of left / right / front / behind / near."""
+    """ "x is <kind> of landmark", kind one of left / right / front / behind / near."""
 
     kind: str
     landmark: Entity
@@ -116,8 +198,16 @@ class Entity:
 
     @property
     def is_empty(self) -> bool:
-        return not (self.phrase or self.colors or self.locations or self.relations or self.superlatives
-                    or self.anaphor or self.other or self.generic)
+        return not (
+            self.phrase
+            or self.colors
+            or self.locations
+            or self.relations
+            or self.superlatives
+            or self.anaphor
+            or self.other
+            or self.generic
+        )
 
     def describe(self) -> str:
         """A compact reading of the structure, for logs and tests: cup[blue](on the left)."""
@@ -131,7 +221,9 @@ class Entity:
             + (f" to {s.landmark.describe()}" if s.landmark else "")
             for s in self.superlatives
         ]
-        parts += [f"{'not ' if r.negated else ''}{r.kind} of ({r.landmark.describe()})" for r in self.relations]
+        parts += [
+            f"{'not ' if r.negated else ''}{r.kind} of ({r.landmark.describe()})" for r in self.relations
+        ]
         return " ".join(parts)
 
 
@@ -171,8 +263,16 @@ class _Scanner:
     def parse(self) -> Entity:
         while self.i < len(self.t):
             start = self.i
-            for step in (self._negation, self._relation, self._superlative, self._ordinal, self._location,
-                         self._color, self._anaphor_or_other, self._noun):
+            for step in (
+                self._negation,
+                self._relation,
+                self._superlative,
+                self._ordinal,
+                self._location,
+                self._color,
+                self._anaphor_or_other,
+                self._noun,
+            ):
                 if step():
                     break
             if self.i == start:
@@ -243,8 +343,10 @@ class _Scanner:
             w0 = w0[:-4].rstrip("-") + "most"
             measure = DIRECTION_MEASURE[w0[:-4]]
             self.i += 1
-        elif w0 in ("left", "right", "front", "back") and self.word(1) in ("-", "most") and (
-            self.word(1) == "most" or self.word(2) == "most"
+        elif (
+            w0 in ("left", "right", "front", "back")
+            and self.word(1) in ("-", "most")
+            and (self.word(1) == "most" or self.word(2) == "most")
         ):
             measure = DIRECTION_MEASURE[w0]
             self.i += 2 if self.word(1) == "most" else 3
@@ -267,8 +369,12 @@ class _Scanner:
                 self.i += 2
                 landmark = Entity()
                 self.current.superlatives.append(
-                    Superlative("near", +1 if w0 in CLOSEST_WORDS else -1, landmark=landmark,
-                                negated=self._take_negation())
+                    Superlative(
+                        "near",
+                        +1 if w0 in CLOSEST_WORDS else -1,
+                        landmark=landmark,
+                        negated=self._take_negation(),
+                    )
                 )
                 self.current = landmark
                 return True
@@ -285,12 +391,17 @@ class _Scanner:
         # the counting direction, if said: "second from the right", "third on the left"
         measure, sign = "x", -1
         for j in range(0, 4):
-            if self.word(j) in ("from", "on", "at", "in") and self.word(j + 1) in ("the", "left", "right",
-                                                                                     "front", "back"):
+            if self.word(j) in ("from", "on", "at", "in") and self.word(j + 1) in (
+                "the",
+                "left",
+                "right",
+                "front",
+                "back",
+            ):
                 k = j + 1 + (self.word(j + 1) == "the")
                 if self.word(k) in DIRECTION_MEASURE:
                     measure, sign = DIRECTION_MEASURE[self.word(k)]
-                    del self.t[self.i + j: self.i + k + 1]
+                    del self.t[self.i + j : self.i + k + 1]
                     break
         if rank == -1:  # "the last one (on the right)": the most extreme the other way round
             rank, sign = 1, (-sign if measure == "x" and sign == -1 else sign)
@@ -309,7 +420,9 @@ class _Scanner:
         if not spatial or spatial == ["far"]:
             return False
         # trailing fillers ("on the left of") belong to what follows, unless "of the table"
-        while words and words[-1] not in DIRECTION_WORDS and words[-1] not in ("side", "corner", "end", "edge"):
+        while (
+            words and words[-1] not in DIRECTION_WORDS and words[-1] not in ("side", "corner", "end", "edge")
+        ):
             words.pop()
             j -= 1
         if self.word(j) == "of" and self.word(j + 1) == "the" and self.word(j + 2) in TABLE_WORDS:
@@ -359,11 +472,32 @@ class _Scanner:
         after_modifier = prev is not None and (
             prev.text in ("the", "a", "an") or prev.pos == "ADJ" or canonical_color(prev.text) is not None
         )
-        after_article = after_modifier and tok.pos in ("AUX", "VERB", "ADP", "PRON") and tok.text not in (
-            "it", "that", "this", "is", "are", "was", "of", "to", "on", "in", "at", "from", "by", "near", "with"
+        after_article = (
+            after_modifier
+            and tok.pos in ("AUX", "VERB", "ADP", "PRON")
+            and tok.text
+            not in (
+                "it",
+                "that",
+                "this",
+                "is",
+                "are",
+                "was",
+                "of",
+                "to",
+                "on",
+                "in",
+                "at",
+                "from",
+                "by",
+                "near",
+                "with",
+            )
         )
-        if after_article or tok.pos in ("NOUN", "PROPN", "ADJ", "VERB", "X", "NUM", "ADV") or (
-            tok.pos in ("ADP", "PART") and self.current.words
+        if (
+            after_article
+            or tok.pos in ("NOUN", "PROPN", "ADJ", "VERB", "X", "NUM", "ADV")
+            or (tok.pos in ("ADP", "PART") and self.current.words)
         ):
             if tok.pos == "ADV" and tok.text in ("please", "just", "very", "really", "also", "too", "then"):
                 self.i += 1
@@ -382,21 +516,24 @@ def _location_term(spatial: list[str], negated: bool) -> LocationTerm:
     if any(w in MIDDLE_WORDS for w in spatial):
         if cols and not rows:
             rows = {1}
-        elif rows and not cols:
-            cols = {1}
-        elif not rows and not cols:
+        elif (rows and not cols) or (not rows and not cols):
             cols = {1}
     return LocationTerm(
         rows=frozenset(rows) or None, cols=frozenset(cols) or None, text=" ".join(spatial), negated=negated
     )
 
 
-_FRAME_LOCATION = {"left": (None, {0}), "right": (None, {2}), "front": ({2}, None), "behind": ({0}, None),
-                   "near": ({2}, None)}
+_FRAME_LOCATION = {
+    "left": (None, {0}),
+    "right": (None, {2}),
+    "front": ({2}, None),
+    "behind": ({0}, None),
+    "near": ({2}, None),
+}
 
 
 def _frame_landmarks_to_locations(entity: Entity) -> None:
-    """"left of the table" is a location, and "near me" means the viewer's side: not relations."""
+    """ "left of the table" is a location, and "near me" means the viewer's side: not relations."""
     kept = []
     for rel in entity.relations:
         lm = rel.landmark
@@ -410,10 +547,14 @@ def _frame_landmarks_to_locations(entity: Entity) -> None:
             rows, cols = _FRAME_LOCATION["near" if at_viewer else rel.kind]
             if at_viewer and rel.kind in ("left", "right"):
                 rows, cols = _FRAME_LOCATION[rel.kind]
-            entity.locations.append(LocationTerm(
-                frozenset(rows) if rows else None, frozenset(cols) if cols else None,
-                text=f"{rel.kind} of the {'table' if on_table else 'viewer'}", negated=rel.negated,
-            ))
+            entity.locations.append(
+                LocationTerm(
+                    frozenset(rows) if rows else None,
+                    frozenset(cols) if cols else None,
+                    text=f"{rel.kind} of the {'table' if on_table else 'viewer'}",
+                    negated=rel.negated,
+                )
+            )
         else:
             kept.append(rel)
     entity.relations = kept
@@ -452,9 +593,56 @@ def _finish_phrase(entity: Entity) -> None:
 # -- entry point -----------------------------------------------------------------------------------
 
 REQUEST_WORDS = frozenset(
-    """give hand pass get grab pick bring fetch take want need like would could can will please me us
-    i i'd i'm you robot hey ok okay up over find show point looking look for where is which select
-    choose let have 'd 'm do just kindly now""".split()
+    [
+        "give",
+        "hand",
+        "pass",
+        "get",
+        "grab",
+        "pick",
+        "bring",
+        "fetch",
+        "take",
+        "want",
+        "need",
+        "like",
+        "would",
+        "could",
+        "can",
+        "will",
+        "please",
+        "me",
+        "us",
+        "i",
+        "i'd",
+        "i'm",
+        "you",
+        "robot",
+        "hey",
+        "ok",
+        "okay",
+        "up",
+        "over",
+        "find",
+        "show",
+        "point",
+        "looking",
+        "look",
+        "for",
+        "where",
+        "is",
+        "which",
+        "select",
+        "choose",
+        "let",
+        "have",
+        "'d",
+        "'m",
+        "do",
+        "just",
+        "kindly",
+        "now",
+    ]
 )
 
 

@@ -139,7 +139,12 @@ def relations(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     v = np.where(overlapping, between_centres, gap)
 
     directed = np.stack(
-        [np.maximum(-v[..., 0], 0), np.maximum(v[..., 0], 0), np.maximum(-v[..., 1], 0), np.maximum(v[..., 1], 0)],
+        [
+            np.maximum(-v[..., 0], 0),
+            np.maximum(v[..., 0], 0),
+            np.maximum(-v[..., 1], 0),
+            np.maximum(v[..., 1], 0),
+        ],
         axis=-1,
     )
     total = directed.sum(axis=-1, keepdims=True)

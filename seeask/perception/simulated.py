@@ -123,4 +123,3 @@ class SimulatedScorer:
 def _words_of(obj) -> list[str]:
     text = " ".join([*obj.label_distribution, obj.description or ""])
     return [w.strip(".,;:!?()").lower() for w in text.replace("-", " ").split()]
-

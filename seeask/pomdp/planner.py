@@ -57,6 +57,7 @@ class Planner:
         beam: tuple[int, ...] | None = (8, 4),
         min_outcome_probability: float = 1e-3,
         support_floor: float = 1e-4,
+        prune_uninformative: bool = True,
     ):
         self.questions = list(questions)
         self.reward_correct = reward_correct
@@ -65,6 +66,7 @@ class Planner:
         self.beam = beam
         self.min_outcome_probability = min_outcome_probability if beam is not None else 0.0
         self.support_floor = support_floor if beam is not None else 0.0
+        self.prune_uninformative = prune_uninformative  # exact either way; off only to measure its effect
         if self.questions:
             self.likelihood = np.concatenate([q.likelihood for q in self.questions])  # (M, N)
             sizes = np.array([len(q.outcomes) for q in self.questions])
@@ -91,12 +93,14 @@ class Planner:
         b = belief[support] / belief[support].sum()
         allowed = np.ones(len(self.questions), dtype=bool)
         allowed[list(asked)] = False
-        active = np.flatnonzero(allowed & self._informative(support))
+        if self.prune_uninformative:
+            allowed &= self._informative(support)
+        active = np.flatnonzero(allowed)
         if len(active) == 0:
             return Plan(None, grasp, float(grasp_value), float(grasp_value), values)
 
         problem = _Problem(self, active, support)
-        root_values, q = problem.values(b[None], np.ones((1, len(active)), dtype=bool), depth, level=0)
+        _, q = problem.values(b[None], np.ones((1, len(active)), dtype=bool), depth, level=0)
         values[active] = q[0]
         best = float(q[0].max())
         if best <= grasp_value + TIE:
@@ -121,8 +125,9 @@ class _Problem:
 
     def __init__(self, planner: Planner, active: np.ndarray, support: np.ndarray):
         self.p = planner
-        rows = np.concatenate([np.arange(s, s + k) for s, k in zip(planner.starts[active], planner.sizes[active],
-                                                                   strict=True)])
+        rows = np.concatenate(
+            [np.arange(s, s + k) for s, k in zip(planner.starts[active], planner.sizes[active], strict=True)]
+        )
         self.likelihood = planner.likelihood[np.ix_(rows, support)]  # (M', N')
         self.sizes = planner.sizes[active]
         self.starts = np.concatenate([[0], np.cumsum(self.sizes)[:-1]]).astype(int)

@@ -79,33 +79,79 @@ def build_questions(
         out.append(Question("what_color", "What colour is it?", COLORS, _options(concepts.color, eps), cost))
     if "is_color" in enabled:
         for c, color in enumerate(COLORS):
-            out.append(Question("is_color", f"Is it {color}?", YES_NO, _yes_no(concepts.color_yes[:, c], eps),
-                                cost, color=color))
+            out.append(
+                Question(
+                    "is_color",
+                    f"Is it {color}?",
+                    YES_NO,
+                    _yes_no(concepts.color_yes[:, c], eps),
+                    cost,
+                    color=color,
+                )
+            )
     if "where" in enabled:
         cells = concepts.cells.reshape(n, 9)
         out.append(Question("where", "Where is it on the table?", CELL_REGIONS, _options(cells, eps), cost))
     if "is_location" in enabled:
         for r, (name, (phrase, _)) in enumerate(REGIONS.items()):
-            out.append(Question("is_location", f"Is it {phrase}?", YES_NO, _yes_no(concepts.regions[:, r], eps),
-                                cost, region=name))
+            out.append(
+                Question(
+                    "is_location",
+                    f"Is it {phrase}?",
+                    YES_NO,
+                    _yes_no(concepts.regions[:, r], eps),
+                    cost,
+                    region=name,
+                )
+            )
     if "do_you_mean" in enabled:
         for x in range(n):
             expression = referring.describe(x)
-            out.append(Question("do_you_mean", f"Do you mean {expression.text}?", YES_NO,
-                                _yes_no(expression.fit, eps), cost, target=x))
+            out.append(
+                Question(
+                    "do_you_mean",
+                    f"Do you mean {expression.text}?",
+                    YES_NO,
+                    _yes_no(expression.fit, eps),
+                    cost,
+                    target=x,
+                )
+            )
     for ref, (ref_name, _) in referring.landmarks.items():
         if "where_relative" in enabled:
-            out.append(Question("where_relative", f"Where is it relative to {ref_name}?", RELATIVE_OPTIONS,
-                                _options(concepts.relation[:, ref, :], eps), cost, reference=ref))
+            out.append(
+                Question(
+                    "where_relative",
+                    f"Where is it relative to {ref_name}?",
+                    RELATIVE_OPTIONS,
+                    _options(concepts.relation[:, ref, :], eps),
+                    cost,
+                    reference=ref,
+                )
+            )
         if "is_relative" in enabled:
             for d, rel in enumerate(RELATIONS):
-                out.append(Question(
-                    "is_relative", f"Is it {RELATION_PHRASES[rel]} {ref_name}?", YES_NO,
-                    _yes_no(concepts.relation[:, ref, d], eps), cost, relation=rel, reference=ref,
-                ))
+                out.append(
+                    Question(
+                        "is_relative",
+                        f"Is it {RELATION_PHRASES[rel]} {ref_name}?",
+                        YES_NO,
+                        _yes_no(concepts.relation[:, ref, d], eps),
+                        cost,
+                        relation=rel,
+                        reference=ref,
+                    )
+                )
     if config.pointing and config.interaction:
         for x in range(n):
-            out.append(Question("point", "Is it this one?", YES_NO, _yes_no(np.arange(n) == x, eps),
-                                config.point_cost, target=x))
+            out.append(
+                Question(
+                    "point",
+                    "Is it this one?",
+                    YES_NO,
+                    _yes_no(np.arange(n) == x, eps),
+                    config.point_cost,
+                    target=x,
+                )
+            )
     return out
-

@@ -30,6 +30,7 @@ class ReferringExpression:
     target: int
     text: str  # "the red mug on the left"
     fit: np.ndarray  # (N,) how well each object fits the words, each in [0, 1]
+    attributives: tuple[str, ...] = ()  # the words added to the name: ("red", "on the left")
 
     @property
     def share(self) -> float:
@@ -47,9 +48,10 @@ class _Attributive:
 class ReferringExpressionGenerator:
     """Names every object of a scene; computed once per scene from its concepts and scorer."""
 
-    def __init__(self, scene: Scene, concepts: SceneConcepts, scorer: Scorer):
+    def __init__(self, scene: Scene, concepts: SceneConcepts, scorer: Scorer, relations: bool = True):
         self.scene = scene
         self.concepts = concepts
+        self.relations = relations  # False: name objects by colour and place only
         names = [obj.name for obj in scene.objects]
         unique_names = list(dict.fromkeys(names))
         name_fit = scorer.match(unique_names)
@@ -92,7 +94,9 @@ class ReferringExpressionGenerator:
             picked = candidates[best]
             chosen.append(picked)
             candidates = [a for a in candidates if a.kind != picked.kind]
-        return ReferringExpression(target, _render(self._names[target], chosen), fit)
+        return ReferringExpression(
+            target, _render(self._names[target], chosen), fit, tuple(a.words for a in chosen)
+        )
 
     def _attributives(self, target: int) -> list[_Attributive]:
         c = self.concepts
@@ -103,15 +107,19 @@ class ReferringExpressionGenerator:
         for r, (phrase, _) in enumerate(REGIONS.values()):
             if c.regions[target, r] >= CONFIDENT:
                 out.append(_Attributive("location", phrase, c.regions[:, r]))
+        if not self.relations:
+            return out
         for y, (name, landmark_fit) in self.landmarks.items():
             if y == target:
                 continue
             d = int(np.argmax(c.relation[target, y, : len(RELATIONS)]))
             if c.relation[target, y, d] >= CONFIDENT:
                 landmark = landmark_fit / landmark_fit.sum()
-                out.append(_Attributive(
-                    "relation", f"{RELATION_PHRASES[RELATIONS[d]]} {name}", c.relation[:, :, d] @ landmark
-                ))
+                out.append(
+                    _Attributive(
+                        "relation", f"{RELATION_PHRASES[RELATIONS[d]]} {name}", c.relation[:, :, d] @ landmark
+                    )
+                )
         return out
 
 

@@ -14,7 +14,18 @@ from seeask.scene import Scene
 from seeask.vocabulary import COLORS
 
 CATALOGUE: tuple[str, ...] = (
-    "cup", "mug", "bowl", "bottle", "apple", "banana", "plate", "spoon", "marker", "can", "box", "sponge",
+    "cup",
+    "mug",
+    "bowl",
+    "bottle",
+    "apple",
+    "banana",
+    "plate",
+    "spoon",
+    "marker",
+    "can",
+    "box",
+    "sponge",
 )
 WIDTH, HEIGHT = 640, 480
 
@@ -35,9 +46,12 @@ def random_scene(n: int, seed: int | np.random.Generator = 0, *, repeats: int = 
         w, h = cw * rng.uniform(0.35, 0.7), ch * rng.uniform(0.35, 0.7)
         x0 = c * cw + rng.uniform(0, cw - w)
         y0 = r * ch + rng.uniform(0, ch - h)
-        objects.append({
-            "id": f"{label}-{i}", "label": label, "box": [round(x0, 1), round(y0, 1), round(x0 + w, 1),
-                                                          round(y0 + h, 1)],
-            "attributes": {"color": str(rng.choice(COLORS))},
-        })
+        objects.append(
+            {
+                "id": f"{label}-{i}",
+                "label": label,
+                "box": [round(x0, 1), round(y0, 1), round(x0 + w, 1), round(y0 + h, 1)],
+                "attributes": {"color": str(rng.choice(COLORS))},
+            }
+        )
     return Scene.from_dict({"image": {"width": WIDTH, "height": HEIGHT}, "objects": objects})

@@ -1,0 +1,120 @@
+"""The command line as a user meets it: real processes for the dialogue, in-process runs for the rest."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from tests_helpers import EXAMPLES
+
+from seeask.app.cli import main
+
+THREE_CUPS = str(next(p for p in EXAMPLES if p.stem == "three_cups"))
+
+
+def run_main(monkeypatch, capsys, *args):
+    monkeypatch.setattr(sys, "argv", ["seeask", *args])
+    code = 0
+    try:
+        main()
+    except SystemExit as exc:
+        code = exc.code or 0
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_ground_json(monkeypatch, capsys):
+    code, out, _ = run_main(monkeypatch, capsys, "ground", THREE_CUPS, "the cup left of the bowl", "--json")
+    assert code == 0
+    probs = json.loads(out)
+    assert max(probs, key=probs.get) == "cup-red"
+    assert abs(sum(probs.values()) - 1) < 1e-9
+
+
+def test_ground_table(monkeypatch, capsys):
+    code, out, _ = run_main(monkeypatch, capsys, "ground", THREE_CUPS, "the green cup")
+    assert code == 0 and "cup-green" in out
+
+
+def write(tmp_path, text):
+    path = tmp_path / "scene.json"
+    path.write_text(text)
+    return str(path)
+
+
+GOOD_OBJECT = {"id": "a", "label": "cup", "box": [1, 2, 30, 40]}
+
+
+@pytest.mark.parametrize(
+    ("content", "args", "message"),
+    [
+        ('{"objects": [', ["ground", None, "the cup"], "not valid JSON at line 1"),
+        (
+            json.dumps({"objects": [{"id": "a", "box": [1, 2, 3, 4]}]}),
+            ["ground", None, "the cup"],
+            "objects[0]: needs 'label' or 'labels'",
+        ),
+        (
+            json.dumps({"objects": [{"id": "a", "label": "cup", "box": [30, 2, 10, 40]}]}),
+            ["ground", None, "the cup"],
+            "objects[0].box: x1 (10) must be greater than x0 (30)",
+        ),
+        (json.dumps({"objects": []}), ["chat", None], "objects: a scene needs at least one object"),
+        (json.dumps({"objects": [GOOD_OBJECT]}), ["ground", None, ""], "the instruction is empty"),
+        (
+            json.dumps({"objects": [GOOD_OBJECT]}),
+            ["ground", None, "zxqv blorp"],
+            "nothing in the scene looks like",
+        ),
+        (json.dumps({"objects": [GOOD_OBJECT]}), ["ground", None, "hello"], "does not describe an object"),
+        (
+            json.dumps({"objects": [GOOD_OBJECT]}),
+            ["ground", None, "the cup", "--viewpoint", "left"],
+            "--viewpoint must be",
+        ),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, content, args, message):
+    path = write(tmp_path, content)
+    code, out, err = run_main(monkeypatch, capsys, *[path if a is None else a for a in args])
+    assert code == 2
+    assert err.startswith("error: ") and message in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err + out
+
+
+def test_missing_scene_file(monkeypatch, capsys, tmp_path):
+    code, _, err = run_main(monkeypatch, capsys, "ground", str(tmp_path / "nope.json"), "the cup")
+    assert code == 2 and "no such scene file" in err
+
+
+def test_chat_as_a_new_user_types_it():
+    """A real process on the terminal's stdin: instruction, then free-form answers until the grasp."""
+    typed = "give me the cup\n" + "the blue one in the middle\n" * 6
+    proc = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "chat", THREE_CUPS],
+        input=typed,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "Robot:" in proc.stdout and "grasped cup-blue" in proc.stdout
+    assert "Traceback" not in proc.stderr
+
+
+def test_chat_recovers_from_bad_lines_and_reports_early_end():
+    typed = "\nhello\ngive me the cup\nasdf qwerty\n"
+    proc = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "chat", THREE_CUPS],
+        input=typed,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 2
+    assert "the instruction is empty" in proc.stderr and "does not describe an object" in proc.stderr
+    assert "could not use 'asdf qwerty'" in proc.stderr
+    assert proc.stderr.strip().splitlines()[-1] == "error: input ended before the robot grasped anything"
+    assert "Traceback" not in proc.stderr

@@ -1,0 +1,119 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import seeask
+from seeask.grounding import NothingMatchesError
+
+
+def top(scene, text):
+    probs = seeask.ground(scene, text)
+    assert abs(sum(probs.values()) - 1) < 1e-9
+    return max(probs, key=probs.get), probs
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("the red cup", "cup-red"),
+        ("the cup on the right", "cup-green"),
+        ("the cup in front of the bowl", "cup-blue"),
+        ("the leftmost cup", "cup-red"),
+        ("the second cup from the right", "cup-blue"),
+        ("the cup closest to the bottle", "cup-green"),
+        ("the cup below the apple", "cup-red"),
+        ("the green bottle", "bottle"),
+        ("the biggest thing", "bowl"),
+        ("some fruit", "apple"),
+        ("the green thing at the front", "cup-green"),
+        ("the cup left of the cup left of the green cup", "cup-red"),
+    ],
+)
+def test_grounding_finds_the_object(three_cups, text, expected):
+    assert top(three_cups, text)[0] == expected
+
+
+def test_an_ambiguous_instruction_spreads_over_the_candidates(three_cups):
+    _, probs = top(three_cups, "give me the cup")
+    cups = [probs[k] for k in ("cup-red", "cup-blue", "cup-green")]
+    assert max(cups) - min(cups) < 0.02 and sum(cups) > 0.9
+
+
+def test_negation_removes_the_negated(three_cups):
+    _, probs = top(three_cups, "the cup that is not red")
+    assert probs["cup-red"] < 0.05 and probs["cup-blue"] > 0.4 and probs["cup-green"] > 0.4
+
+
+def test_nested_relations_use_the_inner_landmark(example_scenes):
+    scene = example_scenes["mugs_and_bowls"]
+    # "at the back" / "at the front" pick the landmark bowl, and the relation then picks the mug
+    assert top(scene, "the mug right of the bowl at the front")[0] == "mug-blue"
+    assert top(scene, "the mug left of the bowl at the back")[0] == "mug-white"
+
+
+def test_3d_scene_uses_positions(example_scenes):
+    scene = example_scenes["bottles_3d"]
+    assert top(scene, "the bottle behind the can")[0] == "bottle-blue"
+    assert top(scene, "the white bottle")[0] == "bottle-white"
+    assert top(scene, "the soda can")[0] == "can"
+
+
+def test_user_viewpoint_flips_left_and_right(three_cups):
+    probs = seeask.ground(three_cups, "the cup on the left", viewpoint="user")
+    assert max(probs, key=probs.get) == "cup-green"
+
+
+@pytest.mark.parametrize("text", ["the stapler", "asdf", "blah blah", "the cup next to the stapler"])
+def test_nothing_matching_is_an_instruction_error(three_cups, text):
+    with pytest.raises(NothingMatchesError, match="nothing in the scene looks like"):
+        seeask.ground(three_cups, text)
+
+
+@pytest.mark.parametrize("text", ["", "hello", "please"])
+def test_empty_instructions_are_errors(three_cups, text):
+    with pytest.raises(seeask.InstructionError):
+        seeask.ground(three_cups, text)
+
+
+@settings(max_examples=120, deadline=None)
+@given(
+    st.text(max_size=60)
+    | st.lists(
+        st.sampled_from(
+            [
+                "the",
+                "red",
+                "cup",
+                "left",
+                "of",
+                "not",
+                "bowl",
+                "behind",
+                "second",
+                "from",
+                "right",
+                "biggest",
+                "it",
+                "other",
+                "one",
+                "next",
+                "to",
+                "in",
+                "front",
+                "green",
+                "thing",
+                "closest",
+                "me",
+            ]
+        ),
+        max_size=10,
+    ).map(" ".join)
+)
+def test_grounding_never_raises_anything_but_instruction_errors(three_cups, text):
+    try:
+        probs = seeask.ground(three_cups, text)
+    except seeask.InstructionError:
+        return
+    values = np.array(list(probs.values()))
+    assert np.all(values > 0) and abs(values.sum() - 1) < 1e-9

@@ -1,0 +1,154 @@
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import seeask
+from seeask.scene import Scene
+
+MINIMAL = {
+    "objects": [
+        {"id": "a", "label": "cup", "box": [10, 10, 50, 50]},
+        {"id": "b", "labels": {"mug": 3, "cup": 1}, "box": [60, 10, 90, 40]},
+    ]
+}
+
+
+def test_round_trip_keeps_unknown_fields(tmp_path):
+    data = {
+        "image": {"width": 640, "height": 480, "camera": "realsense"},
+        "objects": [
+            {
+                "id": "m",
+                "label": "mug",
+                "box": [1, 2, 30, 40],
+                "grasp_pose": [0.1, 0.2],
+                "attributes": {"color": "grey", "material": "ceramic"},
+            }
+        ],
+        "frame": "table",
+    }
+    scene = Scene.from_dict(data)
+    path = tmp_path / "s.json"
+    scene.save(path)
+    again = Scene.load(path)
+    out = again.to_dict()
+    assert out["frame"] == "table"
+    assert out["image"]["camera"] == "realsense"
+    assert out["objects"][0]["grasp_pose"] == [0.1, 0.2]
+    assert out["objects"][0]["attributes"] == {"color": {"gray": 1.0}, "material": "ceramic"}
+    assert again.to_dict() == scene.to_dict()
+
+
+def test_labels_are_normalised_and_name_is_the_most_likely():
+    scene = Scene.from_dict(MINIMAL)
+    assert scene.objects[1].label_distribution == {"mug": 0.75, "cup": 0.25}
+    assert scene.objects[1].name == "mug"
+    assert scene.image_size == (90.0, 50.0)  # no image: the boxes' extent stands in
+
+
+def test_image_path_resolves_against_the_scene_file(tmp_path):
+    data = {"image": {"width": 10, "height": 10, "path": "table.png"}, **MINIMAL}
+    data["objects"] = [{"id": "a", "label": "cup", "box": [1, 1, 5, 5]}]
+    (tmp_path / "s.json").write_text(json.dumps(data))
+    assert Scene.load(tmp_path / "s.json").image_path == tmp_path / "table.png"
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"objects": []}, "objects: a scene needs at least one object"),
+        (
+            {"objects": [{"id": "a", "label": "cup", "box": [50, 10, 20, 40]}]},
+            "objects[0].box: x1 (20) must be greater than x0 (50)",
+        ),
+        (
+            {"objects": [{"id": "a", "label": "cup", "box": [10, 40, 20, 30]}]},
+            "objects[0].box: y1 (30) must be greater than y0 (40)",
+        ),
+        (
+            {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3]}]},
+            "objects[0].box: must be four numbers",
+        ),
+        ({"objects": [{"id": "a", "label": "cup", "box": "wide"}]}, "objects[0].box: must be four numbers"),
+        ({"objects": [{"id": "a", "box": [1, 2, 3, 4]}]}, "objects[0]: needs 'label' or 'labels'"),
+        (
+            {"objects": [{"label": "cup", "box": [1, 2, 3, 4]}]},
+            "objects[0].id: this required field is missing",
+        ),
+        (
+            {
+                "objects": [
+                    {"id": "a", "label": "cup", "box": [1, 2, 3, 4]},
+                    {"id": "a", "label": "cup", "box": [5, 2, 8, 4]},
+                ]
+            },
+            "objects[1].id: 'a' is used",
+        ),
+        (
+            {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3, 4], "attributes": {"color": "plaid"}}]},
+            "color 'plaid' is not one of",
+        ),
+        ({"objects": [{"id": "a", "labels": {"cup": 0}, "box": [1, 2, 3, 4]}]}, "objects[0].labels"),
+        (
+            {
+                "image": {"width": 100, "height": 100},
+                "objects": [{"id": "a", "label": "c", "box": [200, 2, 300, 4]}],
+            },
+            "lies outside the 100x100 image",
+        ),
+        (
+            {
+                "image": {"width": 0, "height": 100},
+                "objects": [{"id": "a", "label": "c", "box": [1, 2, 3, 4]}],
+            },
+            "image.width",
+        ),
+        ([1, 2, 3], "a scene must be a JSON object"),
+    ],
+)
+def test_bad_scenes_name_the_field(data, message):
+    with pytest.raises(seeask.SceneError) as info:
+        Scene.from_dict(data)
+    assert message in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_unreadable_files_are_scene_errors(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"objects": [ {"id": "a",, }')
+    with pytest.raises(seeask.SceneError, match=r"bad.json: not valid JSON at line 1 column"):
+        Scene.load(bad)
+    with pytest.raises(seeask.SceneError, match="no such scene file"):
+        Scene.load(tmp_path / "missing.json")
+    binary = tmp_path / "binary.json"
+    binary.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(seeask.SceneError, match="cannot read"):
+        Scene.load(binary)
+
+
+def test_an_annotated_photo_works_end_to_end(example_scenes):
+    scene = example_scenes["annotated_photo"]
+    assert all(not obj.attributes and obj.position is None for obj in scene.objects)
+    probs = seeask.ground(scene, "the cup on the right at the back")
+    assert max(probs, key=probs.get) == "cup-2"
+    agent = seeask.Agent(scene)
+    action = agent.instruct("give me a cup")
+    assert action.kind in ("ask", "point")
+    assert action.question not in ("what_color", "is_color")  # nothing is known about colour here
+
+
+box = st.tuples(st.floats(0, 500), st.floats(0, 500), st.floats(1, 200), st.floats(1, 200)).map(
+    lambda t: [t[0], t[1], t[0] + t[2], t[1] + t[3]]
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(["cup", "mug", "bowl"]), box), min_size=1, max_size=6))
+def test_any_valid_scene_round_trips(objs):
+    data = {"objects": [{"id": f"o{i}", "label": label, "box": b} for i, (label, b) in enumerate(objs)]}
+    scene = Scene.from_dict(data)
+    assert Scene.from_dict(scene.to_dict()).to_dict() == scene.to_dict()
+    assert np.allclose(scene.boxes, np.array([b for _, b in objs]))

@@ -1,0 +1,84 @@
+"""The simulated scorer is open-vocabulary on the language side (real MiniLM embeddings)."""
+
+import numpy as np
+import pytest
+
+from seeask.language.embeddings import default_embedder
+from seeask.perception.scorer import Scorer
+from seeask.perception.simulated import SimulatedScorer
+from seeask.scene import Scene
+
+KINDS = ["cup", "mug", "banana", "apple", "bottle", "bowl"]
+
+
+@pytest.fixture(scope="module")
+def scorer():
+    scene = Scene.from_dict(
+        {"objects": [{"id": k, "label": k, "box": [i * 10, 0, i * 10 + 5, 5]} for i, k in enumerate(KINDS)]}
+    )
+    return SimulatedScorer(scene)
+
+
+def fit(scorer, text):
+    return dict(zip(KINDS, scorer.match([text])[0], strict=True))
+
+
+def test_it_is_a_scorer(scorer):
+    assert isinstance(scorer, Scorer)
+
+
+def test_the_mug_prefers_mugs_and_cups_to_bananas(scorer):
+    f = fit(scorer, "mug")
+    assert f["mug"] > 0.9 and f["cup"] > 0.5
+    assert min(f["mug"], f["cup"]) > 10 * max(f["banana"], f["apple"])
+
+
+def test_some_fruit_prefers_the_apple_and_banana_to_tableware(scorer):
+    f = fit(scorer, "some fruit")
+    assert min(f["apple"], f["banana"]) > 5 * max(f["cup"], f["mug"], f["bowl"])
+
+
+def test_something_to_drink_from_prefers_cups_and_bottles(scorer):
+    f = fit(scorer, "something to drink from")
+    assert min(f["cup"], f["mug"], f["bottle"]) > 2 * max(f["banana"], f["apple"], f["bowl"])
+
+
+@pytest.mark.parametrize("absent", ["stapler", "asdf", "qwerty zxcv", "lorem ipsum"])
+def test_things_not_on_the_table_fit_nothing(scorer, absent):
+    assert scorer.match([absent]).max() < 0.1
+
+
+def test_colours_come_from_attributes_description_or_label():
+    scene = Scene.from_dict(
+        {
+            "objects": [
+                {
+                    "id": "a",
+                    "label": "cup",
+                    "box": [0, 0, 5, 5],
+                    "attributes": {"color": {"blue": 0.8, "purple": 0.2}},
+                },
+                {"id": "b", "label": "mug", "box": [10, 0, 15, 5], "description": "a red ceramic mug"},
+                {"id": "c", "label": "green apple", "box": [20, 0, 25, 5]},
+                {"id": "d", "label": "bowl", "box": [30, 0, 35, 5]},
+            ]
+        }
+    )
+    from seeask.vocabulary import COLORS
+
+    dist = SimulatedScorer(scene).attribute_distribution("color", COLORS)
+    assert np.allclose(dist.sum(axis=1), 1)
+    top = [COLORS[i] for i in dist.argmax(axis=1)]
+    assert top[:3] == ["blue", "red", "green"]
+    assert dist[0, COLORS.index("purple")] > dist[0, COLORS.index("red")]
+    assert np.allclose(dist[3], 1 / len(COLORS))  # nothing known: uniform
+
+
+def test_embeddings_are_cached_and_batched():
+    embedder = default_embedder()
+    embedder.encode(["a cached phrase"])
+    before = len(embedder._cache)
+    embedder.encode(["a cached phrase", "a cached phrase"])
+    assert len(embedder._cache) == before
+    v = embedder.encode(["left", "on the left side"])
+    assert np.allclose(np.linalg.norm(v, axis=1), 1.0)
