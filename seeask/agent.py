@@ -26,6 +26,7 @@ from seeask.language.answer import Answer, parse_answer
 from seeask.language.expression import parse_expression
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
+from seeask.pomdp.greedy import greedy_question
 from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
@@ -65,12 +66,15 @@ class Agent:
     def __init__(self, scene: Scene, config: AgentConfig | None = None, scorer: Scorer | None = None):
         self.scene = scene
         self.config = config or AgentConfig()
-        self.grounder = Grounder(scene, scorer, self.config.viewpoint)
+        self.grounder = Grounder(
+            scene, scorer, self.config.viewpoint, use_location=self.config.grounding_location
+        )
         self.history: list[Turn] = []
         self._belief: np.ndarray | None = None
         self._asked: list[int] = []
         self._pending: Question | None = None
         self._grasped: int | None = None
+        self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
         self.last_plan: Plan | None = None
 
     # -- the scene's decision model, built once ---------------------------------------------------------
@@ -129,6 +133,7 @@ class Agent:
         self._asked = []
         self._pending = None
         self._grasped = None
+        self._confirmed = None
         return self._act()
 
     def answer(self, text: str) -> Action:
@@ -149,6 +154,8 @@ class Agent:
         likelihoods = self._evidence(parsed, question)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
+        if question.target is not None and parsed.response == "yes":
+            self._confirmed = question.target
         return self._act()
 
     # -- internals ------------------------------------------------------------------------------------
@@ -185,12 +192,27 @@ class Agent:
     def _act(self) -> Action:
         remaining = self.config.max_questions - len(self._asked)
         depth = min(self.config.depth, remaining) if self.config.interaction else 0
-        plan = self.planner.plan(self._belief, self._asked, depth=depth)
-        self.last_plan = plan
-        if plan.question is None:
-            return self._grasp(plan.grasp)
-        question = self.questions[plan.question]
-        self._asked.append(plan.question)
+        if self.config.policy == "greedy":
+            self.last_plan = None
+            choice = (
+                None
+                if depth == 0
+                else greedy_question(
+                    self._belief, self.questions, self._asked, self._confirmed, self.config.greedy_confidence
+                )
+            )
+            if choice is None:
+                return self._grasp(
+                    self._confirmed if self._confirmed is not None else int(np.argmax(self._belief))
+                )
+        else:
+            plan = self.planner.plan(self._belief, self._asked, depth=depth)
+            self.last_plan = plan
+            if plan.question is None:
+                return self._grasp(plan.grasp)
+            choice = plan.question
+        question = self.questions[choice]
+        self._asked.append(choice)
         self._pending = question
         action = _action_for(question, self.scene)
         self.history.append(Turn("robot", action.text))

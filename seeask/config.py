@@ -26,6 +26,9 @@ RELATIONAL_QUESTIONS = frozenset({"where_relative", "is_relative"})
 class AgentConfig(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
+    policy: Literal["pomdp", "greedy"] = "pomdp"  # greedy: "Do you mean <the most likely>?" until a yes
+    greedy_confidence: float = Field(1.0, gt=0.0, le=1.0)  # greedy grasps unasked once this sure
+    grounding_location: bool = True  # False: grounding ignores the location part (ReCLIP)
     question_types: tuple[str, ...] = QUESTION_TYPES
     pointing: bool = True  # may point at an object and ask "this one?"
     relations: bool = True  # relational questions and relational referring expressions

@@ -34,10 +34,17 @@ class NothingMatchesError(InstructionError):
 class Grounder:
     """Grounds expressions in one scene through one scorer; concepts are computed once."""
 
-    def __init__(self, scene: Scene, scorer: Scorer | None = None, viewpoint: Viewpoint = "robot"):
+    def __init__(
+        self,
+        scene: Scene,
+        scorer: Scorer | None = None,
+        viewpoint: Viewpoint = "robot",
+        use_location: bool = True,
+    ):
         self.scene = scene
         self.scorer = scorer if scorer is not None else SimulatedScorer(scene)
         self.viewpoint = viewpoint
+        self.use_location = use_location  # False: the location part is dropped, as ReCLIP has none
 
     @cached_property
     def concepts(self) -> SceneConcepts:
@@ -67,7 +74,7 @@ class Grounder:
             fit *= is_it if entity.anaphor else ~is_it
         for term in entity.colors:
             fit *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
-        for term in entity.locations:
+        for term in entity.locations if self.use_location else ():
             fit *= _maybe_not(_location_fit(c, term), term.negated)
         for rel in entity.relations:
             landmark = self.posterior(rel.landmark, antecedent)

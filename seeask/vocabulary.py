@@ -377,3 +377,21 @@ REGIONS: dict[str, tuple[str, tuple[tuple[int, int], ...]]] = {
     "front": ("at the front", tuple(_SIDES["front"])),
 }
 CELL_REGIONS: tuple[str, ...] = tuple(REGIONS)[:9]
+
+# sRGB prototypes of the colours: what the renderer paints and how similar two colours look (the simulated
+# perception confuses near colours, orange with red, more often than far ones, blue with yellow).
+COLOR_RGB: dict[str, tuple[int, int, int]] = {
+    "red": (200, 30, 35),
+    "orange": (240, 130, 30),
+    "yellow": (240, 210, 40),
+    "green": (50, 150, 60),
+    "blue": (40, 80, 200),
+    "purple": (120, 50, 160),
+    "pink": (240, 130, 180),
+    "brown": (120, 75, 40),
+    "black": (25, 25, 25),
+    "white": (240, 240, 235),
+    "gray": (128, 128, 128),
+    "beige": (215, 195, 150),
+    "silver": (192, 192, 200),
+}

@@ -42,6 +42,11 @@ POINTING_ONLY = re.compile(
     r"the one you (said|mean|pointed at|pointed to))[\s.!]*$"
 )
 
+RELATIVE_PHRASE = re.compile(
+    r"(?:(?:to|on|at|in) (?:the |its )?)?\b(?P<word>left|right|front|back|behind|itself|same)\b"
+    r"(?: side| hand side)?(?: of)?(?: (?:it|that|this)\b)?(?: one\b)?"
+)
+HEDGES = re.compile(r"[\s,]*\b(?:i'?d say|i think|i guess|i believe|probably|maybe|perhaps|i suppose)\b[\s,]*")
 RELATIVE_WORDS = {
     "left": "left",
     "right": "right",
@@ -79,15 +84,16 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
     ):
         return Answer(raw, None, None, unsure=True)
 
-    response, rest = _yes_no(cleaned)
-    if options:
-        # to a question with options, "no, behind it" answers "behind"; "yes, that one" to "where is it
-        # relative to the bowl?" means it is the bowl itself
-        option, option_rest = _option(rest, options)
-        if option is not None:
-            response, rest = option, option_rest
-        elif response == "yes" and "itself" in options:
-            response = "itself"
+    option, option_rest = _option(cleaned, options) if options else (None, cleaned)
+    if option is not None:
+        # to a question with options, "no, behind it" answers "behind", and "right side" is a place
+        response, (_, rest) = option, _yes_no(option_rest.strip(" ,.;:!?-"))
+    else:
+        response, rest = _yes_no(cleaned)
+        if options and response == "yes" and "itself" in options:
+            response = "itself"  # "yes, that one" to "where is it relative to the bowl?": the bowl itself
+        elif options and response is not None:
+            response = None  # a bare yes or no does not answer "what colour?" or "where?"
     description = _description(rest)
     return Answer(raw, response, description)
 
@@ -117,10 +123,9 @@ def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
             if color in options:
                 return color, " ".join(words[:i] + words[i + 1 :])
     if set(options) <= set(RELATIVE_WORDS.values()):
-        for i, w in enumerate(words):
-            rel = RELATIVE_WORDS.get(w.strip(".,!?"))
-            if rel in options:
-                return rel, " ".join(words[:i] + words[i + 1 :])
+        m = RELATIVE_PHRASE.search(text)
+        if m and RELATIVE_WORDS[m.group("word")] in options:
+            return RELATIVE_WORDS[m.group("word")], text[: m.start()] + text[m.end() :]
     if set(options) <= set(REGIONS):
         region, rest = _region(words)
         if region is not None:
@@ -156,12 +161,14 @@ def _region(words: list[str]) -> tuple[str | None, str]:
         }
         if set(covered) == want:
             used = {i for i, _ in found}
-            rest = [w for i, w in enumerate(words) if i not in used and w not in ("on", "the", "at", "in")]
+            place_words = ("on", "the", "at", "in", "side", "corner", "far", "of", "table", "hand", "part")
+            rest = [w for i, w in enumerate(words) if i not in used and w.strip(",") not in place_words]
             return name, " ".join(rest)
     return None, " ".join(words)
 
 
 def _description(rest: str) -> str | None:
+    rest = HEDGES.sub(" ", rest)
     rest = FILLER_AT_START.sub("", rest.strip(" ,.;:!?-")).strip(" ,.;:!?-")
     if not rest or POINTING_ONLY.match(rest):
         return None

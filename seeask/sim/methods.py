@@ -1,0 +1,54 @@
+"""The methods of the paper's Table II and Fig. 6, each a configuration of the same agent.
+
+Every method runs the same code on the same episodes; what differs is written here, with how each follows
+its own paper's description:
+
+* ReCLIP: zero-shot grounding (head noun, attributes, relations, superlatives by heuristics), no location
+  part and no asking: it grasps the most likely object at once.
+* Greedy Asking: asks "Do you mean <the most likely object>?" until the user says yes, updating the belief
+  from every answer (responses and descriptions), then grasps it; at most 5 questions.
+* INGRESS: closed-set perception (COCO classes only; the original used DenseCap), and its heuristic:
+  grasp at once when the grounding is clear (belief >= 0.9), otherwise ask "Do you mean ...?" about the
+  candidates in order of belief until a yes.
+* INGRESS-POMDP: the same closed-set perception and "Do you mean" questions, chosen by the POMDP.
+* Open INGRESS: INGRESS's heuristic on SeeAsk's open-world perception.
+* Open Attr-POMDP: open-world perception and the POMDP with attribute questions (colour, location) plus
+  "Do you mean", no relational questions or relational expressions, no pointing.
+* SeeAsk: everything (Table I's seven question types, pointing, relations, the depth-3 POMDP).
+* SeeAsk without interaction / without pointing / without relations: the ablations of Fig. 6.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from seeask.config import AgentConfig
+
+CONFIRM_ONLY = ("do_you_mean",)
+ATTRIBUTES = ("what_color", "is_color", "where", "is_location", "do_you_mean")
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    config: AgentConfig
+    closed_vocabulary: bool = False
+    ablation: bool = False
+
+
+METHODS: tuple[Method, ...] = (
+    Method("ReCLIP", AgentConfig(interaction=False, grounding_location=False)),
+    Method("Greedy Asking", AgentConfig(policy="greedy", question_types=CONFIRM_ONLY, pointing=False)),
+    Method("INGRESS", AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY,
+                                  pointing=False), closed_vocabulary=True),
+    Method("INGRESS-POMDP", AgentConfig(question_types=CONFIRM_ONLY, pointing=False), closed_vocabulary=True),
+    Method("Open INGRESS", AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY,
+                                       pointing=False)),
+    Method("Open Attr-POMDP", AgentConfig(question_types=ATTRIBUTES, relations=False, pointing=False)),
+    Method("SeeAsk", AgentConfig()),
+    Method("SeeAsk w/o interaction", AgentConfig(interaction=False), ablation=True),
+    Method("SeeAsk w/o pointing", AgentConfig(pointing=False), ablation=True),
+    Method("SeeAsk w/o relations", AgentConfig(relations=False), ablation=True),
+)
+
+BY_NAME: dict[str, Method] = {m.name: m for m in METHODS}

@@ -1,0 +1,203 @@
+"""The simulated tabletop world: seeded scenes with severe ambiguity and exact ground truth.
+
+A world has 4-12 objects on a 1.0 m x 0.7 m table in front of the robot. One or two categories repeat
+2-4 times (in different colours where the category allows, sometimes the same colour, always in
+different places); the rest are distractors. Every object has its exact category, colour, 3D position
+(table frame: x right, y away from the robot, z up), image box and mask from a fixed pinhole camera
+that looks down at the table from behind the robot, and a short description.
+
+``World.scene()`` is the ground-truth Scene (what a perfect perception would report); simulated
+perception (``seeask.sim.perception``) turns the same world into the noisy Scene a robot would see.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from seeask.scene import Scene
+from seeask.sim.catalogue import CATALOGUE, Category
+
+IMAGE_W, IMAGE_H = 640, 480
+TABLE_X = (-0.5, 0.5)
+TABLE_Y = (0.2, 0.9)
+CAMERA_POSITION = np.array([0.0, 0.0, 0.95])  # above the robot's base, looking down and forward
+CAMERA_TARGET = np.array([0.0, 0.55, 0.0])
+FOCAL = 560.0
+
+
+@dataclass(frozen=True)
+class TrueObject:
+    id: str
+    category: Category
+    color: str
+    position: tuple[float, float, float]  # centre of the footprint on the table
+    yaw: float
+
+    @property
+    def description(self) -> str:
+        material = f" {self.category.material}" if self.category.material else ""
+        return f"a {self.color}{material} {self.category.name}"
+
+    def corners(self) -> np.ndarray:
+        """(8, 3) corners of the object's oriented bounding box in the table frame."""
+        w, d, h = self.category.size
+        local = np.array([[sx * w / 2, sy * d / 2, z] for sx in (-1, 1) for sy in (-1, 1) for z in (0, h)])
+        c, s = np.cos(self.yaw), np.sin(self.yaw)
+        rot = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+        return local @ rot.T + np.array(self.position)
+
+
+class Camera:
+    """A pinhole camera looking at the table; image-down is towards the robot, as Scene assumes."""
+
+    def __init__(self, position=CAMERA_POSITION, target=CAMERA_TARGET, focal=FOCAL):
+        forward = (target - position) / np.linalg.norm(target - position)
+        right = np.cross(forward, [0.0, 0.0, 1.0])
+        right /= np.linalg.norm(right)
+        down = np.cross(forward, right)
+        self.rotation = np.stack([right, down, forward])  # world -> camera
+        self.position = np.asarray(position, dtype=float)
+        self.focal = focal
+
+    def project(self, points: np.ndarray) -> np.ndarray:
+        cam = (points - self.position) @ self.rotation.T
+        return np.stack(
+            [
+                self.focal * cam[:, 0] / cam[:, 2] + IMAGE_W / 2,
+                self.focal * cam[:, 1] / cam[:, 2] + IMAGE_H / 2,
+            ],
+            axis=1,
+        )
+
+
+@dataclass(frozen=True)
+class World:
+    seed: int
+    objects: tuple[TrueObject, ...]
+
+    @cached_property
+    def camera(self) -> Camera:
+        return Camera()
+
+    def box(self, i: int) -> tuple[float, float, float, float]:
+        return self.box_of(self.objects[i])
+
+    def box_of(self, obj: TrueObject) -> tuple[float, float, float, float]:
+        """Pixel box of an object's projected bounding box, clipped to the image."""
+        uv = self.camera.project(obj.corners())
+        x0, y0 = np.clip(uv.min(axis=0), 0, [IMAGE_W - 1, IMAGE_H - 1])
+        x1, y1 = np.clip(uv.max(axis=0), 1, [IMAGE_W, IMAGE_H])
+        return float(x0), float(y0), float(x1), float(y1)
+
+    def mask(self, i: int) -> np.ndarray:
+        """(H, W) bool silhouette: the convex hull of the projected bounding box."""
+        hull = _convex_hull(self.camera.project(self.objects[i].corners()))
+        ys, xs = np.mgrid[0:IMAGE_H, 0:IMAGE_W]
+        pts = np.stack([xs.ravel() + 0.5, ys.ravel() + 0.5], axis=1)
+        inside = np.ones(len(pts), dtype=bool)
+        for a, b in zip(hull, np.roll(hull, -1, axis=0), strict=True):
+            inside &= (b[0] - a[0]) * (pts[:, 1] - a[1]) - (b[1] - a[1]) * (pts[:, 0] - a[0]) >= 0
+        return inside.reshape(IMAGE_H, IMAGE_W)
+
+    def index(self, object_id: str) -> int:
+        return [o.id for o in self.objects].index(object_id)
+
+    def scene(self) -> Scene:
+        """The ground-truth Scene: exact labels, colours, boxes and positions."""
+        return Scene.from_dict(
+            {
+                "image": {"width": IMAGE_W, "height": IMAGE_H},
+                "objects": [
+                    {
+                        "id": o.id,
+                        "label": o.category.name,
+                        "box": [round(v, 1) for v in self.box(i)],
+                        "position": [round(v, 4) for v in o.position],
+                        "attributes": {"color": o.color},
+                        "description": o.description,
+                    }
+                    for i, o in enumerate(self.objects)
+                ],
+                "world_seed": self.seed,
+            }
+        )
+
+    @property
+    def ambiguous_ids(self) -> list[str]:
+        """Objects that share their category with another object: the targets worth asking about."""
+        names = [o.category.name for o in self.objects]
+        return [o.id for o in self.objects if names.count(o.category.name) > 1]
+
+
+def generate_world(seed: int, n_objects: int | None = None) -> World:
+    """A seeded world of 4-12 objects with one or two repeated categories."""
+    rng = np.random.default_rng(seed)
+    n = int(n_objects if n_objects is not None else rng.integers(4, 13))
+    n_groups = 1 if n < 7 else int(rng.integers(1, 3))
+    group_sizes = [int(rng.integers(2, 5)) for _ in range(n_groups)]
+    while sum(group_sizes) > n:
+        group_sizes[int(np.argmax(group_sizes))] -= 1
+    group_sizes = [g for g in group_sizes if g >= 2] or [min(2, n)]
+    chosen = rng.choice(len(CATALOGUE), size=len(group_sizes) + (n - sum(group_sizes)), replace=False)
+    categories: list[Category] = []
+    colors: list[str] = []
+    for g, size in enumerate(group_sizes):
+        cat = CATALOGUE[chosen[g]]
+        palette = list(rng.permutation(cat.colors))
+        for k in range(size):
+            # mostly distinct colours; now and then a repeat, so colour alone cannot settle it
+            repeat = k > 0 and rng.random() < 0.2
+            colors.append(colors[-1] if repeat else palette[k % len(palette)])
+            categories.append(cat)
+    for cat_index in chosen[len(group_sizes) :]:
+        cat = CATALOGUE[cat_index]
+        categories.append(cat)
+        colors.append(str(rng.choice(cat.colors)))
+    positions = _place(rng, [c.size for c in categories])
+    objects = []
+    counts: dict[str, int] = {}
+    for cat, color, (x, y), yaw in zip(
+        categories, colors, positions, rng.uniform(-0.6, 0.6, len(categories)), strict=True
+    ):
+        counts[cat.name] = counts.get(cat.name, 0) + 1
+        oid = f"{cat.name.replace(' ', '-')}-{counts[cat.name]}"
+        objects.append(TrueObject(oid, cat, str(color), (float(x), float(y), 0.0), float(yaw)))
+    order = rng.permutation(len(objects))  # ids carry no hint of the groups' order in the list
+    return World(seed, tuple(objects[i] for i in order))
+
+
+def _place(rng: np.random.Generator, sizes: list[tuple[float, float, float]]) -> list[tuple[float, float]]:
+    """Non-overlapping footprint centres on the table, by rejection sampling with a shrinking margin."""
+    placed: list[tuple[float, float, float]] = []  # x, y, radius
+    for w, d, _ in sizes:
+        radius = 0.5 * max(w, d)
+        for attempt in range(2000):
+            margin = 0.03 if attempt < 1000 else 0.0
+            x = rng.uniform(TABLE_X[0] + radius, TABLE_X[1] - radius)
+            y = rng.uniform(TABLE_Y[0] + radius, TABLE_Y[1] - radius)
+            if all(np.hypot(x - px, y - py) >= radius + pr + margin for px, py, pr in placed):
+                break
+        placed.append((x, y, radius))
+    return [(x, y) for x, y, _ in placed]
+
+
+def _convex_hull(points: np.ndarray) -> np.ndarray:
+    """Counter-clockwise (in image coordinates) hull of 2D points, by the monotone chain."""
+    pts = sorted(map(tuple, points))
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
