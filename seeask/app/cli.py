@@ -27,7 +27,7 @@ bench_app = typer.Typer(
 )
 app.add_typer(bench_app, name="bench")
 
-console = Console()
+console = Console(width=max(Console().width, 130))  # benchmark tables stay readable in logs and CI
 err_console = Console(stderr=True)
 
 ViewpointOpt = Annotated[str, typer.Option(help="Whose left and right: 'robot' (camera) or 'user'.")]
@@ -111,6 +111,56 @@ def _viewpoint(value: str) -> str:
     if value not in ("robot", "user"):
         raise SeeAskError(f"--viewpoint must be 'robot' or 'user', got {value!r}")
     return value
+
+
+@bench_app.callback(invoke_without_command=True)
+def bench(
+    ctx: typer.Context,
+    protocol: Annotated[
+        str, typer.Option(help="Episode protocol: 'paper' (scenes x users x 2 kinds).")
+    ] = "paper",
+    episodes: Annotated[int, typer.Option(help="Number of episodes (the paper's protocol has 200).")] = 200,
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    user_error: Annotated[
+        float | None, typer.Option(help="Every user's rate of wrong answers (default: per profile).")
+    ] = None,
+    methods: Annotated[str | None, typer.Option(help="Comma-separated method names (default: all).")] = None,
+    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+    seed: int = 0,
+    out: Annotated[Path, typer.Option(help="Folder for CSV, JSON, Markdown and plots.")] = Path("bench-out"),
+) -> None:
+    """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
+    if ctx.invoked_subcommand is not None:
+        return
+    if protocol != "paper":
+        raise SeeAskError(f"--protocol must be 'paper', got {protocol!r}")
+    if episodes < 1:
+        raise SeeAskError("--episodes must be at least 1")
+    from seeask.app.bench_sim import run_paper
+
+    run_paper(episodes, noise, user_error, methods, workers, seed, out, console)
+
+
+@bench_app.command("robustness")
+def bench_robustness(
+    rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",
+    episodes: int = 200,
+    noise: str = "paper",
+    methods: Annotated[str | None, typer.Option(help="Comma-separated method names.")] = None,
+    workers: int = 2,
+    seed: int = 0,
+    out: Path = Path("bench-out"),
+) -> None:
+    """Success and questions of the asking methods as users err more often."""
+    from seeask.app.bench_sim import run_robustness
+
+    try:
+        values = [float(r) for r in rates.split(",") if r.strip()]
+    except ValueError:
+        raise SeeAskError(f"--rates must be comma-separated numbers, got {rates!r}") from None
+    if not values or any(not 0 <= r < 0.5 for r in values):
+        raise SeeAskError("--rates must lie in [0, 0.5)")
+    run_robustness(values, episodes, noise, methods, workers, seed, out, console)
 
 
 @bench_app.command("planner")

@@ -22,11 +22,12 @@ UNSURE = re.compile(
     r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b"
 )
 _YES = (
-    r"yes|yeah|yea|yep|yup|ya|sure|correct|exactly|indeed|affirmative|right|true|absolutely|definitely|"
+    r"yes|yeah|yea|yep|yup|ya|y(?=[\s.!]*$)|sure|correct|exactly|indeed|affirmative|right(?=\s*(?:[,.!]|$))|"
+    r"true|absolutely|definitely|"
     r"of course|uh-huh|that'?s (it|right|correct|the one|true)|it is|it does|that is|this is it|bingo|ok|okay"
 )
 _NO = (
-    r"no|nope|nah|negative|wrong|incorrect|false|not really|not quite|not at all|"
+    r"no|nope|nah|n(?=[\s.!]*$)|negative|wrong|incorrect|false|not really|not quite|not at all|"
     r"not (that|this) one|not it|not that|not this|that'?s (not|wrong)|that is not|it'?s not|it is not|"
     r"it isn'?t|isn'?t|wrong one|neither"
 )
@@ -46,7 +47,9 @@ RELATIVE_PHRASE = re.compile(
     r"(?:(?:to|on|at|in) (?:the |its )?)?\b(?P<word>left|right|front|back|behind|itself|same)\b"
     r"(?: side| hand side)?(?: of)?(?: (?:it|that|this)\b)?(?: one\b)?"
 )
-HEDGES = re.compile(r"[\s,]*\b(?:i'?d say|i think|i guess|i believe|probably|maybe|perhaps|i suppose)\b[\s,]*")
+HEDGES = re.compile(
+    r"[\s,]*\b(?:i'?d say|i think|i guess|i believe|probably|maybe|perhaps|i suppose)\b[\s,]*"
+)
 RELATIVE_WORDS = {
     "left": "left",
     "right": "right",

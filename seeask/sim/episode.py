@@ -73,8 +73,9 @@ def paper_episodes(n_episodes: int = 200, seed: int = 0, n_users: int = len(PROF
         for u in range(n_users):
             target = str(rng.choice(world.ambiguous_ids))
             for kind in ("self", "relational"):
-                specs.append(EpisodeSpec(len(specs), world.seed, PROFILES[u % len(PROFILES)].name, target, kind,
-                                         seed))
+                specs.append(
+                    EpisodeSpec(len(specs), world.seed, PROFILES[u % len(PROFILES)].name, target, kind, seed)
+                )
         scene += 1
     return specs[:n_episodes]
 
@@ -94,8 +95,13 @@ def _entropy_bits(p: np.ndarray) -> float:
     return float(-(p * np.log2(p)).sum())
 
 
-def run_episode(spec: EpisodeSpec, method: Method, noise: str = "paper", user_error: float | None = None,
-                max_questions: int = 5) -> EpisodeResult:
+def run_episode(
+    spec: EpisodeSpec,
+    method: Method,
+    noise: str = "paper",
+    user_error: float | None = None,
+    max_questions: int = 5,
+) -> EpisodeResult:
     world = _world(spec.world_seed)
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
@@ -103,8 +109,20 @@ def run_episode(spec: EpisodeSpec, method: Method, noise: str = "paper", user_er
     scene = _perceived(spec.world_seed, noise, method.closed_vocabulary, spec.seed)
     config = method.config.model_copy(update={"max_questions": max_questions})
     agent = Agent(scene, config)
-    result = EpisodeResult(method.name, spec.index, spec.world_seed, spec.profile, spec.kind, spec.target,
-                           instruction, None, False, 0, 0.0, transcript=[("user", instruction)])
+    result = EpisodeResult(
+        method.name,
+        spec.index,
+        spec.world_seed,
+        spec.profile,
+        spec.kind,
+        spec.target,
+        instruction,
+        None,
+        False,
+        0,
+        0.0,
+        transcript=[("user", instruction)],
+    )
     start = time.perf_counter()
     try:
         action = agent.instruct(instruction)

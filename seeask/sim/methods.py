@@ -39,11 +39,16 @@ class Method:
 METHODS: tuple[Method, ...] = (
     Method("ReCLIP", AgentConfig(interaction=False, grounding_location=False)),
     Method("Greedy Asking", AgentConfig(policy="greedy", question_types=CONFIRM_ONLY, pointing=False)),
-    Method("INGRESS", AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY,
-                                  pointing=False), closed_vocabulary=True),
+    Method(
+        "INGRESS",
+        AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY, pointing=False),
+        closed_vocabulary=True,
+    ),
     Method("INGRESS-POMDP", AgentConfig(question_types=CONFIRM_ONLY, pointing=False), closed_vocabulary=True),
-    Method("Open INGRESS", AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY,
-                                       pointing=False)),
+    Method(
+        "Open INGRESS",
+        AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY, pointing=False),
+    ),
     Method("Open Attr-POMDP", AgentConfig(question_types=ATTRIBUTES, relations=False, pointing=False)),
     Method("SeeAsk", AgentConfig()),
     Method("SeeAsk w/o interaction", AgentConfig(interaction=False), ablation=True),
