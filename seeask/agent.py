@@ -118,6 +118,11 @@ class Agent:
         return len(self._asked)
 
     @property
+    def asked(self) -> tuple[int, ...]:
+        """Indices into ``questions`` of the questions asked so far, in order."""
+        return tuple(self._asked)
+
+    @property
     def finished(self) -> bool:
         return self._grasped is not None
 
@@ -125,6 +130,18 @@ class Agent:
 
     def instruct(self, text: str) -> Action:
         """Start a dialogue with an instruction ("give me the cup"); returns the first action."""
+        self.listen(text)
+        return self._act()
+
+    def answer(self, text: str) -> Action:
+        """Reply to the pending question; returns the next action."""
+        self.observe(text)
+        return self._act()
+
+    # -- the same steps without the planner, for external policies (the Gymnasium environment) --------
+
+    def listen(self, text: str) -> None:
+        """Ground an instruction into the belief and start a new dialogue; no action is chosen."""
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
         belief = self.grounder.ground(text)  # raises InstructionError for empty or nonsense text
@@ -134,10 +151,9 @@ class Agent:
         self._pending = None
         self._grasped = None
         self._confirmed = None
-        return self._act()
 
-    def answer(self, text: str) -> Action:
-        """Reply to the pending question; returns the next action."""
+    def observe(self, text: str) -> None:
+        """Update the belief from an answer to the pending question; no action is chosen."""
         if self._belief is None:
             raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
         if self._grasped is not None:
@@ -145,18 +161,43 @@ class Agent:
                 f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); "
                 "call instruct() to start anew"
             )
+        if self._pending is None:
+            raise DialogueError("no question is pending: the robot has not asked anything to answer")
         question = self._pending
         options = None if question.outcomes == YES_NO else question.outcomes
         parsed = parse_answer(text, options)
         if parsed.unsure:
             self.history.append(Turn("user", text))
-            return self._act()
+            return
         likelihoods = self._evidence(parsed, question)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
-        return self._act()
+
+    def ask(self, index: int) -> Action:
+        """Ask ``questions[index]`` (chosen by an outside policy)."""
+        if self._belief is None or self._grasped is not None:
+            raise DialogueError("ask() needs a dialogue in progress: call listen() or instruct() first")
+        if index in self._asked:
+            raise DialogueError(f"question {index} ({self.questions[index].text!r}) was already asked")
+        question = self.questions[index]
+        self._asked.append(index)
+        self._pending = question
+        action = _action_for(question, self.scene)
+        self.history.append(Turn("robot", action.text))
+        return action
+
+    def grasp(self, target: int) -> Action:
+        """Grasp object ``target`` (an index into scene.objects), ending the dialogue."""
+        self._grasped = target
+        self._pending = None
+        expression = self.referring.describe(target).text
+        action = Action(
+            "grasp", f"Grasping {expression}.", target=self.scene.ids[target], args={"expression": expression}
+        )
+        self.history.append(Turn("robot", action.text))
+        return action
 
     # -- internals ------------------------------------------------------------------------------------
 
@@ -202,31 +243,13 @@ class Agent:
                 )
             )
             if choice is None:
-                return self._grasp(
+                return self.grasp(
                     self._confirmed if self._confirmed is not None else int(np.argmax(self._belief))
                 )
-        else:
-            plan = self.planner.plan(self._belief, self._asked, depth=depth)
-            self.last_plan = plan
-            if plan.question is None:
-                return self._grasp(plan.grasp)
-            choice = plan.question
-        question = self.questions[choice]
-        self._asked.append(choice)
-        self._pending = question
-        action = _action_for(question, self.scene)
-        self.history.append(Turn("robot", action.text))
-        return action
-
-    def _grasp(self, target: int) -> Action:
-        self._grasped = target
-        self._pending = None
-        expression = self.referring.describe(target).text
-        action = Action(
-            "grasp", f"Grasping {expression}.", target=self.scene.ids[target], args={"expression": expression}
-        )
-        self.history.append(Turn("robot", action.text))
-        return action
+            return self.ask(choice)
+        plan = self.planner.plan(self._belief, self._asked, depth=depth)
+        self.last_plan = plan
+        return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
 
 
 def _action_for(question: Question, scene: Scene) -> Action:

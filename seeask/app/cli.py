@@ -26,6 +26,8 @@ bench_app = typer.Typer(
     no_args_is_help=True, help="Benchmarks; each prints a table and can write it to docs."
 )
 app.add_typer(bench_app, name="bench")
+sim_app = typer.Typer(no_args_is_help=True, help="The simulated tabletop world.")
+app.add_typer(sim_app, name="sim")
 
 console = Console(width=max(Console().width, 130))  # benchmark tables stay readable in logs and CI
 err_console = Console(stderr=True)
@@ -98,6 +100,26 @@ def chat(
                 break
             except SeeAskError as exc:
                 err_console.print(f"[yellow]{exc}[/]")
+
+
+@sim_app.command("render")
+def sim_render(
+    seed: Annotated[int, typer.Option(help="World seed.")] = 0,
+    out: Annotated[Path, typer.Option(help="Folder for the image, the masks and the scene JSON.")] = Path(
+        "renders"
+    ),
+) -> None:
+    """Render a seeded world headless on the CPU: RGB, instance masks, and the scene JSON beside them."""
+    import time
+
+    from seeask.sim.render import write_rendering
+    from seeask.sim.world import generate_world
+
+    start = time.perf_counter()
+    paths = write_rendering(generate_world(seed), out)
+    for path in paths:
+        console.print(f"wrote {path}")
+    console.print(f"rendered in {time.perf_counter() - start:.2f} s")
 
 
 def _read(prompt: str) -> str:

@@ -17,9 +17,8 @@ ABLATIONS = ("SeeAsk", "SeeAsk w/o interaction", "SeeAsk w/o pointing", "SeeAsk 
 
 def plot_success_vs_questions(summaries: Sequence[MethodSummary], path: Path, meta: dict) -> Path:
     fig, ax = plt.subplots(figsize=(7.5, 5))
-    for s in summaries:
-        if s.method in ABLATIONS[1:]:
-            continue
+    shown = [s for s in summaries if s.method not in ABLATIONS[1:]]
+    for i, s in enumerate(sorted(shown, key=lambda s: s.questions.mean)):
         x, y = s.questions.mean, 100 * s.success.mean
         ax.errorbar(
             x,
@@ -30,7 +29,7 @@ def plot_success_vs_questions(summaries: Sequence[MethodSummary], path: Path, me
             capsize=3,
             color="tab:red" if s.method == "SeeAsk" else "tab:blue",
         )
-        ax.annotate(s.method, (x, y), textcoords="offset points", xytext=(6, 4), fontsize=9)
+        ax.annotate(s.method, (x, y), textcoords="offset points", xytext=(6, 5 if i % 2 else -13), fontsize=9)
     ax.set_xlabel("mean number of questions per episode")
     ax.set_ylabel("success rate (%)")
     ax.set_ylim(0, 105)

@@ -14,6 +14,7 @@ Profiles vary verbosity, phrasing, hesitation and error rate (a wrong yes/no or 
 
 from __future__ import annotations
 
+import zlib
 from collections import Counter
 from dataclasses import dataclass, replace
 from functools import cached_property
@@ -93,7 +94,7 @@ class SimulatedUser:
         self.truth = world.scene()
         self.target = self.truth.index(target)
         self.profile = profile if error_rate is None else replace(profile, error_rate=error_rate)
-        self.rng = np.random.default_rng([world.seed, seed, self.target])
+        self.rng = np.random.default_rng([world.seed, seed, self.target, zlib.crc32(profile.name.encode())])
 
     @cached_property
     def _grounder(self) -> Grounder:
@@ -161,8 +162,8 @@ class SimulatedUser:
         """A free-form answer to the robot's question or pointing gesture."""
         p = self.profile
         q = action.question
-        if action.kind == "point":
-            truthful = self.truth.index(action.target) == self.target
+        if action.kind == "point":  # pointing at a false detection points at nothing the user wants
+            truthful = action.target in self.truth.ids and self.truth.index(action.target) == self.target
             return self._yes_no(truthful, "this one")
         if q == "do_you_mean":
             return self._yes_no(self._fits(action.text.removeprefix("Do you mean ").rstrip("?")), "that one")
@@ -179,6 +180,8 @@ class SimulatedUser:
         if q == "is_location":
             region = list(REGIONS).index(action.args["location"])
             return self._yes_no(self._grounder.concepts.regions[self.target, region] >= 0.5)
+        if action.args["reference"] not in self.truth.ids:  # a landmark that is not really there
+            return self._choose(["I'm not sure", "I don't know which one you mean"])
         ref = self.truth.index(action.args["reference"])
         rel = self._grounder.concepts.relation[self.target, ref]
         if q == "where_relative":

@@ -1,0 +1,40 @@
+"""Headless CPU rendering: masks agree with the world's geometry and the scene JSON loads."""
+
+import numpy as np
+
+import seeask
+from seeask.sim.render import render, write_rendering
+from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
+
+
+def iou(a, b):
+    ix = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    iy = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    inter = ix * iy
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+
+
+def test_rendered_masks_sit_where_the_world_says():
+    world = generate_world(4)
+    frame = render(world)
+    assert frame.rgb.shape == (IMAGE_H, IMAGE_W, 3) and frame.rgb.std() > 10
+    overlaps = []
+    for i, obj in enumerate(world.objects):
+        mask = frame.masks[obj.id]
+        if mask.sum() < 50:  # hidden behind something
+            continue
+        ys, xs = np.nonzero(mask)
+        overlaps.append(iou([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1], world.box(i)))
+        colour = frame.rgb[mask].mean(axis=0)
+        assert colour.max() - colour.min() < 255  # lit pixels, not the background
+    assert len(overlaps) >= len(world.objects) - 1 and np.median(overlaps) > 0.5
+
+
+def test_render_writes_an_image_masks_and_a_loadable_scene(tmp_path):
+    image, masks, scene_json = write_rendering(generate_world(2), tmp_path)
+    assert image.read_bytes()[:4] == b"\x89PNG" and masks.exists()
+    scene = seeask.Scene.load(scene_json)
+    assert scene.image_path == image
+    assert all(obj.model_extra["visible_pixels"] >= 0 for obj in scene.objects)
+    probs = seeask.ground(scene, f"the {scene.objects[0].name}")
+    assert abs(sum(probs.values()) - 1) < 1e-9
