@@ -29,6 +29,8 @@ from seeask.language.expression import parse_expression
         ("the red can on the left", "can red left"),
         ("the green apple", "apple green"),
         ("the grey mug", "mug gray"),
+        ("the orange to the right of the wine glass", "orange right of (wine glass)"),
+        ("the orange cup", "cup orange"),
     ],
 )
 def test_decomposition(text, structure):

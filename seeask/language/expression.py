@@ -19,10 +19,12 @@ from dataclasses import dataclass, field
 
 from seeask.errors import InstructionError
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import canonical_color
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
 
 # -- lexicons --------------------------------------------------------------------------------------
 
+# colour words that also name things on a table: a colour only when a noun follows ("the orange cup")
+NOUN_COLORS = frozenset(w for w in HOUSEHOLD_OBJECTS if canonical_color(w) is not None)
 GENERIC_NOUNS = frozenset(
     [
         "one",
@@ -437,10 +439,18 @@ class _Scanner:
         color = canonical_color(self.word())
         if color is None:
             return False
+        if self.word() in NOUN_COLORS and not self._noun_follows():
+            return False  # "the orange to the right of ...": the fruit, not the colour
         self.i += 1
         self._skip("-", "colored", "coloured", "ish", "ish-")
         self.current.colors.append(ColorTerm(color, negated=self._take_negation()))
         return True
+
+    def _noun_follows(self) -> bool:
+        nxt = self.t[self.i + 1] if self.i + 1 < len(self.t) else None
+        return nxt is not None and (nxt.pos in ("NOUN", "PROPN") or nxt.text in GENERIC_NOUNS) and (
+            self._match_relation(1) is None and nxt.text not in DIRECTION_WORDS
+        )
 
     def _anaphor_or_other(self) -> bool:
         w0 = self.word()

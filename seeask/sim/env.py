@@ -30,7 +30,7 @@ from gymnasium import spaces
 
 from seeask.agent import Action, Agent
 from seeask.errors import AnswerError, InstructionError
-from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, _perceived, _world, paper_episodes
+from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, _world, paper_episodes, perceived_scene
 from seeask.sim.methods import BY_NAME
 from seeask.sim.users import SimulatedUser
 from seeask.vocabulary import COLORS, REGIONS, RELATIONS
@@ -117,7 +117,7 @@ class SeeAskEnv(gym.Env):
         profile = PROFILE_BY_NAME[spec.profile]
         self.instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
         self.user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=self.user_error)
-        scene = _perceived(spec.world_seed, self.noise, self.method.closed_vocabulary, spec.seed)
+        scene = perceived_scene(spec, self.noise, self.method.closed_vocabulary)
         self.agent = Agent(scene, self.method.config.model_copy(update={"max_questions": self.max_questions}))
         self.answer_text = ""
         self._slots = {_slot(q): i for i, q in enumerate(self.agent.questions) if _slot(q) is not None}

@@ -90,6 +90,12 @@ def _perceived(world_seed: int, noise: str, closed: bool, seed: int) -> Scene:
     return perceive(_world(world_seed), noise, seed=seed, closed_vocabulary=closed)
 
 
+def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Scene:
+    """What the robot sees in this episode: each episode looks afresh (its own detection noise), and every
+    method with the same vocabulary sees exactly the same."""
+    return _perceived(spec.world_seed, noise, closed_vocabulary, spec.seed * 100_003 + spec.index)
+
+
 def _entropy_bits(p: np.ndarray) -> float:
     p = p[p > 0]
     return float(-(p * np.log2(p)).sum())
@@ -106,7 +112,7 @@ def run_episode(
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
     user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error)
-    scene = _perceived(spec.world_seed, noise, method.closed_vocabulary, spec.seed)
+    scene = perceived_scene(spec, noise, method.closed_vocabulary)
     config = method.config.model_copy(update={"max_questions": max_questions})
     agent = Agent(scene, config)
     result = EpisodeResult(
