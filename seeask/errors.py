@@ -28,3 +28,7 @@ class DialogueError(SeeAskError, RuntimeError):
 
 class ModelNotFoundError(SeeAskError, FileNotFoundError):
     """A model (spaCy pipeline, sentence embeddings, vision weights) is not installed or not found."""
+
+
+class ImageError(SeeAskError, ValueError):
+    """An image (photo or depth map) cannot be read, or its size does not fit what it is used with."""

@@ -448,8 +448,10 @@ class _Scanner:
 
     def _noun_follows(self) -> bool:
         nxt = self.t[self.i + 1] if self.i + 1 < len(self.t) else None
-        return nxt is not None and (nxt.pos in ("NOUN", "PROPN") or nxt.text in GENERIC_NOUNS) and (
-            self._match_relation(1) is None and nxt.text not in DIRECTION_WORDS
+        return (
+            nxt is not None
+            and (nxt.pos in ("NOUN", "PROPN") or nxt.text in GENERIC_NOUNS)
+            and (self._match_relation(1) is None and nxt.text not in DIRECTION_WORDS)
         )
 
     def _anaphor_or_other(self) -> bool:

@@ -1,0 +1,157 @@
+"""perceive(image) -> Scene: detection, CLIP scoring and (optionally) depth, as the paper's See step.
+
+The query vocabulary is the built-in household list plus the nouns of the current instruction, added on
+the fly, so an object the list lacks is still found when the user names it. The Scene carries each
+detection's label distribution and score, and a colour distribution from CLIP, so a saved scene also
+works later without the image. With a depth image and camera intrinsics every object gets a 3D position
+on the table plane (fitted to the depth pixels outside the boxes), and relations use it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from seeask.errors import ImageError, InstructionError
+from seeask.language.expression import _walk, parse_expression
+from seeask.perception.clip_scorer import ClipModel, ClipScorer
+from seeask.perception.detector import OpenVocabularyDetector
+from seeask.perception.images import load_image
+from seeask.scene import Scene
+from seeask.vocabulary import COLORS, HOUSEHOLD_OBJECTS
+
+COLORS_KEPT = 3
+
+
+@dataclass(frozen=True)
+class Perception:
+    scene: Scene
+    scorer: ClipScorer
+
+
+def instruction_nouns(instruction: str | None) -> list[str]:
+    """The object phrases of an instruction ("the mug left of the kettle" -> mug, kettle)."""
+    if not instruction:
+        return []
+    try:
+        entity = parse_expression(instruction, allow_anaphora=True)
+    except InstructionError:
+        return []
+    return [e.phrase for e in _walk(entity) if e.phrase]
+
+
+class Perceiver:
+    """Loads the detector and CLIP once and perceives any number of images."""
+
+    def __init__(
+        self,
+        detector: str | None = None,
+        clip: str | None = None,
+        device: str = "auto",
+        threshold: float = 0.1,
+        vocabulary: list[str] | None = None,
+    ):
+        self.detector = OpenVocabularyDetector(detector, device=device, threshold=threshold)
+        self.clip = ClipModel(clip, device=device)
+        self.vocabulary = list(vocabulary or HOUSEHOLD_OBJECTS)
+
+    def perceive(self, image, instruction: str | None = None, depth=None, intrinsics=None) -> Perception:
+        img = load_image(image)
+        queries = list(dict.fromkeys(instruction_nouns(instruction) + self.vocabulary))
+        detections = self.detector.detect(img, queries)
+        objects = []
+        counts: dict[str, int] = {}
+        for k in range(len(detections)):
+            labels = detections.labels(k)
+            top = max(labels, key=labels.get)
+            counts[top] = counts.get(top, 0) + 1
+            objects.append(
+                {
+                    "id": f"{top.replace(' ', '-')}-{counts[top]}",
+                    "labels": labels,
+                    "box": [round(float(v), 1) for v in detections.boxes[k]],
+                    "score": round(float(np.clip(detections.scores[k], 1e-3, 1.0)), 4),
+                }
+            )
+        if not objects:
+            raise ImageError("the detector found no object in the image (try a lower --threshold)")
+        image_info = {"width": img.width, "height": img.height}
+        if isinstance(image, str | Path):
+            image_info["path"] = str(Path(image).resolve())
+        scene = Scene.from_dict(
+            {
+                "image": image_info,
+                "objects": objects,
+                "detector": self.detector.name,
+                "scorer": self.clip.name,
+            }
+        )
+        scorer = ClipScorer(scene, img, self.clip, vocabulary=queries)
+        colors = scorer.attribute_distribution("color", COLORS)
+        for obj, row in zip(objects, colors, strict=True):
+            best = np.argsort(-row)[:COLORS_KEPT]
+            obj["attributes"] = {"color": {COLORS[c]: round(float(row[c]), 4) for c in best}}
+        if depth is not None:
+            for obj, position in zip(objects, table_positions(depth, intrinsics, scene.boxes), strict=True):
+                obj["position"] = [round(float(v), 4) for v in position]
+        scene = Scene.from_dict({**scene.to_dict(), "objects": objects})
+        return Perception(scene, ClipScorer(scene, img, self.clip, vocabulary=queries))
+
+
+def perceive(
+    image,
+    instruction: str | None = None,
+    *,
+    detector: str | None = None,
+    clip: str | None = None,
+    device: str = "auto",
+    threshold: float = 0.1,
+    depth=None,
+    intrinsics=None,
+) -> Scene:
+    """The Scene of a photo: OWLv2 detections with label distributions, CLIP colours, optional 3D."""
+    perceiver = Perceiver(detector, clip, device, threshold)
+    return perceiver.perceive(image, instruction, depth, intrinsics).scene
+
+
+def table_positions(depth, intrinsics, boxes: np.ndarray) -> np.ndarray:
+    """(N, 3) object positions in a table frame from a depth image (metres) and fx, fy, cx, cy.
+
+    The table is the plane fitted (least squares) to the depth pixels outside every box; x runs to the
+    camera's right along the table, y away from the camera, z up from the table.
+    """
+    d = np.asarray(Image.open(depth) if isinstance(depth, str | Path) else depth, dtype=float)
+    if d.ndim != 2:
+        raise ImageError(f"a depth image must be one channel, got shape {d.shape}")
+    if intrinsics is None or len(intrinsics) != 4:
+        raise ImageError("a depth image needs camera intrinsics fx, fy, cx, cy")
+    if d.max() > 50:  # millimetres, as most RGB-D cameras write them
+        d = d / 1000.0
+    fx, fy, cx, cy = (float(v) for v in intrinsics)
+    h, w = d.shape
+    ys, xs = np.mgrid[0:h, 0:w]
+    points = np.stack([(xs - cx) * d / fx, (ys - cy) * d / fy, d], axis=-1)
+    outside = d > 0
+    for x0, y0, x1, y1 in boxes.astype(int):
+        outside[max(0, y0) : y1, max(0, x0) : x1] = False
+    table = points[outside][:: max(1, outside.sum() // 20000)]
+    if len(table) < 3:
+        raise ImageError("the depth image shows too little of the table to fit its plane")
+    centre = table.mean(axis=0)
+    normal = np.linalg.svd(table - centre)[2][-1]
+    if normal[1] > 0:  # camera y points down; the table's up points against it
+        normal = -normal
+    away = np.array([0.0, 0.0, 1.0]) - normal * normal[2]
+    away /= np.linalg.norm(away)
+    right = np.cross(away, normal)
+    out = []
+    for x0, y0, x1, y1 in boxes.astype(int):
+        patch = points[max(0, y0) : y1, max(0, x0) : x1].reshape(-1, 3)
+        patch = patch[patch[:, 2] > 0]
+        p = np.median(patch, axis=0) if len(patch) else centre
+        rel = p - centre
+        out.append([rel @ right, rel @ away, max(0.0, rel @ normal)])
+    return np.array(out)
