@@ -136,7 +136,7 @@ def test_same_seed_same_results():
     b = [run_episode(s, BY_NAME["SeeAsk"]).row() for s in specs]
     for ra, rb in zip(a, b, strict=True):
         ra.pop("decision_ms"), rb.pop("decision_ms")
-        assert ra == rb
+        assert {k: str(v) for k, v in ra.items()} == {k: str(v) for k, v in rb.items()}  # nan == nan
     assert paper_episodes(6, seed=3) == specs and paper_episodes(6, seed=4) != specs
 
 

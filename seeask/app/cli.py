@@ -41,18 +41,55 @@ def _load_scene(path: Path):
     return Scene.load(path)
 
 
+DetectorOpt = Annotated[
+    str | None, typer.Option(help="Detector id or folder (default $SEEASK_DETECTOR or OWLv2).")
+]
+ClipOpt = Annotated[str | None, typer.Option(help="CLIP id or folder (default $SEEASK_CLIP or ViT-B/32).")]
+DeviceOpt = Annotated[str, typer.Option(help="cpu, cuda or auto.")]
+ThresholdOpt = Annotated[float, typer.Option(help="Detection score threshold.")]
+
+
+def _perceive(
+    image: Path, instruction: str | None, detector, clip, device, threshold, depth=None, intrinsics=None
+):
+    from seeask.perception.pipeline import Perceiver
+
+    perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
+    return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)
+
+
 @app.command()
 def ground(
-    scene: Annotated[Path, typer.Argument(help="Scene JSON file.")],
-    text: Annotated[str, typer.Argument(help="The instruction, e.g. 'the cup left of the bowl'.")],
+    scene_or_text: Annotated[
+        str, typer.Argument(metavar="[SCENE] TEXT", help="Scene JSON file, then the text.")
+    ],
+    text: Annotated[str | None, typer.Argument(show_default=False, help="The instruction.")] = None,
+    image: Annotated[
+        Path | None, typer.Option(help="Perceive this photo instead of reading a scene.")
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print {object_id: probability} as JSON.")] = False,
     viewpoint: ViewpointOpt = "robot",
+    detector: DetectorOpt = None,
+    clip: ClipOpt = None,
+    device: DeviceOpt = "auto",
+    threshold: ThresholdOpt = 0.1,
 ) -> None:
-    """Print P(object | instruction) for every object of SCENE."""
+    """Print P(object | instruction): `ground SCENE "text"` or `ground --image photo.jpg "text"`."""
     from seeask.grounding import ground as ground_text
 
-    loaded = _load_scene(scene)
-    probs = ground_text(loaded, text, viewpoint=_viewpoint(viewpoint))
+    if image is not None:
+        if text is not None:
+            raise SeeAskError(
+                "with --image give only the text, e.g. seeask ground --image photo.jpg 'the red cup'"
+            )
+        text = scene_or_text
+        perception = _perceive(image, text, detector, clip, device, threshold)
+        loaded, scorer = perception.scene, perception.scorer
+    else:
+        if text is None:
+            raise SeeAskError("give a scene file and a text, or --image and a text")
+        loaded, scorer = _load_scene(Path(scene_or_text)), None
+    probs = ground_text(loaded, text, scorer=scorer, viewpoint=_viewpoint(viewpoint))
     if as_json:
         print(json.dumps(probs, indent=2))
         return
@@ -62,28 +99,80 @@ def ground(
 
 
 @app.command()
+def perceive(
+    image: Annotated[Path, typer.Argument(help="The photo.")],
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="Write the scene JSON here.")] = None,
+    instruction: Annotated[
+        str | None, typer.Option(help="Add this instruction's nouns to the queries.")
+    ] = None,
+    depth: Annotated[
+        Path | None, typer.Option(help="Depth image (metres or millimetres) for 3D positions.")
+    ] = None,
+    intrinsics: Annotated[str | None, typer.Option(help="fx,fy,cx,cy of the depth camera.")] = None,
+    detector: DetectorOpt = None,
+    clip: ClipOpt = None,
+    device: DeviceOpt = "auto",
+    threshold: ThresholdOpt = 0.1,
+) -> None:
+    """Detect the objects of a photo (OWLv2 + CLIP) and save the scene for later."""
+    k = None
+    if intrinsics is not None:
+        try:
+            k = [float(v) for v in intrinsics.split(",")]
+        except ValueError:
+            raise SeeAskError(f"--intrinsics must be fx,fy,cx,cy, got {intrinsics!r}") from None
+    perception = _perceive(image, instruction, detector, clip, device, threshold, depth, k)
+    from seeask.app.show import scene_summary
+
+    console.print(scene_summary(perception.scene))
+    if output is not None:
+        perception.scene.save(output)
+        console.print(f"wrote {output}")
+    else:
+        print(json.dumps(perception.scene.to_dict(), indent=2))
+
+
+@app.command()
 def chat(
-    scene: Annotated[Path, typer.Argument(help="Scene JSON file.")],
+    scene: Annotated[Path | None, typer.Argument(help="Scene JSON file (or use --image).")] = None,
+    image: Annotated[
+        Path | None, typer.Option(help="Perceive this photo instead of reading a scene.")
+    ] = None,
     viewpoint: ViewpointOpt = "robot",
     max_questions: Annotated[int, typer.Option(help="Most questions before grasping.")] = 5,
     pointing: Annotated[bool, typer.Option(help="Allow pointing at an object.")] = True,
     show_belief: Annotated[bool, typer.Option(help="Print the belief after every turn.")] = False,
+    detector: DetectorOpt = None,
+    clip: ClipOpt = None,
+    device: DeviceOpt = "auto",
+    threshold: ThresholdOpt = 0.1,
 ) -> None:
     """A dialogue on the terminal: type the instruction, then answer the robot until it grasps."""
     from seeask.agent import Agent
     from seeask.app.show import belief_table, scene_summary
     from seeask.config import AgentConfig
 
-    loaded = _load_scene(scene)
+    if (scene is None) == (image is None):
+        raise SeeAskError("give a scene file or --image photo.jpg (one of them)")
     config = AgentConfig(viewpoint=_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing)
-    agent = Agent(loaded, config)
-    console.print(scene_summary(loaded))
+    loaded = agent = None
+    if scene is not None:
+        loaded = _load_scene(scene)
+        agent = Agent(loaded, config)
+        console.print(scene_summary(loaded))
     action = None
     while action is None:
         text = _read("You (instruction): ")
         try:
+            if agent is None:  # perceive with the instruction's nouns among the queries
+                perception = _perceive(image, text, detector, clip, device, threshold)
+                loaded = perception.scene
+                agent = Agent(loaded, config, scorer=perception.scorer)
+                console.print(scene_summary(loaded))
             action = agent.instruct(text)
         except SeeAskError as exc:
+            if agent is None:
+                raise
             err_console.print(f"[yellow]{exc}[/]")
     while True:
         if show_belief:

@@ -105,6 +105,14 @@ class ClipScorer:
         self.vocabulary = list(dict.fromkeys(vocabulary))
         self._objects: np.ndarray | None = None
 
+    def for_scene(self, scene: Scene) -> ClipScorer:
+        """The same image embeddings for an updated scene with the same boxes (e.g. with colours added)."""
+        if not np.array_equal(scene.boxes, self.scene.boxes):
+            raise ValueError("for_scene() needs the same boxes in the same order")
+        other = ClipScorer(scene, self.image, self.clip, self.vocabulary)
+        other._objects = self.object_embeddings
+        return other
+
     @property
     def object_embeddings(self) -> np.ndarray:
         """(N, 2, D): crop and blurred-context embeddings of every object, computed once."""

@@ -98,7 +98,7 @@ class Perceiver:
             for obj, position in zip(objects, table_positions(depth, intrinsics, scene.boxes), strict=True):
                 obj["position"] = [round(float(v), 4) for v in position]
         scene = Scene.from_dict({**scene.to_dict(), "objects": objects})
-        return Perception(scene, ClipScorer(scene, img, self.clip, vocabulary=queries))
+        return Perception(scene, scorer.for_scene(scene))
 
 
 def perceive(
