@@ -191,6 +191,20 @@ def chat(
                 err_console.print(f"[yellow]{exc}[/]")
 
 
+@app.command()
+def demo(
+    host: Annotated[str, typer.Option(help="Address to listen on (loopback by default).")] = "127.0.0.1",
+    port: Annotated[int, typer.Option(help="Port.")] = 8000,
+) -> None:
+    """Start the web demo and the HTTP API on http://127.0.0.1:8000 (Ctrl-C stops it)."""
+    import uvicorn
+
+    from seeask.app.server import create_app
+
+    console.print(f"SeeAsk demo on http://{host}:{port}/  (API: http://{host}:{port}/openapi.json)")
+    uvicorn.run(create_app(), host=host, port=port, log_level="warning")
+
+
 @sim_app.command("render")
 def sim_render(
     seed: Annotated[int, typer.Option(help="World seed.")] = 0,

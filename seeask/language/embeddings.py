@@ -9,6 +9,7 @@ encoded once per process: scenes, questions and answers reuse the same few hundr
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Sequence
 from functools import lru_cache
 
@@ -27,6 +28,7 @@ class TextEmbedder:
         self.device = device
         self._model = None
         self._cache: dict[str, np.ndarray] = {}
+        self._lock = threading.Lock()  # the HTTP API encodes from several threads
 
     def _load(self):
         if self._model is None:
@@ -47,6 +49,10 @@ class TextEmbedder:
 
     def encode(self, texts: Sequence[str]) -> np.ndarray:
         """(T, D) unit vectors for ``texts``, in order."""
+        with self._lock:
+            return self._encode(texts)
+
+    def _encode(self, texts: Sequence[str]) -> np.ndarray:
         missing = list(dict.fromkeys(t for t in texts if t not in self._cache))
         if missing:
             vectors = self._load().encode(

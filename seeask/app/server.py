@@ -1,0 +1,347 @@
+"""The HTTP API for robot stacks, and the page of `seeask demo`, as one FastAPI app.
+
+    POST /api/sessions                 {"example": "three_cups"} | {"scene": {...}} | {"seed": 7} | {}
+    POST /api/sessions/photo           multipart "image" (real perception; needs OWLv2 and CLIP weights)
+    POST /api/sessions/{id}/instruct   {"text": "give me the cup"}          -> {"action": ..., "belief": ...}
+    POST /api/sessions/{id}/answer     {"text": "no, the one behind it"}    -> {"action": ..., "belief": ...}
+    GET  /api/sessions/{id}            the scene, belief, last action and dialogue
+    GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
+    DELETE /api/sessions/{id}
+
+Actions have the shape of the Python ``Action`` (kind, text, question, target, args); objects come both
+as SeeAsk boxes and as ROS 2 ``vision_msgs/Detection2D`` (centre and size in pixels). Limits: a request
+body of at most 20 MB (the image), texts of at most 2 kB, scenes of at most 60 objects; no file-system
+path is ever taken from a request (a scene's ``image.path`` is dropped, examples are chosen by name).
+Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such session), 413 (too large),
+429 (too many sessions) or 503 (perception weights missing). OpenAPI at /openapi.json.
+"""
+
+from __future__ import annotations
+
+import io
+import threading
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from fastapi import FastAPI, File, Request, UploadFile
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import HTMLResponse, JSONResponse, Response
+from pydantic import BaseModel, ConfigDict, Field
+
+from seeask.agent import Action, Agent
+from seeask.app.sessions import Session, SessionNotFound, SessionStore, TooManySessions
+from seeask.errors import ModelNotFoundError, SeeAskError
+from seeask.scene import Scene
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+STATIC = Path(__file__).resolve().parent / "static"
+MAX_BODY = 20 * 1024 * 1024
+MAX_TEXT = 2048
+MAX_OBJECTS = 60
+
+
+# -- request and response shapes ---------------------------------------------------------------------
+
+
+class CreateSession(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    example: str | None = Field(None, max_length=64, description="name of a bundled example scene")
+    scene: dict[str, Any] | None = Field(None, description="a scene JSON (see docs/scene-format.md)")
+    seed: int | None = Field(
+        None, ge=0, le=2**31 - 1, description="generate a simulated world with this seed"
+    )
+
+
+class TextIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    text: str = Field(..., max_length=MAX_TEXT, description="what the user said")
+
+
+class ActionOut(BaseModel):
+    kind: Literal["ask", "point", "grasp"]
+    text: str
+    question: str | None
+    target: str | None
+    args: dict[str, Any]
+
+
+class Point2D(BaseModel):
+    x: float
+    y: float
+
+
+class Pose2D(BaseModel):
+    position: Point2D
+    theta: float = 0.0
+
+
+class BoundingBox2D(BaseModel):
+    center: Pose2D
+    size_x: float
+    size_y: float
+
+
+class Hypothesis(BaseModel):
+    class_id: str
+    score: float
+
+
+class ObjectHypothesis(BaseModel):
+    hypothesis: Hypothesis
+
+
+class Detection2D(BaseModel):
+    """ROS 2 vision_msgs/Detection2D, as JSON."""
+
+    id: str
+    bbox: BoundingBox2D
+    results: list[ObjectHypothesis]
+
+
+class ObjectOut(BaseModel):
+    id: str
+    label: str
+    box: list[float]
+    color: str | None
+
+
+class SessionOut(BaseModel):
+    session_id: str
+    source: str
+    image: dict[str, Any] | None
+    objects: list[ObjectOut]
+    detections: list[Detection2D]
+    belief: dict[str, float]
+    action: ActionOut | None
+    history: list[dict[str, str]]
+
+
+class StepOut(BaseModel):
+    action: ActionOut
+    belief: dict[str, float]
+    finished: bool
+
+
+class ExamplesOut(BaseModel):
+    examples: list[str]
+
+
+# -- the app ----------------------------------------------------------------------------------------
+
+
+def create_app(store: SessionStore | None = None) -> FastAPI:
+    app = FastAPI(
+        title="SeeAsk",
+        version="0.1.0",
+        description="Interactive disambiguation for robotic grasping: ground, ask, grasp.",
+    )
+    app.state.store = store if store is not None else SessionStore()
+    app.state.perceiver = None
+    perceiver_lock = threading.Lock()
+
+    @app.middleware("http")
+    async def limit_body(request: Request, call_next):
+        length = request.headers.get("content-length")
+        if length is not None and length.isdigit() and int(length) > MAX_BODY:
+            return _error(413, f"request body of {int(length)} bytes is over the limit of {MAX_BODY} bytes")
+        return await call_next(request)
+
+    @app.exception_handler(RequestValidationError)
+    async def _invalid(_, exc: RequestValidationError):
+        first = exc.errors()[0]
+        where = ".".join(str(p) for p in first["loc"] if p != "body")
+        return _error(422, f"{where}: {first['msg']}" if where else first["msg"])
+
+    @app.exception_handler(SeeAskError)
+    async def _seeask_error(_, exc: SeeAskError):
+        return _error(503 if isinstance(exc, ModelNotFoundError) else 400, str(exc))
+
+    @app.exception_handler(SessionNotFound)
+    async def _no_session(_, exc: SessionNotFound):
+        return _error(404, "no such session (it may have expired); create one with POST /api/sessions")
+
+    @app.exception_handler(TooManySessions)
+    async def _too_many(_, exc: TooManySessions):
+        return _error(429, str(exc))
+
+    @app.get("/", response_class=HTMLResponse, include_in_schema=False)
+    def page() -> HTMLResponse:
+        return HTMLResponse((STATIC / "index.html").read_text(encoding="utf-8"))
+
+    @app.get("/api/examples", response_model=ExamplesOut)
+    def examples() -> ExamplesOut:
+        return ExamplesOut(examples=_example_names())
+
+    @app.post("/api/sessions", response_model=SessionOut, status_code=201)
+    def create_session(body: CreateSession) -> SessionOut:
+        given = [k for k in ("example", "scene", "seed") if getattr(body, k) is not None]
+        if len(given) > 1:
+            raise SeeAskError(f"give one of example, scene or seed, not {' and '.join(given)}")
+        image = None
+        if body.example is not None:
+            if body.example not in _example_names():
+                raise SeeAskError(
+                    f"unknown example {body.example!r}; choose from {', '.join(_example_names())}"
+                )
+            scene, source = Scene.load(EXAMPLES / f"{body.example}.json"), f"example {body.example}"
+        elif body.scene is not None:
+            data = dict(body.scene)
+            if isinstance(data.get("image"), dict):
+                data["image"] = {k: v for k, v in data["image"].items() if k != "path"}  # never a server path
+            scene, source = Scene.from_dict(data, source="scene"), "uploaded scene"
+        else:
+            scene, image, source = _generated(body.seed)
+        if len(scene) > MAX_OBJECTS:
+            raise SeeAskError(f"a scene may have at most {MAX_OBJECTS} objects, this one has {len(scene)}")
+        session = app.state.store.create(Agent(scene), image, source)
+        return _session_out(session)
+
+    @app.post("/api/sessions/photo", response_model=SessionOut, status_code=201)
+    def create_photo_session(
+        image: Annotated[UploadFile, File(description="a photo, at most 20 MB")],
+    ) -> SessionOut:
+        data = image.file.read(MAX_BODY + 1)
+        if len(data) > MAX_BODY:
+            return _error(413, f"the image is over the limit of {MAX_BODY} bytes")
+        from seeask.perception.images import load_image
+        from seeask.perception.pipeline import Perceiver
+
+        picture = load_image(_image_from_bytes(data))
+        with perceiver_lock:
+            if app.state.perceiver is None:
+                app.state.perceiver = Perceiver()
+            perception = app.state.perceiver.perceive(picture)
+        buffer = io.BytesIO()
+        picture.save(buffer, format="PNG")
+        agent = Agent(perception.scene, scorer=perception.scorer)
+        return _session_out(app.state.store.create(agent, buffer.getvalue(), "photo"))
+
+    @app.get("/api/sessions/{session_id}", response_model=SessionOut)
+    def get_session(session_id: str) -> SessionOut:
+        return _session_out(app.state.store.get(session_id))
+
+    @app.get("/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}})
+    def get_image(session_id: str):
+        session = app.state.store.get(session_id)
+        if session.image_png is None:
+            return _error(404, "this session's scene has no image")
+        return Response(session.image_png, media_type="image/png")
+
+    @app.delete("/api/sessions/{session_id}", status_code=204)
+    def delete_session(session_id: str) -> Response:
+        app.state.store.delete(session_id)
+        return Response(status_code=204)
+
+    @app.post("/api/sessions/{session_id}/instruct", response_model=StepOut)
+    def instruct(session_id: str, body: TextIn) -> StepOut:
+        session = app.state.store.get(session_id)
+        with session.lock:
+            session.last_action = session.agent.instruct(body.text)
+            return _step_out(session)
+
+    @app.post("/api/sessions/{session_id}/answer", response_model=StepOut)
+    def answer(session_id: str, body: TextIn) -> StepOut:
+        session = app.state.store.get(session_id)
+        with session.lock:
+            session.last_action = session.agent.answer(body.text)
+            return _step_out(session)
+
+    return app
+
+
+def _error(status: int, message: str) -> JSONResponse:
+    return JSONResponse({"error": message}, status_code=status)
+
+
+def _example_names() -> list[str]:
+    return sorted(p.stem for p in EXAMPLES.glob("*.json"))
+
+
+def _image_from_bytes(data: bytes):
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        return Image.open(io.BytesIO(data)).convert("RGB")
+    except (UnidentifiedImageError, OSError) as exc:
+        raise SeeAskError(f"the uploaded file is not a readable image ({exc})") from None
+
+
+def _generated(seed: int | None) -> tuple[Scene, bytes | None, str]:
+    """A fresh simulated world, rendered when the render extra is installed."""
+    import secrets
+
+    from seeask.sim.world import generate_world
+
+    seed = secrets.randbelow(2**31) if seed is None else seed
+    world = generate_world(seed)
+    scene = world.scene()
+    try:
+        from PIL import Image
+
+        from seeask.sim.render import render
+
+        buffer = io.BytesIO()
+        Image.fromarray(render(world).rgb).save(buffer, format="PNG")
+        image = buffer.getvalue()
+    except ModelNotFoundError:
+        image = None
+    return scene, image, f"generated world {seed}"
+
+
+def _action_out(action: Action) -> ActionOut:
+    return ActionOut(**action.to_dict())
+
+
+def _step_out(session: Session) -> StepOut:
+    return StepOut(
+        action=_action_out(session.last_action), belief=session.agent.belief, finished=session.agent.finished
+    )
+
+
+def _session_out(session: Session) -> SessionOut:
+    scene = session.agent.scene
+    objects, detections = [], []
+    for obj in scene.objects:
+        color = obj.attributes.get("color")
+        objects.append(
+            ObjectOut(
+                id=obj.id,
+                label=obj.name,
+                box=list(obj.box),
+                color=max(color, key=color.get) if isinstance(color, dict) else None,
+            )
+        )
+        x0, y0, x1, y1 = obj.box
+        detections.append(
+            Detection2D(
+                id=obj.id,
+                bbox=BoundingBox2D(
+                    center=Pose2D(position=Point2D(x=(x0 + x1) / 2, y=(y0 + y1) / 2)),
+                    size_x=x1 - x0,
+                    size_y=y1 - y0,
+                ),
+                results=[
+                    ObjectHypothesis(hypothesis=Hypothesis(class_id=k, score=v))
+                    for k, v in obj.label_distribution.items()
+                ],
+            )
+        )
+    image = None
+    if scene.image is not None:
+        image = {
+            "width": scene.image.width,
+            "height": scene.image.height,
+            "url": f"/api/sessions/{session.id}/image" if session.image_png else None,
+        }
+    return SessionOut(
+        session_id=session.id,
+        source=session.source,
+        image=image,
+        objects=objects,
+        detections=detections,
+        belief=session.agent.belief,
+        action=_action_out(session.last_action) if session.last_action else None,
+        history=[{"speaker": t.speaker, "text": t.text} for t in session.agent.history],
+    )

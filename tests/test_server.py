@@ -1,0 +1,225 @@
+"""The HTTP API and the demo page through real HTTP on loopback: API, limits, isolation, load, browser."""
+
+from __future__ import annotations
+
+import io
+import json
+import shutil
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import httpx
+import pytest
+from live_server import live_server
+from truthful_user import TruthfulUser
+
+import seeask
+from seeask.app.sessions import SessionStore
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.fixture(scope="module")
+def server():
+    with live_server() as url:
+        yield url
+
+
+@pytest.fixture()
+def client(server):
+    with httpx.Client(base_url=server, timeout=120) as c:
+        yield c
+
+
+def new_session(client, **body):
+    response = client.post("/api/sessions", json=body)
+    assert response.status_code == 201, response.text
+    return response.json()
+
+
+def test_a_dialogue_over_http(client):
+    session = new_session(client, example="three_cups")
+    sid = session["session_id"]
+    assert len(sid) >= 32 and {o["id"] for o in session["objects"]} >= {"cup-red", "cup-blue", "cup-green"}
+    det = session["detections"][0]
+    assert set(det) == {"id", "bbox", "results"} and set(det["bbox"]) == {"center", "size_x", "size_y"}
+    step = client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"}).json()
+    assert set(step["action"]) == {"kind", "text", "question", "target", "args"}
+    while not step["finished"]:
+        step = client.post(f"/api/sessions/{sid}/answer", json={"text": "the blue one"}).json()
+    assert step["action"]["kind"] == "grasp" and step["action"]["target"] == "cup-blue"
+    state = client.get(f"/api/sessions/{sid}").json()
+    assert state["history"][0] == {"speaker": "user", "text": "give me the cup"}
+    assert client.delete(f"/api/sessions/{sid}").status_code == 204
+    assert client.get(f"/api/sessions/{sid}").status_code == 404
+
+
+def test_a_scene_json_and_a_generated_world(client):
+    scene = json.loads((EXAMPLES / "mugs_and_bowls.json").read_text())
+    scene["image"] = {"width": 640, "height": 480, "path": "/etc/passwd"}
+    session = new_session(client, scene=scene)
+    assert session["image"]["url"] is None  # the path in the request was dropped, never read
+    generated = new_session(client, seed=3)
+    assert generated["source"] == "generated world 3"
+    image = client.get(generated["image"]["url"])
+    assert image.status_code == 200 and image.content[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    ("method", "path", "body", "status", "message"),
+    [
+        ("post", "/api/sessions", {"example": "../../etc/passwd"}, 400, "unknown example"),
+        ("post", "/api/sessions", {"example": "three_cups", "seed": 1}, 400, "give one of"),
+        (
+            "post",
+            "/api/sessions",
+            {"scene": {"objects": []}},
+            400,
+            "objects: a scene needs at least one object",
+        ),
+        (
+            "post",
+            "/api/sessions",
+            {"scene": {"objects": [{"id": "a", "label": "cup", "box": [9, 1, 2, 3]}]}},
+            400,
+            "objects[0].box: x1 (2) must be greater than x0 (9)",
+        ),
+        ("post", "/api/sessions", {"path": "/etc/passwd"}, 422, "path"),
+        ("post", "/api/sessions/not-a-session/answer", {"text": "yes"}, 404, "no such session"),
+    ],
+)
+def test_errors_are_json_and_name_the_problem(client, method, path, body, status, message):
+    response = getattr(client, method)(path, json=body)
+    assert response.status_code == status
+    assert message in response.json()["error"]
+
+
+def test_limits_on_text_and_body(client):
+    sid = new_session(client, example="three_cups")["session_id"]
+    long = client.post(f"/api/sessions/{sid}/instruct", json={"text": "cup " * 600})
+    assert long.status_code == 422 and "at most 2048 characters" in long.json()["error"]
+    huge = client.post(
+        "/api/sessions",
+        content=b"{" + b" " * (21 * 1024 * 1024) + b"}",
+        headers={"content-type": "application/json"},
+    )
+    assert huge.status_code == 413
+    nonsense = client.post(f"/api/sessions/{sid}/instruct", json={"text": "asdf qwerty"})
+    assert nonsense.status_code == 400 and "nothing in the scene looks like" in nonsense.json()["error"]
+    early = client.post(f"/api/sessions/{sid}/answer", json={"text": "yes"})
+    assert early.status_code == 400 and "instruct" in early.json()["error"]
+
+
+def test_a_photo_without_weights_is_a_clear_503(client, monkeypatch):
+    from PIL import Image
+
+    monkeypatch.setenv("SEEASK_DETECTOR", "no-such-org/no-such-detector")
+    buffer = io.BytesIO()
+    Image.new("RGB", (64, 48), (200, 30, 30)).save(buffer, format="PNG")
+    response = client.post(
+        "/api/sessions/photo", files={"image": ("table.png", buffer.getvalue(), "image/png")}
+    )
+    assert response.status_code == 503 and "no-such-org/no-such-detector" in response.json()["error"]
+    broken = client.post("/api/sessions/photo", files={"image": ("x.png", b"not an image", "image/png")})
+    assert broken.status_code == 400 and "not a readable image" in broken.json()["error"]
+
+
+def test_idle_sessions_expire_and_the_number_is_bounded():
+    store = SessionStore(ttl_s=1.0, max_sessions=2)
+    with live_server(store) as url, httpx.Client(base_url=url, timeout=60) as c:
+        first = new_session(c, example="three_cups")["session_id"]
+        new_session(c, example="three_cups")
+        full = c.post("/api/sessions", json={"example": "three_cups"})
+        assert full.status_code == 429
+        time.sleep(1.2)
+        assert c.get(f"/api/sessions/{first}").status_code == 404
+        assert c.post("/api/sessions", json={"example": "three_cups"}).status_code == 201
+
+
+def run_dialogue_over_http(url: str, scene_name: str, target: str) -> tuple[str, str]:
+    scene = seeask.Scene.load(EXAMPLES / f"{scene_name}.json")
+    user = TruthfulUser(scene, target)
+    with httpx.Client(base_url=url, timeout=120) as c:
+        sid = new_session(c, example=scene_name)["session_id"]
+        step = c.post(f"/api/sessions/{sid}/instruct", json={"text": user.instruction()}).json()
+        for _ in range(6):
+            if step["finished"]:
+                break
+            action = seeask.Action(**step["action"])
+            step = c.post(f"/api/sessions/{sid}/answer", json={"text": user.reply(action)}).json()
+        return target, step["action"]["target"]
+
+
+def test_twenty_concurrent_sessions_without_cross_talk(server):
+    """A bounded load test on loopback: 20 sessions at once, each a whole dialogue with its own target."""
+    jobs = []
+    for name in ("three_cups", "mugs_and_bowls", "fruit_table", "kitchen_utensils"):
+        scene = json.loads((EXAMPLES / f"{name}.json").read_text())
+        jobs += [(name, obj["id"]) for obj in scene["objects"][:5]]
+    jobs = jobs[:20]
+    assert len(jobs) == 20
+    with ThreadPoolExecutor(20) as pool:
+        results = list(pool.map(lambda job: run_dialogue_over_http(server, *job), jobs, timeout=600))
+    assert all(wanted == grasped for wanted, grasped in results), results
+
+
+def test_openapi_with_schemathesis(server):
+    import schemathesis
+    from hypothesis import HealthCheck, given, settings
+
+    schema = schemathesis.openapi.from_url(f"{server}/openapi.json")
+    failures = []
+    for operation in schema.get_all_operations():
+        op = operation.ok()
+
+        @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
+        @given(case=op.as_strategy())
+        def check(case):
+            response = case.call(timeout=60)
+            if response.status_code >= 500 and response.status_code != 503:
+                failures.append((case.operation.label, response.status_code, response.text[:200]))
+
+        check()
+    assert not failures, failures[:5]
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
+def test_the_page_in_headless_chromium(server, tmp_path):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"),
+            headless=True,
+            args=[
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--no-first-run",
+                "--disable-sync",
+            ],
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(f"{server}/?scene=three_cups")
+        page.wait_for_selector(".bar")
+        page.fill("#text", "give me the cup")
+        page.click("#send")
+        for _ in range(6):
+            page.wait_for_function("document.querySelectorAll('#log .robot').length >= 2")
+            if page.query_selector("#grasped"):
+                break
+            count = page.eval_on_selector_all("#log .robot", "els => els.length")
+            page.fill("#text", "the blue one")
+            page.click("#send")
+            page.wait_for_function(f"document.querySelectorAll('#log .robot').length > {count}")
+        grasped = page.wait_for_selector("#grasped")
+        assert grasped.get_attribute("data-object") == "cup-blue"
+        assert page.query_selector(".bar.grasped").get_attribute("data-object") == "cup-blue"
+        shot = tmp_path / "demo.png"
+        page.screenshot(path=str(shot))
+        browser.close()
+    assert shot.stat().st_size > 10_000
+    Path("test-artifacts").mkdir(exist_ok=True)
+    shutil.copy(shot, Path("test-artifacts") / "demo.png")
