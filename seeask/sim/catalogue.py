@@ -9,21 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-ANY = (
-    "red",
-    "orange",
-    "yellow",
-    "green",
-    "blue",
-    "purple",
-    "pink",
-    "brown",
-    "black",
-    "white",
-    "gray",
-    "beige",
-    "silver",
-)
+from seeask.vocabulary import COLORS
+
+ANY = COLORS
 BRIGHT = ("red", "orange", "yellow", "green", "blue", "purple", "pink", "black", "white")
 
 
