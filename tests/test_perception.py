@@ -181,3 +181,17 @@ def test_gpu_smoke_script_runs_on_the_cpu():
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "perception:" in proc.stdout and "grasped" in proc.stdout
+
+
+def test_grounding_dino_detections_through_the_same_path(tmp_path, photo):
+    from seeask.perception.tiny import build_tiny_grounding_dino
+    from seeask.vocabulary import HOUSEHOLD_OBJECTS
+
+    folder = build_tiny_grounding_dino(tmp_path)
+    detector = OpenVocabularyDetector(str(folder), device="cpu", threshold=0.0)
+    queries = list(HOUSEHOLD_OBJECTS)  # longer than one prompt: the queries are chunked
+    detections = detector.detect(load_image(photo), queries)
+    assert len(detections) >= 1 and detections.label_probs.shape[1] == len(queries)
+    assert np.allclose(detections.label_probs.sum(axis=1), 1)
+    assert all(0 <= v <= 160 for v in detections.boxes[:, [0, 2]].ravel())
+    assert all(label in queries for k in range(len(detections)) for label in detections.labels(k))

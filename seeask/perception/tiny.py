@@ -84,3 +84,73 @@ def build_tiny_models(folder: Path) -> tuple[Path, Path]:
         image_processor=Owlv2ImageProcessor(size={"height": 64, "width": 64}), tokenizer=tokenizer
     ).save_pretrained(owl_dir)
     return owl_dir, clip_dir
+
+
+def build_tiny_grounding_dino(folder: Path) -> Path:
+    """Save a tiny Grounding DINO (Swin + BERT, random weights) under ``folder``; returns its folder."""
+    import torch
+    from transformers import (
+        BertConfig,
+        BertTokenizerFast,
+        GroundingDinoConfig,
+        GroundingDinoForObjectDetection,
+        GroundingDinoImageProcessor,
+        GroundingDinoProcessor,
+        SwinConfig,
+    )
+
+    torch.manual_seed(0)
+    letters = "abcdefghijklmnopqrstuvwxyz"
+    words = [
+        "[PAD]",
+        "[UNK]",
+        "[CLS]",
+        "[SEP]",
+        "[MASK]",
+        ".",
+        "'",
+        "-",
+        *letters,
+        *(f"##{c}" for c in letters),
+    ]
+    tokenizer = BertTokenizerFast(vocab={w: i for i, w in enumerate(words)})
+    backbone = SwinConfig(
+        image_size=64,
+        patch_size=4,
+        embed_dim=16,
+        depths=[1, 1],
+        num_heads=[1, 1],
+        window_size=4,
+        out_features=["stage1", "stage2"],
+    )
+    text = BertConfig(
+        vocab_size=len(words),
+        hidden_size=32,
+        num_hidden_layers=1,
+        num_attention_heads=2,
+        intermediate_size=64,
+        max_position_embeddings=300,
+    )
+    config = GroundingDinoConfig(
+        backbone_config=backbone,
+        text_config=text,
+        d_model=32,
+        encoder_layers=1,
+        decoder_layers=2,
+        encoder_attention_heads=2,
+        decoder_attention_heads=2,
+        encoder_ffn_dim=64,
+        decoder_ffn_dim=64,
+        num_queries=20,
+        num_feature_levels=2,
+        encoder_n_points=2,
+        decoder_n_points=2,
+        max_text_len=256,
+    )
+    out = folder / "tiny-grounding-dino"
+    GroundingDinoForObjectDetection(config).save_pretrained(out)
+    GroundingDinoProcessor(
+        image_processor=GroundingDinoImageProcessor(size={"shortest_edge": 64, "longest_edge": 96}),
+        tokenizer=tokenizer,
+    ).save_pretrained(out)
+    return out
