@@ -173,7 +173,7 @@ def test_openapi_with_schemathesis(server):
     for operation in schema.get_all_operations():
         op = operation.ok()
 
-        @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
+        @settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
         @given(case=op.as_strategy())
         def check(case):
             response = case.call(timeout=60)

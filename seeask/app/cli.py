@@ -173,7 +173,7 @@ def chat(
         except SeeAskError as exc:
             if agent is None:
                 raise
-            err_console.print(f"[yellow]{exc}[/]")
+            err_console.print(f"[yellow]{exc}[/]", soft_wrap=True)
     while True:
         if show_belief:
             console.print(belief_table(loaded, agent.belief))
@@ -188,7 +188,7 @@ def chat(
                 action = agent.answer(reply)
                 break
             except SeeAskError as exc:
-                err_console.print(f"[yellow]{exc}[/]")
+                err_console.print(f"[yellow]{exc}[/]", soft_wrap=True)
 
 
 @app.command()
