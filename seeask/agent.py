@@ -13,7 +13,7 @@ the text, and the belief is always available as {object_id: probability}.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, Literal
 
@@ -23,7 +23,7 @@ from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
-from seeask.language.expression import parse_expression
+from seeask.language.expression import drop_landmarks, parse_expression
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
@@ -74,6 +74,7 @@ class Agent:
         self._asked: list[int] = []
         self._pending: Question | None = None
         self._grasped: int | None = None
+        self.notices: list[str] = []  # what the robot could not find in the last instruction
         self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
         self.last_plan: Plan | None = None
 
@@ -129,9 +130,17 @@ class Agent:
     # -- the loop -------------------------------------------------------------------------------------
 
     def instruct(self, text: str) -> Action:
-        """Start a dialogue with an instruction ("give me the cup"); returns the first action."""
+        """Start a dialogue with an instruction ("give me the cup"); returns the first action.
+
+        A landmark nothing in the scene looks like ("left of the vase") is left out of the grounding, and
+        the first action's text says so ("I can't see a vase. Where is it on the table?").
+        """
         self.listen(text)
-        return self._act()
+        action = self._act()
+        if self.notices:
+            action = replace(action, text=" ".join([*self.notices, action.text]))
+            self.history[-1] = Turn("robot", action.text)
+        return action
 
     def answer(self, text: str) -> Action:
         """Reply to the pending question; returns the next action."""
@@ -144,7 +153,16 @@ class Agent:
         """Ground an instruction into the belief and start a new dialogue; no action is chosen."""
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
-        belief = self.grounder.ground(text)  # raises InstructionError for empty or nonsense text
+        entity = parse_expression(text)  # raises InstructionError for empty or contentless text
+        self.notices = []
+        while True:
+            try:
+                belief = self.grounder.posterior(entity)
+                break
+            except NothingMatchesError as exc:  # a landmark out of sight: go on without it, and say so
+                if not drop_landmarks(entity, exc.phrase):
+                    raise
+                self.notices.append(f"I can't see {_with_article(exc.phrase)}.")
         self.history = [Turn("user", text)]
         self._belief = belief
         self._asked = []
@@ -250,6 +268,10 @@ class Agent:
         plan = self.planner.plan(self._belief, self._asked, depth=depth)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+
+def _with_article(phrase: str) -> str:
+    return f"{'an' if phrase[:1] in 'aeiou' else 'a'} {phrase}"
 
 
 def _action_for(question: Question, scene: Scene) -> Action:

@@ -30,6 +30,10 @@ RANK_SOFTNESS = 0.03  # superlative comparisons soften over this fraction of the
 class NothingMatchesError(InstructionError):
     """A phrase of the expression fits no object in the scene ("the stapler" on a table of cups)."""
 
+    def __init__(self, message: str, phrase: str):
+        super().__init__(message)
+        self.phrase = phrase
+
 
 class Grounder:
     """Grounds expressions in one scene through one scorer; concepts are computed once."""
@@ -91,7 +95,9 @@ class Grounder:
         fit = self.scorer.match([phrase])[0]
         if fit.max() < NOTHING_MATCHES:
             names = ", ".join(sorted({obj.name for obj in self.scene.objects}))
-            raise NothingMatchesError(f"nothing in the scene looks like {phrase!r}; I can see: {names}")
+            raise NothingMatchesError(
+                f"nothing in the scene looks like {phrase!r}; I can see: {names}", phrase
+            )
         return fit
 
     def _rank_fit(self, sup: Superlative, candidates: np.ndarray, antecedent: int | None) -> np.ndarray:

@@ -137,3 +137,14 @@ def test_user_viewpoint_is_configurable(three_cups):
     agent.instruct("the cup on the left")
     assert max(agent.belief, key=agent.belief.get) == "cup-green"
     assert np.isclose(sum(agent.belief.values()), 1)
+
+
+def test_a_landmark_out_of_sight_is_dropped_and_said(three_cups):
+    agent = seeask.Agent(three_cups)
+    action = agent.instruct("give me the cup next to the stapler")
+    assert action.text.startswith("I can't see a stapler.")
+    assert agent.notices == ["I can't see a stapler."]
+    cups = [agent.belief[k] for k in ("cup-red", "cup-blue", "cup-green")]
+    assert max(cups) - min(cups) < 0.02  # the rest of the instruction still counts
+    with pytest.raises(seeask.InstructionError, match="stapler"):
+        agent.instruct("give me the stapler")  # the target itself must be there

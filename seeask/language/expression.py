@@ -572,6 +572,23 @@ def _frame_landmarks_to_locations(entity: Entity) -> None:
     entity.relations = kept
 
 
+def drop_landmarks(entity: Entity, phrase: str) -> bool:
+    """Remove every relation or superlative whose landmark is ``phrase``; True when one was removed.
+
+    Used when perception cannot see a landmark ("the banana left of the vase" with no vase in view):
+    the rest of the description still says which object is meant.
+    """
+    before = len(entity.relations) + len(entity.superlatives)
+    entity.relations = [r for r in entity.relations if r.landmark.phrase != phrase]
+    entity.superlatives = [
+        s for s in entity.superlatives if s.landmark is None or s.landmark.phrase != phrase
+    ]
+    removed = len(entity.relations) + len(entity.superlatives) < before
+    for rel in entity.relations:
+        removed |= drop_landmarks(rel.landmark, phrase)
+    return removed
+
+
 def _walk(entity: Entity):
     yield entity
     for rel in entity.relations:
