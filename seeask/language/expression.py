@@ -279,7 +279,7 @@ class _Scanner:
                     break
             if self.i == start:
                 self.i += 1
-        for entity in list(_walk(self.root)):
+        for entity in list(walk(self.root)):
             _finish_phrase(entity)
             _frame_landmarks_to_locations(entity)
         return self.root
@@ -403,7 +403,7 @@ class _Scanner:
                 k = j + 1 + (self.word(j + 1) == "the")
                 if self.word(k) in DIRECTION_MEASURE:
                     measure, sign = DIRECTION_MEASURE[self.word(k)]
-                    del self.t[self.i + j : self.i + k + 1]
+                    del self.t[self.i + j : self.i + k + 1]  # consumed: not read again as a location
                     break
         if rank == -1:  # "the last one (on the right)": the most extreme the other way round
             rank, sign = 1, (-sign if measure == "x" and sign == -1 else sign)
@@ -589,13 +589,14 @@ def drop_landmarks(entity: Entity, phrase: str) -> bool:
     return removed
 
 
-def _walk(entity: Entity):
+def walk(entity: Entity):
+    """The entity and every landmark below it, depth first."""
     yield entity
     for rel in entity.relations:
-        yield from _walk(rel.landmark)
+        yield from walk(rel.landmark)
     for sup in entity.superlatives:
         if sup.landmark is not None:
-            yield from _walk(sup.landmark)
+            yield from walk(sup.landmark)
 
 
 def _finish_phrase(entity: Entity) -> None:

@@ -16,7 +16,7 @@ import numpy as np
 from PIL import Image
 
 from seeask.errors import ImageError, InstructionError
-from seeask.language.expression import _walk, parse_expression
+from seeask.language.expression import parse_expression, walk
 from seeask.perception.clip_scorer import ClipModel, ClipScorer
 from seeask.perception.detector import OpenVocabularyDetector
 from seeask.perception.images import load_image
@@ -40,7 +40,7 @@ def instruction_nouns(instruction: str | None) -> list[str]:
         entity = parse_expression(instruction, allow_anaphora=True)
     except InstructionError:
         return []
-    return [e.phrase for e in _walk(entity) if e.phrase]
+    return [e.phrase for e in walk(entity) if e.phrase]
 
 
 class Perceiver:

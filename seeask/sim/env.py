@@ -30,7 +30,7 @@ from gymnasium import spaces
 
 from seeask.agent import Action, Agent
 from seeask.errors import AnswerError, InstructionError
-from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, _world, paper_episodes, perceived_scene
+from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, paper_episodes, perceived_scene, world_for_seed
 from seeask.sim.methods import BY_NAME
 from seeask.sim.users import SimulatedUser
 from seeask.vocabulary import COLORS, REGIONS, RELATIONS
@@ -113,7 +113,7 @@ class SeeAskEnv(gym.Env):
         self.spec_now = self.episodes[self._next % len(self.episodes)]
         self._next += 1
         spec = self.spec_now
-        world = _world(spec.world_seed)
+        world = world_for_seed(spec.world_seed)
         profile = PROFILE_BY_NAME[spec.profile]
         self.instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
         self.user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=self.user_error)

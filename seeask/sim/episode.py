@@ -68,7 +68,7 @@ def paper_episodes(n_episodes: int = 200, seed: int = 0, n_users: int = len(PROF
     specs: list[EpisodeSpec] = []
     scene = 0
     while len(specs) < n_episodes:
-        world = generate_world(seed * 1000 + scene)
+        world = world_for_seed(seed * 1000 + scene)
         rng = np.random.default_rng([seed, scene])
         for u in range(n_users):
             target = str(rng.choice(world.ambiguous_ids))
@@ -81,13 +81,14 @@ def paper_episodes(n_episodes: int = 200, seed: int = 0, n_users: int = len(PROF
 
 
 @lru_cache(maxsize=64)
-def _world(seed: int) -> World:
+def world_for_seed(seed: int) -> World:
+    """The world of a seed, generated once per process."""
     return generate_world(seed)
 
 
 @lru_cache(maxsize=128)
 def _perceived(world_seed: int, noise: str, closed: bool, seed: int) -> Scene:
-    return perceive(_world(world_seed), noise, seed=seed, closed_vocabulary=closed)
+    return perceive(world_for_seed(world_seed), noise, seed=seed, closed_vocabulary=closed)
 
 
 def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Scene:
@@ -108,7 +109,7 @@ def run_episode(
     user_error: float | None = None,
     max_questions: int = 5,
 ) -> EpisodeResult:
-    world = _world(spec.world_seed)
+    world = world_for_seed(spec.world_seed)
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
     user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error)

@@ -24,7 +24,7 @@ import numpy as np
 from seeask.agent import Action
 from seeask.errors import InstructionError
 from seeask.grounding import Grounder
-from seeask.language.expression import Entity, parse_expression
+from seeask.language.expression import parse_expression
 from seeask.sim.world import World
 from seeask.vocabulary import CELL_REGIONS, ITSELF, REGIONS, RELATIONS
 
@@ -217,7 +217,7 @@ class SimulatedUser:
     def _fits(self, expression: str) -> bool:
         """Whether the robot's words fit the target as well as they fit anything on the table."""
         try:
-            fit = self._grounder.likelihood(self._parse(expression))
+            fit = self._grounder.likelihood(parse_expression(expression))
         except InstructionError:
             return False
         return bool(fit[self.target] >= FITS * fit.max() and fit.max() > 0)
@@ -248,7 +248,7 @@ class SimulatedUser:
             if o.category.name == self.world.objects[self.target].category.name
         ]
         try:
-            fit = self._grounder.likelihood(self._parse(description))
+            fit = self._grounder.likelihood(parse_expression(description))
         except InstructionError:
             return False
         rivals = [fit[x] for x in same if x != self.target]
@@ -257,9 +257,6 @@ class SimulatedUser:
     def _true_cell(self) -> str:
         cells = self._grounder.concepts.cells[self.target].ravel()
         return CELL_REGIONS[int(np.argmax(cells))]
-
-    def _parse(self, text: str) -> Entity:
-        return parse_expression(text)
 
     def _choose(self, options: list[str]) -> str:
         return options[int(self.rng.integers(len(options)))]
