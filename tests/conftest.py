@@ -2,16 +2,24 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 import seeask
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+# CI explores the same examples on every run, so a landing never hangs on a lucky draw; locally each
+# run draws new ones (`--hypothesis-seed` reproduces a failure).
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")
