@@ -107,12 +107,14 @@ class Agent:
     @property
     def belief(self) -> dict[str, float]:
         """{object_id: probability}; uniform over the prior before any instruction."""
-        b = self._belief if self._belief is not None else self.scene.prior / self.scene.prior.sum()
-        return dict(zip(self.scene.ids, b.tolist(), strict=True))
+        return dict(zip(self.scene.ids, self.belief_vector.tolist(), strict=True))
 
     @property
     def belief_vector(self) -> np.ndarray:
-        return np.array(list(self.belief.values()))
+        """The belief as an array indexed like ``scene.objects``."""
+        if self._belief is not None:
+            return self._belief.copy()
+        return self.scene.prior / self.scene.prior.sum()
 
     @property
     def questions_asked(self) -> int:

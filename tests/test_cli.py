@@ -89,16 +89,21 @@ def test_missing_scene_file(monkeypatch, capsys, tmp_path):
     assert code == 2 and "no such scene file" in err
 
 
-def test_chat_as_a_new_user_types_it():
-    """A real process on the terminal's stdin: instruction, then free-form answers until the grasp."""
-    typed = "give me the cup\n" + "the blue one in the middle\n" * 6
-    proc = subprocess.run(
+def chat_process(typed: str) -> subprocess.CompletedProcess:
+    """`seeask chat` on the three-cups example as a real process reading ``typed`` from stdin."""
+    return subprocess.run(
         [sys.executable, "-m", "seeask.app.cli", "chat", THREE_CUPS],
         input=typed,
         capture_output=True,
         text=True,
         timeout=300,
     )
+
+
+def test_chat_as_a_new_user_types_it():
+    """A real process on the terminal's stdin: instruction, then free-form answers until the grasp."""
+    typed = "give me the cup\n" + "the blue one in the middle\n" * 6
+    proc = chat_process(typed)
     assert proc.returncode == 0, proc.stderr
     assert "Robot:" in proc.stdout and "grasped cup-blue" in proc.stdout
     assert "Traceback" not in proc.stderr
@@ -106,13 +111,7 @@ def test_chat_as_a_new_user_types_it():
 
 def test_chat_recovers_from_bad_lines_and_reports_early_end():
     typed = "\nhello\ngive me the cup\nasdf qwerty\n"
-    proc = subprocess.run(
-        [sys.executable, "-m", "seeask.app.cli", "chat", THREE_CUPS],
-        input=typed,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    proc = chat_process(typed)
     assert proc.returncode == 2
     assert "the instruction is empty" in proc.stderr and "does not describe an object" in proc.stderr
     assert "could not use 'asdf qwerty'" in proc.stderr

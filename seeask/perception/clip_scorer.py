@@ -16,6 +16,7 @@ or answer costs text encoding only (texts are cached too).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cached_property
 
 import numpy as np
 from PIL import Image
@@ -122,19 +123,26 @@ class ClipScorer:
             self._objects = emb.reshape(len(self.scene), 2, -1)
         return self._objects
 
-    def _similarity(self, prompts: Sequence[str]) -> np.ndarray:
-        """(T, N) mean cosine of each prompt with each object's two proposals."""
-        text = self.clip.encode_texts([f"a photo of {p}" for p in prompts])
+    def _phrase_embeddings(self, phrases: Sequence[str]) -> np.ndarray:
+        """(T, D) text embeddings of "a photo of <phrase>" (cached by the CLIP model)."""
+        return self.clip.encode_texts([f"a photo of {p}" for p in phrases])
+
+    def _similarity(self, text: np.ndarray) -> np.ndarray:
+        """(T, N) mean cosine of each text embedding with each object's two proposals."""
         return np.einsum("td,nkd->tn", text, self.object_embeddings) / 2
+
+    @cached_property
+    def _vocabulary(self) -> tuple[np.ndarray, np.ndarray]:
+        """Embeddings of the household names and their logits on every object, computed once."""
+        text = self._phrase_embeddings(self.vocabulary)
+        return text, self.clip.logit_scale * self._similarity(text)
 
     def match(self, texts: Sequence[str]) -> np.ndarray:
         if not texts:
             return np.zeros((0, len(self.scene)))
-        scale = self.clip.logit_scale
-        query = scale * self._similarity(list(texts))  # (T, N)
-        names = scale * self._similarity(self.vocabulary)  # (V, N)
-        name_text = self.clip.encode_texts([f"a photo of {v}" for v in self.vocabulary])
-        query_text = self.clip.encode_texts([f"a photo of {t}" for t in texts])
+        query_text = self._phrase_embeddings(list(texts))
+        query = self.clip.logit_scale * self._similarity(query_text)  # (T, N)
+        name_text, names = self._vocabulary  # (V, D), (V, N)
         synonym = (query_text @ name_text.T) >= SYNONYM  # (T, V)
         out = np.empty_like(query)
         for t in range(len(texts)):

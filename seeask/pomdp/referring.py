@@ -58,6 +58,7 @@ class ReferringExpressionGenerator:
         self._name_fit = np.stack([name_fit[unique_names.index(name)] for name in names])  # (N, N)
         self._names = names
         self.landmarks = self._short_names()
+        self._described: dict[int, ReferringExpression] = {}
 
     def _short_names(self) -> dict[int, tuple[str, np.ndarray]]:
         """Objects a question can use as landmarks: index -> (short name, fit), e.g. "the bowl"."""
@@ -76,6 +77,12 @@ class ReferringExpressionGenerator:
         return out
 
     def describe(self, target: int) -> ReferringExpression:
+        """The referring expression of object ``target``, built once (questions and the grasp share it)."""
+        if target not in self._described:
+            self._described[target] = self._build(target)
+        return self._described[target]
+
+    def _build(self, target: int) -> ReferringExpression:
         fit = self._name_fit[target].copy()
         chosen: list[_Attributive] = []
         candidates = self._attributives(target)

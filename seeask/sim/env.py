@@ -120,7 +120,8 @@ class SeeAskEnv(gym.Env):
         scene = perceived_scene(spec, self.noise, self.method.closed_vocabulary)
         self.agent = Agent(scene, self.method.config.model_copy(update={"max_questions": self.max_questions}))
         self.answer_text = ""
-        self._slots = {_slot(q): i for i, q in enumerate(self.agent.questions) if _slot(q) is not None}
+        slots = ((_slot(q), i) for i, q in enumerate(self.agent.questions))
+        self._slots = {slot: i for slot, i in slots if slot is not None}
         try:
             self.agent.listen(self.instruction)
         except InstructionError:  # perception saw nothing of the kind named: only "some object" is known
