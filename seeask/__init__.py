@@ -4,7 +4,8 @@ The robot sees the table, grounds the instruction into a belief over objects, an
 question worth most, reads the free-form answer, and asks again or grasps. See docs/design.md.
 """
 
-from seeask.agent import Action, Agent
+from seeask.action import Action
+from seeask.agent import Agent
 from seeask.config import AgentConfig
 from seeask.errors import (
     AnswerError,

@@ -13,12 +13,13 @@ the text, and the belief is always available as {object_id: probability}.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
 
+from seeask.action import Action
 from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
@@ -32,26 +33,6 @@ from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.scene import Scene
 from seeask.vocabulary import REGIONS
-
-
-@dataclass(frozen=True)
-class Action:
-    """What the robot does next: ask a question, point at an object and ask, or grasp."""
-
-    kind: Literal["ask", "point", "grasp"]
-    text: str
-    question: str | None = None  # what_color | is_color | where | is_location | where_relative | ...
-    target: str | None = None  # object grasped, pointed at, or asked about by do_you_mean
-    args: dict[str, Any] = field(default_factory=dict)  # color, location, relation, reference, options
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "kind": self.kind,
-            "text": self.text,
-            "question": self.question,
-            "target": self.target,
-            "args": dict(self.args),
-        }
 
 
 @dataclass(frozen=True)
