@@ -1,0 +1,216 @@
+"""How a simulated user hears the robot: its own reading of a phrase against the table as it really is.
+
+A phrase ("the red mug on the left", "the bowl", "the blue cup behind the plate", "the one between the
+bowl and the fork") is split by the user's own rules into a noun, a colour, place words and at most one
+relation to a landmark, then matched against the true objects: place words rank an object among the
+things the noun names ("the left cup" is the leftmost cup), relations come from true positions. The
+result says whether the phrase names one object, several comparably (the user will ask "which one?"),
+or nothing on the table.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from seeask.sim.user_geometry import Layout
+from seeask.sim.user_lexicon import COLOR_WORDS, heard_categories, nouns
+from seeask.sim.world import World
+
+COMPARABLE = 0.6  # a second object fitting at least this share of the best fit makes a phrase ambiguous
+FITS = 0.5  # below this nothing is named
+
+_RELATION = re.compile(
+    r"\b(to the left of|left of|on the left of|to the right of|right of|on the right of|in front of|"
+    r"behind|at the back of|next to|beside|by|near|close to|between)\b"
+)
+_RELATION_WORD = {
+    "to the left of": "left",
+    "left of": "left",
+    "on the left of": "left",
+    "to the right of": "right",
+    "right of": "right",
+    "on the right of": "right",
+    "in front of": "front",
+    "behind": "behind",
+    "at the back of": "behind",
+    "next to": "next to",
+    "beside": "next to",
+    "by": "next to",
+    "near": "next to",
+    "close to": "next to",
+    "between": "between",
+}
+_PLACES = (
+    (r"\b(leftmost|left)\b", "left"),
+    (r"\b(rightmost|right)\b", "right"),
+    (r"\b(back|backmost|far)\b", "back"),
+    (r"\b(front|frontmost)\b", "front"),
+    (r"\b(middle|centre|center)\b", "middle"),
+)
+_TOWARDS_SPEAKER = (
+    (r"\b(nearest|closest|near|close) (to )?(you|me)\b", "front"),
+    (r"\b(farthest|furthest) (from )?(you|me)\b", "back"),
+)
+_ANY_NOUN = re.compile(r"\b(one|it|that|this|thing|object)\b")
+_QUESTION = re.compile(r"[^.?!]*\?")
+
+
+@dataclass(frozen=True)
+class Phrase:
+    """A referring phrase as the user understood it."""
+
+    noun: str | None  # None: "the one", "it" (any object)
+    color: str | None = None
+    places: tuple[str, ...] = ()
+    relation: str | None = None  # left | right | front | behind | next to | between
+    landmarks: tuple[Phrase, ...] = ()
+    unknown: bool = False  # a noun the user has never heard of
+
+
+@dataclass(frozen=True)
+class Reading:
+    """What a phrase names on the real table."""
+
+    fit: np.ndarray  # (N,) 0..1 per true object
+    named: tuple[int, ...]  # the objects it names comparably, best first; empty: nothing
+
+    @property
+    def unique(self) -> int | None:
+        return self.named[0] if len(self.named) == 1 else None
+
+    @property
+    def ambiguous(self) -> bool:
+        return len(self.named) > 1
+
+
+def question_of(text: str) -> str:
+    """The question sentence of what the robot said, without any notice before it.
+
+    "I can't see a vase. Do you mean the red cup?" -> "Do you mean the red cup?"
+    """
+    questions = _QUESTION.findall(text)
+    return questions[-1].strip() if questions else text.strip()
+
+
+def parse_phrase(text: str) -> Phrase:
+    """The user's own split of a phrase into noun, colour, places and one relation."""
+    words = " " + re.sub(r"[^a-z ]+", " ", text.lower()) + " "
+    for pattern, said in _TOWARDS_SPEAKER:  # "near me" is a place, not a relation to a landmark "me"
+        words = re.sub(pattern, f" {said} ", words)
+    match = _RELATION.search(words)
+    relation, landmarks = None, ()
+    if match:
+        relation = _RELATION_WORD[match.group(1)]
+        rest = words[match.end() :]
+        words = words[: match.start()]
+        if relation == "between" and " and " in rest:
+            first, second = rest.split(" and ", 1)
+            landmarks = (parse_phrase(first), parse_phrase(second))
+        else:
+            landmarks = (parse_phrase(rest),)
+    places = []
+    for pattern, place in _PLACES:
+        if re.search(pattern, words):
+            places.append(place)
+            words = re.sub(pattern, " ", words)
+    color = next((COLOR_WORDS[w] for w in words.split() if w in COLOR_WORDS), None)
+    noun = next((n for n in _nouns() if re.search(rf"\b{n}\b", words)), None)
+    unknown = False
+    if noun is None and not _ANY_NOUN.search(words):
+        content = [w for w in words.split() if w not in _FUNCTION_WORDS and w not in COLOR_WORDS]
+        unknown = bool(content)
+    return Phrase(noun, color, tuple(places), relation, landmarks, unknown)
+
+
+_FUNCTION_WORDS = frozenset(
+    [
+        "the",
+        "a",
+        "an",
+        "on",
+        "in",
+        "at",
+        "of",
+        "to",
+        "is",
+        "it",
+        "its",
+        "side",
+        "table",
+        "edge",
+        "corner",
+        "part",
+        "please",
+        "just",
+    ]
+)
+
+
+@lru_cache(maxsize=1)
+def _nouns() -> tuple[str, ...]:
+    return tuple(nouns())
+
+
+class Reader:
+    """One user's reading of phrases on one true table."""
+
+    def __init__(self, world: World):
+        self.world = world
+        self.layout = Layout(world)
+        self.categories = [o.category.name for o in world.objects]
+        self.colors = [o.color for o in world.objects]
+
+    def read(self, phrase: Phrase | str) -> Reading:
+        if isinstance(phrase, str):
+            phrase = parse_phrase(phrase)
+        fit = self.fit(phrase)
+        best = float(fit.max()) if len(fit) else 0.0
+        if best < FITS:
+            return Reading(fit, ())
+        named = np.flatnonzero(fit >= COMPARABLE * best)
+        return Reading(fit, tuple(int(i) for i in named[np.argsort(-fit[named], kind="stable")]))
+
+    def fit(self, phrase: Phrase) -> np.ndarray:
+        """(N,) how well each true object fits the phrase."""
+        n = len(self.categories)
+        if phrase.unknown:
+            return np.zeros(n)
+        fit = np.ones(n) if phrase.noun is None else heard_categories(phrase.noun, self.categories)
+        if phrase.color is not None:
+            fit = fit * np.where(np.array(self.colors) == phrase.color, 1.0, 0.05)
+        if phrase.places:
+            fit = fit * self._place_fit(fit, phrase.places)
+        if phrase.relation is not None:
+            fit = fit * self._relation_fit(phrase)
+        return fit
+
+    def _place_fit(self, fit: np.ndarray, places: tuple[str, ...]) -> np.ndarray:
+        """Among the things named so far, the left one; a thing alone is checked against the table."""
+        members = np.flatnonzero(fit >= FITS)
+        out = np.zeros(len(fit))
+        if len(members) == 1:
+            i = int(members[0])
+            verdicts = [self.layout.on_table(i, p, places) for p in places]
+            out[i] = 0.2 if False in verdicts else 1.0
+        elif len(members) > 1:
+            out[members] = self.layout.extreme(members, places)
+        return out
+
+    def _relation_fit(self, phrase: Phrase) -> np.ndarray:
+        """Best fit over the landmarks the landmark phrase names (a person tries each one it could be)."""
+        readings = [self.read(p) for p in phrase.landmarks]
+        if not readings or any(not r.named for r in readings):
+            return np.zeros(len(self.categories))
+        if phrase.relation == "between":
+            if len(readings) < 2:
+                return np.zeros(len(self.categories))
+            fits = [self.layout.between(a, b) for a in readings[0].named for b in readings[1].named if a != b]
+        elif phrase.relation == "next to":
+            fits = [self.layout.next_to(y) for y in readings[0].named]
+        else:
+            fits = [self.layout.direction(phrase.relation, y) for y in readings[0].named]
+        return np.max(fits, axis=0) if fits else np.zeros(len(self.categories))
