@@ -117,8 +117,13 @@ def parse_phrase(text: str) -> Phrase:
         if re.search(pattern, words):
             places.append(place)
             words = re.sub(pattern, " ", words)
-    color = next((COLOR_WORDS[w] for w in words.split() if w in COLOR_WORDS), None)
     noun = next((n for n in _nouns() if re.search(rf"\b{n}\b", words)), None)
+    if noun in COLOR_WORDS and re.search(r"\bone\b", words):  # "the orange one": a colour
+        noun = None
+    if noun is not None:  # "the orange orange": the last one is the noun
+        head, _, tail = words.rpartition(f" {noun} ")
+        words = f"{head} {tail}"
+    color = next((COLOR_WORDS[w] for w in words.split() if w in COLOR_WORDS), None)
     unknown = False
     if noun is None and not _ANY_NOUN.search(words):
         content = [w for w in words.split() if w not in _FUNCTION_WORDS and w not in COLOR_WORDS]

@@ -41,8 +41,8 @@ HYPERNYMS: dict[str, tuple[str, ...]] = {
 
 # words a robot (a detector's label set) may use, heard as categories with how well they fit
 HEARD_AS: dict[str, dict[str, float]] = {
-    "cup": {"cup": 1.0, "mug": 0.6, "wine glass": 0.3},
-    "mug": {"mug": 1.0, "cup": 0.6},
+    "cup": {"cup": 1.0, "mug": 0.5, "wine glass": 0.3},
+    "mug": {"mug": 1.0, "cup": 0.5},
     "glass": {"wine glass": 1.0, "cup": 0.3},
     "sports ball": {"ball": 1.0},
     "mouse": {"computer mouse": 1.0},

@@ -6,7 +6,7 @@ each Action from the robot's words and the table as it really is, read with thei
 their own sense of place (``user_language``, ``user_geometry``): a landmark or a "Do you mean ...?" is
 resolved against the true scene, so an ambiguous phrase gets "which one?" and a phrase that names
 nothing gets "I don't see that". A pointing gesture is seen, so a pointed object is known. They never
-read the agent's ids, belief or code; nothing here imports the agent's packages.
+read the agent's belief, its ids or its code; nothing here imports the agent's packages.
 
 Profiles set how people talk: terse or chatty, synonyms and typos, fillers ("uh, yes"), descriptions
 without a yes or no, "I don't know" on a boundary or for a colour they would not name, off-topic

@@ -1,0 +1,542 @@
+"""Simulated users: independent of the agent, they read the robot's words against the true table.
+
+Every expectation here is computed in the test from the world's ground truth (positions, colours,
+categories), never with the users' own reading code.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import seeask
+from seeask.action import Action
+from seeask.sim.users import PROFILES, SimulatedUser, UserProfile
+from seeask.sim.world import TABLE_X, TABLE_Y, World, generate_world
+
+PACKAGE = Path(seeask.__file__).parent
+FORBIDDEN = ("seeask.language", "seeask.grounding", "seeask.perception", "seeask.pomdp", "seeask.agent")
+BY_NAME = {p.name: p for p in PROFILES}
+PEOPLE = [p for p in PROFILES if p.name != "literal"]
+DIRECTIONS = ("left", "right", "front", "behind")
+RELATIVE = ["left", "right", "front", "behind", "itself"]
+
+# -- the test's own reading of answers (not the agent's parser, not the users' code) -----------------
+
+_FILLER = re.compile(r"^(uh|um|well|hmm),?\s+")
+_YES = ("yes", "yeah", "yep", "y", "that's right", "correct", "that's correct")
+_NO = ("no", "nope", "nah", "that's not it")
+_DESCRIPTION = ("the ", "it's the ", "i mean ")
+_UNSURE = ("which", "i'm not sure", "not sure", "there are several", "hmm, i don't know")
+
+
+def classify(reply: str) -> str:
+    """yes | no | other, the way a reader of the transcript would take the reply."""
+    text = _FILLER.sub("", reply.strip().lower())
+    first = re.split(r"[,.!?]", text)[0].strip()
+    if first in _YES or text.startswith(("yes", "yep, ", "yeah, ")):
+        return "yes"
+    if first in _NO or text.startswith(_DESCRIPTION):
+        return "no"
+    return "other"
+
+
+def off_topic(reply: str) -> bool:
+    """The remarks a user makes that answer nothing (profiles allow a few)."""
+    return any(w in reply for w in ("hurry up", "what was the question", "ringing"))
+
+
+def worlds(n: int, start: int = 100) -> list[World]:
+    return [generate_world(seed) for seed in range(start, start + n)]
+
+
+def xy(world: World, i: int) -> np.ndarray:
+    return np.array(world.objects[i].position[:2])
+
+
+def dominant_direction(world: World, i: int, landmark: int) -> tuple[str, float]:
+    """Where object i lies relative to the landmark, and how many degrees that is off the axis."""
+    dx, dy = xy(world, i) - xy(world, landmark)
+    angle = np.degrees(np.arctan2(dy, dx))  # 0 = right, 90 = behind (away from the robot)
+    axes = {"right": 0.0, "behind": 90.0, "left": 180.0, "front": -90.0}
+    off = {d: abs((angle - a + 180) % 360 - 180) for d, a in axes.items()}
+    best = min(off, key=off.get)
+    return best, off[best]
+
+
+# -- independence --------------------------------------------------------------------------------------
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path: Path) -> set[str]:
+    """seeask modules a source file imports (absolute and relative), at any depth in the file."""
+    tree = ast.parse(path.read_text())
+    here = _module_name(path).split(".")
+    package = here if path.name == "__init__.py" else here[:-1]
+    out: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                base = ".".join(package[: len(package) - node.level + 1] + ([base] if base else []))
+            out.add(base)
+            out |= {f"{base}.{a.name}" for a in node.names}  # "from seeask.sim import users"
+    return {m for m in out if m == "seeask" or m.startswith("seeask.")}
+
+
+def import_graph() -> dict[str, set[str]]:
+    modules = {_module_name(p): p for p in PACKAGE.rglob("*.py")}
+    return {name: {m for m in _imports(path) if m in modules} for name, path in modules.items()}
+
+
+def reachable(graph: dict[str, set[str]], start: str) -> dict[str, list[str]]:
+    """Every module reachable from ``start``, each with the import chain that reaches it."""
+    chains = {start: [start]}
+    todo = [start]
+    while todo:
+        module = todo.pop()
+        for dep in graph.get(module, ()):
+            if dep not in chains:
+                chains[dep] = [*chains[module], dep]
+                todo.append(dep)
+    return chains
+
+
+USER_MODULES = sorted(_module_name(p) for p in (PACKAGE / "sim").glob("*.py") if "user" in p.stem)
+
+
+def test_user_modules_exist_and_are_found_by_the_analysis():
+    assert {"seeask.sim.users", "seeask.sim.user_language", "seeask.sim.user_geometry"} <= set(USER_MODULES)
+    graph = import_graph()
+    assert "seeask.sim.world" in reachable(graph, "seeask.sim.users")  # the analysis follows imports
+    assert "seeask.language.answer" in reachable(graph, "seeask.agent")  # and would see a forbidden one
+
+
+@pytest.mark.parametrize("module", USER_MODULES)
+def test_users_never_reach_the_agents_code(module):
+    """Transitively, by the import statements (a package's own __init__ runs too, but is not a choice)."""
+    chains = reachable(import_graph(), module)
+    leaks = {m: " -> ".join(chain) for m, chain in chains.items() if m.startswith(FORBIDDEN) or m == "seeask"}
+    assert not leaks, f"{module} reaches the agent's code: {leaks}"
+    direct = _imports(PACKAGE / "sim" / f"{module.rsplit('.', 1)[1]}.py")
+    assert "seeask.vocabulary" not in direct, f"{module} must use its own vocabulary, not seeask.vocabulary"
+
+
+def test_action_type_stands_alone():
+    assert seeask.Action is Action
+    chains = reachable(import_graph(), "seeask.action")
+    assert set(chains) == {"seeask.action"}
+
+
+# -- words, not ids ----------------------------------------------------------------------------------
+
+
+def _relational_cases(n_worlds: int = 60):
+    """(world, target, landmark, decoy): the landmark's words name it alone; the decoy lies elsewhere."""
+    for world in worlds(n_worlds):
+        names = [o.category.name for o in world.objects]
+        for target_id in world.ambiguous_ids:
+            t = world.index(target_id)
+            for lm, obj in enumerate(world.objects):
+                if lm == t or names.count(obj.category.name) != 1 or obj.category.name in ("cup", "mug"):
+                    continue
+                direction, off = dominant_direction(world, t, lm)
+                if off > 15:
+                    continue
+                for decoy in range(len(world.objects)):
+                    if decoy in (t, lm):
+                        continue
+                    d2, off2 = dominant_direction(world, t, decoy)
+                    if d2 != direction and off2 < 15:
+                        yield world, t, lm, decoy, direction, d2
+                        break
+
+
+def test_a_landmark_is_what_the_words_name_not_the_agents_reference():
+    cases = list(_relational_cases())
+    assert len(cases) >= 20
+    answered = 0
+    for k, (world, t, lm, decoy, direction, decoy_direction) in enumerate(cases[:40]):
+        user = SimulatedUser(world, world.objects[t].id, BY_NAME["formal"], seed=k, error_rate=0.0)
+        name = world.objects[lm].category.name
+        action = Action(
+            "ask",
+            f"Where is it relative to the {name}?",
+            "where_relative",
+            args={"reference": world.objects[decoy].id, "options": RELATIVE},  # the agent meant the decoy
+        )
+        reply = user.reply(action).lower()
+        said = {d for d in DIRECTIONS if re.search(rf"\b{d}\b", reply)}
+        if said:
+            answered += 1
+            assert direction in said and decoy_direction not in said, (reply, direction, decoy_direction)
+        else:
+            assert any(w in reply for w in ("not sure", "which", "don't know")), reply
+    assert answered >= 0.8 * min(len(cases), 40)
+
+
+def test_an_ambiguous_landmark_gets_which_one():
+    asked = 0
+    for world in worlds(40):
+        names = [o.category.name for o in world.objects]
+        for target_id in world.ambiguous_ids:
+            t = world.index(target_id)
+            repeated = {n for n in names if names.count(n) > 1 and n != names[t] and n not in ("cup", "mug")}
+            for name in sorted(repeated):
+                user = SimulatedUser(world, target_id, BY_NAME["casual"], seed=asked, error_rate=0.0)
+                action = Action(
+                    "ask",
+                    f"Where is it relative to the {name}?",
+                    "where_relative",
+                    args={"reference": world.objects[names.index(name)].id, "options": RELATIVE},
+                )
+                reply = user.reply(action).lower()
+                asked += 1
+                assert any(w in reply for w in ("which", "not sure", "several")), reply
+    assert asked >= 5
+
+
+def test_do_you_mean_the_category_with_look_alikes_gets_which_one():
+    n = 0
+    for world in worlds(30):
+        for target_id in world.ambiguous_ids:
+            name = world.objects[world.index(target_id)].category.name
+            if name in ("cup", "mug", "bowl", "plate"):
+                continue
+            for profile in PEOPLE:
+                user = SimulatedUser(world, target_id, profile, seed=n, error_rate=0.0)
+                reply = user.reply(Action("ask", f"Do you mean the {name}?", "do_you_mean", target_id))
+                n += 1
+                if off_topic(reply):
+                    continue
+                assert any(w in reply.lower() for w in ("which", "not sure", "several")), (
+                    profile.name,
+                    reply,
+                )
+    assert n >= 50
+
+
+def test_a_phrase_that_names_nothing_gets_a_no():
+    world = generate_world(7)
+    present = {o.category.name for o in world.objects}
+    absent = next(c for c in ("vase", "clock", "stapler", "toothbrush", "sponge") if c not in present)
+    for k, profile in enumerate(PEOPLE):
+        user = SimulatedUser(world, world.ambiguous_ids[0], profile, seed=k, error_rate=0.0)
+        reply = user.reply(Action("ask", f"Do you mean the {absent}?", "do_you_mean", world.objects[0].id))
+        assert classify(reply) == "no" or "don't see" in reply or "there's no" in reply, reply
+
+
+def test_a_notice_before_the_question_never_changes_the_answer():
+    """The old users failed to strip "Do you mean" after "I can't see a vase." and flipped the answer."""
+    compared = 0
+    for world in worlds(12):
+        for target_id in world.ambiguous_ids[:2]:
+            for k, profile in enumerate(PROFILES):
+                actions = [
+                    Action("ask", f"Do you mean the {o.color} {o.category.name}?", "do_you_mean", o.id)
+                    for o in world.objects[:4]
+                ]
+                actions += [
+                    Action("ask", "Is it red?", "is_color", args={"color": "red", "options": ["yes", "no"]}),
+                    Action(
+                        "ask", "Is it at the back on the left?", "is_location", args={"location": "back left"}
+                    ),
+                    Action(
+                        "ask", "What colour is it?", "what_color", args={"options": ["red", "blue", "green"]}
+                    ),
+                    Action(
+                        "ask",
+                        f"Where is it relative to the {world.objects[0].category.name}?",
+                        "where_relative",
+                        args={"options": RELATIVE},
+                    ),
+                    Action(
+                        "ask",
+                        f"Is it behind the {world.objects[1].category.name}?",
+                        "is_relative",
+                        args={"relation": "behind"},
+                    ),
+                ]
+                plain = SimulatedUser(world, target_id, profile, seed=k)
+                noticed = SimulatedUser(world, target_id, profile, seed=k)
+                for action in actions:
+                    with_notice = Action(
+                        action.kind,
+                        f"I can't see a vase. {action.text}",
+                        action.question,
+                        action.target,
+                        action.args,
+                    )
+                    assert plain.reply(action) == noticed.reply(with_notice), action.text
+                    compared += 1
+    assert compared > 500
+
+
+def test_pointing_is_understood():
+    for k, world in enumerate(worlds(15)):
+        target_id = world.ambiguous_ids[0]
+        other = next(o.id for o in world.objects if o.id != target_id)
+        for profile in PEOPLE:
+            user = SimulatedUser(world, target_id, profile, seed=k, error_rate=0.0)
+            at_target = user.reply(Action("point", "Is it this one?", target=target_id))
+            at_other = user.reply(Action("point", "Is it this one?", target=other))
+            at_nothing = user.reply(Action("point", "Is it this one?", target="false-positive-1"))
+            assert classify(at_target) in ("yes", "other"), at_target
+            assert classify(at_other) in ("no", "other") and classify(at_nothing) in ("no", "other")
+            if not off_topic(at_target) and not off_topic(at_other):
+                assert classify(at_target) == "yes" and classify(at_other) == "no", (at_target, at_other)
+
+
+# -- the literal profile speaks the old users' templates ---------------------------------------------
+
+_OLD_YES = {"yeah", "yep, that one", "yes that one", "that's right"}
+_OLD_NO = {"nope", "no", "nah"}
+_OLD_COLOR = [r"{c}", r"it's {c}", r"the {c} one", r"{c}, I think", r"it is {c}"]
+_OLD_CELLS = {
+    "back left",
+    "at the back on the left",
+    "far left corner",
+    "at the back in the middle",
+    "back, in the middle",
+    "back right",
+    "at the back on the right",
+    "far right corner",
+    "on the left",
+    "left side, in the middle",
+    "in the middle",
+    "in the centre of the table",
+    "on the right",
+    "right side, in the middle",
+    "front left",
+    "at the front on the left",
+    "near me on the left",
+    "at the front in the middle",
+    "front, in the middle",
+    "front right",
+    "at the front on the right",
+    "near me on the right",
+}
+_OLD_REL = r"(to the left of|to the right of|in front of|behind)"
+_OLD_DESCRIPTION = re.compile(
+    rf"the ([a-z]+ one|one on the (left|right)|one ({'|'.join(map(re.escape, _OLD_CELLS))})"
+    rf"|one ({_OLD_REL}|next to) the [a-z ]+)"
+)
+_OLD_INSTRUCTION = re.compile(
+    r"^(give me|pick up|can you hand me|I want|could you pass me) (?P<p>.+)$|^(?P<q>.+), please$"
+)
+
+
+def _is_old_reply(reply: str) -> bool:
+    if reply in _OLD_YES | _OLD_NO | {"I'm not sure", "I don't know which one you mean"}:
+        return True
+    if reply in _OLD_CELLS or reply in {"that's the one", "it is that one", "yes, that one itself"}:
+        return True
+    no, _, rest = reply.partition(", ")
+    if no in _OLD_NO and _OLD_DESCRIPTION.fullmatch(rest):
+        return True
+    if any(re.fullmatch(t.format(c="[a-z]+"), reply) for t in _OLD_COLOR):
+        return True
+    return bool(re.fullmatch(rf"(it's )?{_OLD_REL} it(, I'd say)?", reply))
+
+
+def test_the_literal_profile_speaks_the_old_templates():
+    literal = BY_NAME["literal"]
+    replies = set()
+    for k, world in enumerate(worlds(25)):
+        for target_id in world.ambiguous_ids[:2]:
+            user = SimulatedUser(world, target_id, literal, seed=k)
+            for kind in ("self", "relational", "category"):
+                m = _OLD_INSTRUCTION.match(user.instruction(kind))
+                assert m, user.instruction(kind)
+                phrase = m.group("p") or m.group("q")
+                assert re.fullmatch(rf"the ([a-z ]+|[a-z]+ one)( ({_OLD_REL}|next to) the [a-z ]+)?", phrase)
+            t = world.index(target_id)
+            for o in world.objects:
+                replies.add(
+                    user.reply(
+                        Action("ask", f"Do you mean the {o.color} {o.category.name}?", "do_you_mean", o.id)
+                    )
+                )
+                replies.add(user.reply(Action("point", "Is it this one?", target=o.id)))
+            replies.add(
+                user.reply(
+                    Action(
+                        "ask",
+                        "What colour is it?",
+                        "what_color",
+                        args={"options": ["red", world.objects[t].color]},
+                    )
+                )
+            )
+            replies.add(
+                user.reply(
+                    Action(
+                        "ask", "Where is it on the table?", "where", args={"options": ["back left", "centre"]}
+                    )
+                )
+            )
+            lm = next(i for i in range(len(world.objects)) if i != t)
+            replies.add(
+                user.reply(
+                    Action(
+                        "ask",
+                        f"Where is it relative to the {world.objects[lm].category.name}?",
+                        "where_relative",
+                        args={"options": RELATIVE},
+                    )
+                )
+            )
+    odd = sorted(r for r in replies if not _is_old_reply(r))
+    assert not odd, odd
+    assert len(replies) >= 15  # and they vary, as the old users did
+
+
+# -- truthful at error rate 0, wrong at the rate asked ------------------------------------------------
+
+
+def _table_truth(world: World, t: int, place: str) -> bool | None:
+    """The test's own thirds of the real table; None within 4 cm of an edge (the test will not judge)."""
+    x, y = xy(world, t)
+    x3, y3 = (TABLE_X[1] - TABLE_X[0]) / 3, (TABLE_Y[1] - TABLE_Y[0]) / 3
+    edge = {
+        "left": TABLE_X[0] + x3 - x,
+        "right": x - (TABLE_X[1] - x3),
+        "front": TABLE_Y[0] + y3 - y,
+        "back": y - (TABLE_Y[1] - y3),
+    }[place]
+    return None if abs(edge) < 0.04 else edge > 0
+
+
+def _group_truth(world: World, t: int, place: str) -> bool | None:
+    """Is it the leftmost (etc.) of its kind? None when a look-alike is within 10 cm of as far."""
+    kin = [i for i, o in enumerate(world.objects) if o.category == world.objects[t].category]
+    axis = {"left": (-1, 0), "right": (1, 0), "front": (0, -1), "back": (0, 1)}[place]
+    v = {i: float(xy(world, i) @ np.array(axis)) for i in kin}
+    others = [v[i] for i in kin if i != t]
+    if abs(v[t] - max(others)) < 0.10:
+        return None
+    return v[t] > max(others)
+
+
+def _yes_no_answers(error_rate: float, n_worlds: int):
+    """(truth, reply) for is_color, is_location and do_you_mean over many worlds and every profile."""
+    out = []
+    for k, world in enumerate(worlds(n_worlds)):
+        pairs = [(o.color, o.category.name) for o in world.objects]
+        for target_id in world.ambiguous_ids:
+            t = world.index(target_id)
+            for profile in PROFILES:
+                user = SimulatedUser(world, target_id, profile, seed=k, error_rate=error_rate)
+                for color in ("red", "blue", "green", "yellow", world.objects[t].color):
+                    action = Action("ask", f"Is it {color}?", "is_color", args={"color": color})
+                    out.append(("color", world.objects[t].color == color, user.reply(action)))
+                for place in ("left", "right", "front", "back"):
+                    frame = _group_truth if profile.frame == "group" else _table_truth
+                    truth = frame(world, t, place)
+                    words = {
+                        "left": "on the left",
+                        "right": "on the right",
+                        "front": "at the front",
+                        "back": "at the back",
+                    }[place]
+                    reply = user.reply(
+                        Action("ask", f"Is it {words}?", "is_location", args={"location": place})
+                    )
+                    if truth is not None:
+                        out.append(("location", truth, reply))
+                for i, (color, name) in enumerate(pairs):
+                    if pairs.count((color, name)) == 1 and name not in ("cup", "mug"):
+                        action = Action(
+                            "ask", f"Do you mean the {color} {name}?", "do_you_mean", world.objects[i].id
+                        )
+                        out.append(("mean", i == t, user.reply(action)))
+    return out
+
+
+def test_with_error_rate_zero_every_yes_or_no_is_true():
+    answers = _yes_no_answers(0.0, 25)
+    judged = [(kind, truth, classify(r), r) for kind, truth, r in answers]
+    wrong = [(kind, truth, r) for kind, truth, c, r in judged if c != "other" and (c == "yes") != truth]
+    assert not wrong, wrong[:10]
+    for kind in ("color", "location", "mean"):
+        of_kind = [c for k, _, c, _ in judged if k == kind]
+        assert len(of_kind) > 100 and sum(c == "other" for c in of_kind) / len(of_kind) < 0.15, kind
+
+
+def test_error_rate_flips_that_share_of_answers():
+    answers = _yes_no_answers(0.2, 12)
+    judged = [(truth, classify(r)) for kind, truth, r in answers if kind == "color"]
+    decided = [(truth, c) for truth, c in judged if c != "other"]
+    flips = sum((c == "yes") != truth for truth, c in decided) / len(decided)
+    sd = np.sqrt(0.2 * 0.8 / len(decided))
+    assert len(decided) > 400 and abs(flips - 0.2) < 4 * sd, (flips, len(decided))
+
+
+# -- they talk like people, at their profile's rates ------------------------------------------------------
+
+
+def _edit_distance(a: str, b: str) -> int:
+    row = list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        prev, row[0] = row[0], i
+        for j, cb in enumerate(b, 1):
+            prev, row[j] = row[j], min(row[j] + 1, row[j - 1] + 1, prev + (ca != cb))
+    return row[-1]
+
+
+def _category_instructions(profile: UserProfile, names: set[str], n_worlds: int = 150):
+    out = []
+    for world in worlds(n_worlds, start=2000):
+        for target_id in world.ambiguous_ids:
+            name = world.objects[world.index(target_id)].category.name
+            if name in names:
+                for seed in range(4):
+                    out.append(
+                        (name, SimulatedUser(world, target_id, profile, seed=seed).instruction("category"))
+                    )
+    return out
+
+
+def test_typos_appear_at_the_profiles_rate():
+    hurried = BY_NAME["hurried"]
+    plain = {"banana", "carrot", "stapler", "scissors", "sponge", "lemon", "bottle", "toothbrush", "apple"}
+    said = _category_instructions(hurried, plain)
+    missing = [(name, text) for name, text in said if name not in text]
+    rate = len(missing) / len(said)
+    sd = np.sqrt(hurried.typo_rate * (1 - hurried.typo_rate) / len(said))
+    assert len(said) > 150 and abs(rate - hurried.typo_rate) < 4 * sd, (rate, len(said))
+    for name, text in missing:  # each one a slip of a letter or two, not another word
+        assert min(_edit_distance(name, w) for w in re.findall(r"[a-z]+", text.lower())) <= 2, text
+
+
+def test_synonyms_appear_at_the_profiles_rate_and_the_literal_user_never_uses_one():
+    casual = BY_NAME["casual"]
+    has_synonyms = {"cell phone", "donut", "teddy bear", "book", "plate"}
+    said = _category_instructions(casual, has_synonyms)
+    other_word = sum(name not in text for name, text in said) / len(said)
+    expected = 1 - (1 - casual.synonym_rate) * (1 - casual.typo_rate)
+    sd = np.sqrt(expected * (1 - expected) / len(said))
+    assert len(said) > 100 and abs(other_word - expected) < 4 * sd, (other_word, expected, len(said))
+    literal = _category_instructions(BY_NAME["literal"], has_synonyms, n_worlds=60)
+    assert literal and all(name in text for name, text in literal)
+
+
+def test_profiles_and_bad_arguments():
+    assert len(PEOPLE) >= 10 and len({p.name for p in PROFILES}) == len(PROFILES)
+    world = generate_world(1)
+    with pytest.raises(ValueError, match="instruction kind"):
+        SimulatedUser(world, world.ambiguous_ids[0], PROFILES[0]).instruction("rude")
+    with pytest.raises(ValueError, match="not in world"):
+        SimulatedUser(world, "unicorn-1", PROFILES[0])
+    with pytest.raises(ValueError, match="error_rate"):
+        SimulatedUser(world, world.ambiguous_ids[0], PROFILES[0], error_rate=1.5)
