@@ -324,9 +324,10 @@ class SimulatedUser:
             others = [i for i in self._kin if i != self.target]
             if others:
                 return self._describe(int(self._choose(others))) or self._choose(CANNOT_TELL)
-        if p.frame == "table" or len(self._kin) < 2:
-            return self._table_place() or self._choose(CANNOT_TELL)
-        return self._describe(self.target, kinds=("location", "relation")) or self._choose(CANNOT_TELL)
+        among_kin = self._describe(self.target, ("location", "relation")) if len(self._kin) > 1 else None
+        on_table = self._table_place()
+        first, second = (on_table, among_kin) if p.frame == "table" else (among_kin, on_table)
+        return first or second or self._choose(CANNOT_TELL)  # on a boundary, with nothing else to say
 
     def _is_location(self, places: tuple[str, ...]) -> str:
         if not places:
@@ -478,8 +479,7 @@ class SimulatedUser:
             said = self._choose(GROUP_PLACES[place])
             return [(said, said)]
         if kind == "relation":
-            words = self._relation_words(i=i)
-            return [(f"the one {words}", f"the one {words}")] if words else []
+            return [(f"the one {words}", f"the one {words}") for words in self._relations(i)]
         raise ValueError(f"unknown kind of description {kind!r}")
 
     def _group_place(self, i: int | None = None) -> tuple[str, ...] | None:
@@ -497,36 +497,39 @@ class SimulatedUser:
         return None
 
     def _relation_words(self, i: int | None = None, prefer_ambiguous: bool = False) -> str | None:
-        """ "next to the bowl" / "behind the red plate": a true relation to a landmark the user can name."""
-        i = self.target if i is None else i
+        """The relation an instruction names; ``prefer_ambiguous``: one that is true of a look-alike too."""
+        options = self._relations(self.target if i is None else i, prefer_ambiguous)
+        return options[0] if options else None
+
+    def _relations(self, i: int, prefer_ambiguous: bool = False) -> list[str]:
+        """ "next to the bowl", "behind the red plate", "between the bowl and the fork": true relations to
+        landmarks the user can name, the clearest first."""
         layout = self.reader.layout
+        named = {y: name for y in range(len(layout)) if y != i and (name := self._landmark_name(y))}
         options = []
-        for y in range(len(self.world.objects)):
-            if y == i:
-                continue
-            name = self._landmark_name(y)
-            if name is None:
-                continue
+        for y, name in named.items():
             for rel in DIRECTIONS:
                 fit = float(layout.direction(rel, y)[i])
                 if fit >= 0.75:
                     template = (
                         LITERAL_RELATION[rel] if self.profile.literal else self._choose(SAID_DIRECTION[rel])
                     )
-                    options.append((rel, y, fit, template.format(x=name)))
+                    options.append((layout.direction(rel, y), fit, template.format(x=name)))
             if layout.next_to(y)[i] >= 0.9:
-                options.append(("next to", y, 0.9, f"next to {name}"))
-        if not options:
-            return None
+                options.append((layout.next_to(y), 0.9, f"next to {name}"))
+        if not self.profile.literal:
+            pairs = [(a, b) for a in named for b in named if a < b]
+            for a, b in pairs:
+                between = layout.between(a, b)
+                if between[i] >= 0.8:
+                    options.append((between, 0.85, f"between {named[a]} and {named[b]}"))
         kin = [k for k in self._kin if k != i] if i == self.target else []
 
-        def also_true(option) -> bool:
-            rel, y, _, _ = option
-            fits = layout.next_to(y) if rel == "next to" else layout.direction(rel, y)
-            return any(fits[k] >= 0.5 for k in kin)
+        def also_true(fits: np.ndarray) -> bool:
+            return prefer_ambiguous and any(fits[k] >= 0.5 for k in kin)
 
-        options.sort(key=lambda o: (also_true(o) if prefer_ambiguous else False, o[2]), reverse=True)
-        return options[0][3]
+        options.sort(key=lambda o: (also_true(o[0]), o[1]), reverse=True)
+        return [words for _, _, words in options]
 
     def _landmark_name(self, y: int) -> str | None:
         """ "the bowl" or "the red bowl": the shortest name that the user's own reading pins on ``y``."""
