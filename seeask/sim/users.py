@@ -235,7 +235,9 @@ class SimulatedUser:
             ]
             if fair:
                 return self._choose(fair)
-        return f"{self._choose(['the', 'the', 'a'])} {self._noun()}"
+        noun = self._noun()
+        article = self._choose(["the", "the", "an" if noun[:1] in "aeiou" else "a"])
+        return f"{article} {noun}"
 
     def _self_phrase(self) -> str:
         form = self.rng.choice(["name", "color", "place", "color one"], p=[0.3, 0.35, 0.2, 0.15])
@@ -327,7 +329,8 @@ class SimulatedUser:
         among_kin = self._describe(self.target, ("location", "relation")) if len(self._kin) > 1 else None
         on_table = self._table_place()
         first, second = (on_table, among_kin) if p.frame == "table" else (among_kin, on_table)
-        return first or second or self._choose(CANNOT_TELL)  # on a boundary, with nothing else to say
+        # with no words for its place, a person says what it looks like, or that they cannot tell
+        return first or second or self._describe(self.target) or self._choose(CANNOT_TELL)
 
     def _is_location(self, places: tuple[str, ...]) -> str:
         if not places:
