@@ -82,10 +82,6 @@ class Reading:
     def unique(self) -> int | None:
         return self.named[0] if len(self.named) == 1 else None
 
-    @property
-    def ambiguous(self) -> bool:
-        return len(self.named) > 1
-
 
 def question_of(text: str) -> str:
     """The question sentence of what the robot said, without any notice before it.

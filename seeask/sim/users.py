@@ -296,7 +296,7 @@ class SimulatedUser:
         if reading.unique == self.target:
             return self._yes_no(True, about=self.target)
         if self.target in reading.named and not self.profile.literal:  # it could be, it could be another
-            return self._which(reading, words)
+            return self._which(words)
         if not reading.named and not self.profile.literal:
             return self._not_there(words)
         about = reading.named[0] if reading.named else None
@@ -410,7 +410,8 @@ class SimulatedUser:
             return None
         return "the other one" if self.rng.random() < 0.5 else None
 
-    def _which(self, reading: Reading, words: str) -> str:
+    def _which(self, words: str) -> str:
+        """ "which one?" to a phrase that fits the target and a look-alike, maybe with what they mean."""
         phrase = parse_phrase(words)
         answer = self._choose(WHICH).format(n=phrase.noun or "one")
         if self.rng.random() < self.profile.verbosity:
@@ -450,11 +451,8 @@ class SimulatedUser:
 
     # -- descriptions that single an object out, checked with the user's own reading -------------------
 
-    def describe_target(self) -> str | None:
-        """A truthful description that singles the target out among its look-alikes, in the user's words."""
-        return self._describe(self.target)
-
     def _describe(self, i: int, kinds: tuple[str, ...] | None = None) -> str | None:
+        """Words that single object ``i`` out on the table (checked with the user's own reading), or None."""
         name = self.world.objects[i].category.name
         for kind in kinds or self.profile.prefers:
             for check, said in self._candidates(i, kind):
