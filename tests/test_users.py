@@ -12,9 +12,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import seeask
 from seeask.action import Action
+from seeask.sim.catalogue import CATALOGUE
+from seeask.sim.user_language import parse_phrase
 from seeask.sim.users import PROFILES, SimulatedUser, UserProfile
 from seeask.sim.world import TABLE_X, TABLE_Y, World, generate_world
 
@@ -540,3 +544,53 @@ def test_profiles_and_bad_arguments():
         SimulatedUser(world, "unicorn-1", PROFILES[0])
     with pytest.raises(ValueError, match="error_rate"):
         SimulatedUser(world, world.ambiguous_ids[0], PROFILES[0], error_rate=1.5)
+
+
+# -- the users' own phrase reading, as a property ---------------------------------------------------------
+
+_NOUNS = sorted(c.name for c in CATALOGUE)
+_COLOURS = ["red", "orange", "yellow", "green", "blue", "purple", "pink", "brown", "black", "white", "grey"]
+_PLACE_WORDS = {
+    "": set(),
+    "on the left": {"left"},
+    "at the back on the right": {"back", "right"},
+    "nearest to you": {"front"},
+    "in the middle": {"middle"},
+    "at the front on the left": {"front", "left"},
+}
+_RELATION_WORDS = {
+    "to the left of": "left",
+    "right of": "right",
+    "in front of": "front",
+    "behind": "behind",
+    "next to": "next to",
+}
+
+
+@given(
+    noun=st.sampled_from(_NOUNS),
+    colour=st.sampled_from(["", *_COLOURS]),
+    place=st.sampled_from(sorted(_PLACE_WORDS)),
+    relation=st.sampled_from(["", *_RELATION_WORDS, "between"]),
+    landmarks=st.lists(
+        st.tuples(st.sampled_from(["", *_COLOURS]), st.sampled_from(_NOUNS)), min_size=2, max_size=2
+    ),
+)
+def test_a_phrase_is_split_into_the_parts_it_was_made_of(noun, colour, place, relation, landmarks):
+    def named(c: str, n: str) -> str:
+        return f"the {c + ' ' if c else ''}{n}"
+
+    text = " ".join(w for w in (named(colour, noun), place) if w)
+    if relation == "between":
+        text += f" between {named(*landmarks[0])} and {named(*landmarks[1])}"
+    elif relation:
+        text += f" {relation} {named(*landmarks[0])}"
+    phrase = parse_phrase(text)
+    grey = {"grey": "gray"}
+    assert (phrase.noun, phrase.color) == (noun, grey.get(colour, colour) or None), text
+    assert set(phrase.places) == _PLACE_WORDS[place], text
+    expected_relation = {"": None, "between": "between", **_RELATION_WORDS}[relation]
+    assert phrase.relation == expected_relation, text
+    for (c, n), landmark in zip(landmarks, phrase.landmarks, strict=False):
+        assert (landmark.noun, landmark.color) == (n, grey.get(c, c) or None), text
+    assert len(phrase.landmarks) == {"": 0, "between": 2}.get(relation, 1)

@@ -113,12 +113,15 @@ def parse_phrase(text: str) -> Phrase:
         if re.search(pattern, words):
             places.append(place)
             words = re.sub(pattern, " ", words)
-    noun = next((n for n in _nouns() if re.search(rf"\b{n}\b", words)), None)
-    if noun in COLOR_WORDS and re.search(r"\bone\b", words):  # "the orange one": a colour
-        noun = None
-    if noun is not None:  # "the orange orange": the last one is the noun
-        head, _, tail = words.rpartition(f" {noun} ")
-        words = f"{head} {tail}"
+    # the head noun comes last ("the orange apple"); of nouns ending there, the longest ("wine glass")
+    found = [(m.end(), len(n), n, m.start()) for n in _nouns() for m in re.finditer(rf"\b{n}\b", words)]
+    noun = None
+    if found:
+        end, _, noun, start = max(found)
+        if noun in COLOR_WORDS and re.search(r"\bone\b", words):  # "the orange one": a colour
+            noun = None
+        else:
+            words = words[:start] + words[end:]
     color = next((COLOR_WORDS[w] for w in words.split() if w in COLOR_WORDS), None)
     unknown = False
     if noun is None and not _ANY_NOUN.search(words):
