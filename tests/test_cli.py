@@ -117,3 +117,56 @@ def test_chat_recovers_from_bad_lines_and_reports_early_end():
     assert "could not use 'asdf qwerty'" in proc.stderr
     assert proc.stderr.strip().splitlines()[-1] == "error: input ended before the robot grasped anything"
     assert "Traceback" not in proc.stderr
+
+
+def run_process(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        stdin=subprocess.DEVNULL,
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "names"),
+    [
+        ((), "Usage:"),
+        (("ground",), "give a scene file and the instruction"),
+        (("ground", THREE_CUPS), "give a scene file and the instruction"),
+        (("chat", THREE_CUPS, "--show-beliefs"), "No such option: --show-beliefs"),
+        (("demo", "--port", "abc"), "Invalid value for '--port'"),
+        (("chat", THREE_CUPS, "--max-questions", "-1"), "Invalid value for '--max-questions'"),
+        (("bench", "nonsense"), "No such command 'nonsense'"),
+    ],
+)
+def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):
+    done = run_process(*args)
+    output = done.stdout + done.stderr
+    assert done.returncode == 2, output
+    assert "Traceback" not in output, output
+    assert names in output, output
+    assert "Usage:" in output, output
+
+
+def test_an_unquoted_instruction_is_joined(monkeypatch, capsys):
+    code, out, _ = run_main(
+        monkeypatch, capsys, "ground", THREE_CUPS, "the", "cup", "left", "of", "the", "bowl"
+    )
+    assert code == 0
+    rows = [line for line in out.splitlines() if "│" in line]
+    assert rows[0].split()[0] == "cup-red"  # the most likely object heads the table
+
+
+def test_help_shows_no_type_placeholders_for_flags():
+    done = run_process("chat", "--help")
+    assert done.returncode == 0
+    assert "<bool>" not in done.stdout and "--show-belief" in done.stdout
+
+
+def test_error_messages_keep_their_brackets(tmp_path):
+    bad = {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3]}]}
+    done = run_process("ground", write(tmp_path, json.dumps(bad)), "the cup")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "[x0, y0, x1, y1]" in done.stderr, done.stderr

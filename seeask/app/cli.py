@@ -17,8 +17,10 @@ from rich.console import Console
 
 from seeask.errors import SeeAskError
 
+# Plain click help (no Rich panels): Rich's help shows a <bool> type beside every flag and eats [brackets].
 app = typer.Typer(
     add_completion=False,
+    rich_markup_mode=None,
     no_args_is_help=True,
     help="SeeAsk: ground an ambiguous instruction, ask what is worth asking, grasp.",
 )
@@ -60,10 +62,14 @@ def _perceive(
 
 @app.command()
 def ground(
-    scene_or_text: Annotated[
-        str, typer.Argument(metavar="[SCENE] TEXT", help="Scene JSON file, then the text.")
-    ],
-    text: Annotated[str | None, typer.Argument(show_default=False, help="The instruction.")] = None,
+    words: Annotated[
+        list[str] | None,
+        typer.Argument(
+            metavar="SCENE TEXT",
+            show_default=False,
+            help="The scene JSON file, then the instruction (quotes optional); only the text with --image.",
+        ),
+    ] = None,
     image: Annotated[
         Path | None, typer.Option(help="Perceive this photo instead of reading a scene.")
     ] = None,
@@ -78,17 +84,17 @@ def ground(
     from seeask.grounding import ground as ground_text
 
     if image is not None:
-        if text is not None:
-            raise SeeAskError(
-                "with --image give only the text, e.g. seeask ground --image photo.jpg 'the red cup'"
-            )
-        text = scene_or_text
+        text = " ".join(words or [])
         perception = _perceive(image, text, detector, clip, device, threshold)
         loaded, scorer = perception.scene, perception.scorer
     else:
-        if text is None:
-            raise SeeAskError("give a scene file and a text, or --image and a text")
-        loaded, scorer = _load_scene(Path(scene_or_text)), None
+        if words is None or len(words) < 2:
+            raise typer.BadParameter(
+                "give a scene file and the instruction, e.g. seeask ground scene.json 'the red cup'",
+                param_hint="'SCENE TEXT'",
+            )
+        text = " ".join(words[1:])
+        loaded, scorer = _load_scene(Path(words[0])), None
     probs = ground_text(loaded, text, scorer=scorer, viewpoint=_viewpoint(viewpoint))
     if as_json:
         print(json.dumps(probs, indent=2))
@@ -139,7 +145,7 @@ def chat(
         Path | None, typer.Option(help="Perceive this photo instead of reading a scene.")
     ] = None,
     viewpoint: ViewpointOpt = "robot",
-    max_questions: Annotated[int, typer.Option(help="Most questions before grasping.")] = 5,
+    max_questions: Annotated[int, typer.Option(min=0, help="Most questions before grasping.")] = 5,
     pointing: Annotated[bool, typer.Option(help="Allow pointing at an object.")] = True,
     show_belief: Annotated[bool, typer.Option(help="Print the belief after every turn.")] = False,
     detector: DetectorOpt = None,
@@ -318,23 +324,14 @@ def _int_list(text: str) -> list[int]:
 
 
 def main() -> None:
-    """Entry point: run the app, turning SeeAsk errors into one line and exit status 2."""
+    """Entry point: click's own usage errors (a usage line, one error line, exit 2); SeeAsk errors as one
+    ``error:`` line with exit status 2; never a traceback for a mistake a user can make."""
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     try:
-        app(standalone_mode=False)
+        app()
     except SeeAskError as exc:
-        err_console.print(f"error: {exc}", highlight=False, soft_wrap=True)
+        err_console.print(f"error: {exc}", highlight=False, soft_wrap=True, markup=False)
         sys.exit(2)
-    except (typer.Abort, KeyboardInterrupt):
-        err_console.print("error: interrupted")
-        sys.exit(130)
-    except Exception as exc:  # click usage errors arrive here in non-standalone mode
-        import click
-
-        if isinstance(exc, click.ClickException):
-            exc.show()
-            sys.exit(exc.exit_code)
-        raise
 
 
 if __name__ == "__main__":
