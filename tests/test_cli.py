@@ -109,14 +109,46 @@ def test_chat_as_a_new_user_types_it():
     assert "Traceback" not in proc.stderr
 
 
-def test_chat_recovers_from_bad_lines_and_reports_early_end():
+def test_chat_recovers_from_bad_lines_and_ends_politely_when_input_ends():
     typed = "\nhello\ngive me the cup\nasdf qwerty\n"
     proc = chat_process(typed)
-    assert proc.returncode == 2
+    assert proc.returncode == 0
     assert "the instruction is empty" in proc.stderr and "does not describe an object" in proc.stderr
     assert "could not use 'asdf qwerty'" in proc.stderr
-    assert proc.stderr.strip().splitlines()[-1] == "error: input ended before the robot grasped anything"
+    assert proc.stdout.strip().endswith("Goodbye.")
     assert "Traceback" not in proc.stderr
+
+
+def test_chat_commands_help_new_and_quit():
+    typed = "help\ngive me the cup\nnew\ngive me the cup left of the bowl\nquit\n"
+    proc = chat_process(typed)
+    assert proc.returncode == 0, proc.stderr
+    assert "Commands:" in proc.stdout
+    _, second = proc.stdout.split("Starting over on the same scene.")
+    assert "Robot:" in second and proc.stdout.strip().endswith("Goodbye.")
+
+
+def test_chat_on_a_pseudo_terminal_as_a_person_types_it():
+    pexpect = pytest.importorskip("pexpect")
+    child = pexpect.spawn(
+        sys.executable,
+        ["-m", "seeask.app.cli", "chat", THREE_CUPS, "--max-questions", "0"],
+        encoding="utf-8",
+        timeout=120,
+    )
+    child.expect_exact("You (instruction): ")
+    child.sendline("help")
+    child.expect_exact("Commands:")
+    child.expect_exact("You (instruction): ")
+    child.sendline("give me the green cup")
+    child.expect_exact("grasped cup-green")
+    child.expect_exact("You (instruction): ")
+    child.sendeof()  # Ctrl-D
+    child.expect_exact("Goodbye.")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert "Traceback" not in child.before
 
 
 def run_process(*args: str) -> subprocess.CompletedProcess:

@@ -154,47 +154,93 @@ def chat(
     threshold: ThresholdOpt = 0.1,
 ) -> None:
     """A dialogue on the terminal: type the instruction, then answer the robot until it grasps."""
-    from seeask.agent import Agent
-    from seeask.app.show import belief_table, scene_summary
     from seeask.config import AgentConfig
 
     if (scene is None) == (image is None):
         raise SeeAskError("give a scene file or --image photo.jpg (one of them)")
     config = AgentConfig(viewpoint=_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing)
-    loaded = agent = None
+    session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold))
     if scene is not None:
-        loaded = _load_scene(scene)
-        agent = Agent(loaded, config)
-        console.print(scene_summary(loaded))
-    action = None
-    while action is None:
-        text = _read("You (instruction): ")
-        try:
-            if agent is None:  # perceive with the instruction's nouns among the queries
-                perception = _perceive(image, text, detector, clip, device, threshold)
-                loaded = perception.scene
-                agent = Agent(loaded, config, scorer=perception.scorer)
-                console.print(scene_summary(loaded))
-            action = agent.instruct(text)
-        except SeeAskError as exc:
-            if agent is None:
-                raise
-            err_console.print(f"[yellow]{exc}[/]", soft_wrap=True)
-    while True:
-        if show_belief:
-            console.print(belief_table(loaded, agent.belief))
-        if action.kind == "grasp":
-            console.print(f"[bold green]Robot:[/] {action.text}  [dim](grasped {action.target})[/]")
-            return
-        pointed = f"  [dim](pointing at {action.target})[/]" if action.kind == "point" else ""
-        console.print(f"[bold cyan]Robot:[/] {action.text}{pointed}")
+        session.start(_load_scene(scene))
+    console.print("[dim]Type help for what you can say; quit or Ctrl-D to leave.[/]")
+    try:
         while True:
-            reply = _read("You: ")
             try:
-                action = agent.answer(reply)
-                break
+                session.dialogue()
+            except _Restart:
+                console.print("[dim]Starting over on the same scene.[/]")
+    except _EndChat:
+        console.print("Goodbye.")
+
+
+CHAT_HELP = """\
+Tell the robot what you want, as you would a person: "give me the cup", "the red mug on the left".
+Then answer its questions in your own words: "yes", "no, the blue one", "the one behind the bowl",
+"I'm not sure". "what?" makes it repeat the question.
+Commands: help (this text), new or restart (a new instruction on the same scene), quit or exit (leave;
+Ctrl-D and Ctrl-C too)."""
+
+
+class _EndChat(Exception):
+    """The user left (quit, exit, Ctrl-D, Ctrl-C)."""
+
+
+class _Restart(Exception):
+    """The user asked for a new instruction on the same scene."""
+
+
+class _ChatSession:
+    """One terminal conversation: instructions and answers until the user leaves; the scene stays."""
+
+    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple):
+        self.config = config
+        self.show_belief = show_belief
+        self.image = image
+        self.perception_options = perception_options
+        self.scene = self.agent = None
+
+    def start(self, scene, scorer=None) -> None:
+        from seeask.agent import Agent
+        from seeask.app.show import scene_summary
+
+        self.scene = scene
+        self.agent = Agent(scene, self.config, scorer=scorer)
+        console.print(scene_summary(scene))
+
+    def dialogue(self) -> None:
+        """One instruction, the questions and answers, and the grasp."""
+        from seeask.app.show import belief_table
+
+        action = None
+        while action is None:
+            text = _read("You (instruction): ")
+            try:
+                if self.agent is None:  # perceive with the instruction's nouns among the queries
+                    perception = _perceive(self.image, text, *self.perception_options)
+                    self.start(perception.scene, perception.scorer)
+                with console.status("Thinking (the first time loads the language models)..."):
+                    action = self.agent.instruct(text)
             except SeeAskError as exc:
-                err_console.print(f"[yellow]{exc}[/]", soft_wrap=True)
+                if self.agent is None:
+                    raise
+                err_console.print(str(exc), style="yellow", soft_wrap=True, markup=False)
+        while True:
+            if self.show_belief:
+                console.print(belief_table(self.scene, self.agent.belief))
+            if action.kind == "grasp":
+                console.print(f"[bold green]Robot:[/] {action.text}  [dim](grasped {action.target})[/]")
+                console.print("[dim]Say another instruction, or quit.[/]")
+                return
+            pointed = f"  [dim](pointing at {action.target})[/]" if action.kind == "point" else ""
+            console.print(f"[bold cyan]Robot:[/] {action.text}{pointed}")
+            while True:
+                reply = _read("You: ")
+                try:
+                    with console.status("Thinking..."):
+                        action = self.agent.answer(reply)
+                    break
+                except SeeAskError as exc:
+                    err_console.print(str(exc), style="yellow", soft_wrap=True, markup=False)
 
 
 @app.command()
@@ -232,10 +278,21 @@ def sim_render(
 
 
 def _read(prompt: str) -> str:
-    try:
-        return input(prompt)
-    except EOFError:
-        raise SeeAskError("input ended before the robot grasped anything") from None
+    """A line the user typed; the chat's own commands (help, new, quit) are handled here."""
+    while True:
+        try:
+            text = input(prompt)
+        except (EOFError, KeyboardInterrupt):
+            console.print()
+            raise _EndChat from None
+        command = text.strip().lower().rstrip(".!")
+        if command in ("quit", "exit", "bye", "goodbye"):
+            raise _EndChat
+        if command in ("new", "restart"):
+            raise _Restart
+        if command not in ("help", "?"):
+            return text
+        console.print(CHAT_HELP, markup=False, highlight=False)
 
 
 def _viewpoint(value: str) -> str:
