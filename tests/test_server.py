@@ -95,6 +95,45 @@ def test_errors_are_json_and_name_the_problem(client, method, path, body, status
     assert message in response.json()["error"]
 
 
+@pytest.mark.parametrize(
+    ("content", "content_type", "message"),
+    [
+        (b'{"text":\n x}', "application/json", "request body is not valid JSON (line 2, column 2)"),
+        (b"", "application/json", "request body is missing"),
+        (b'{"text": "the cup"}', None, "the request has no content type"),
+        (b"text=cup", "application/x-www-form-urlencoded", "'application/x-www-form-urlencoded' is not JSON"),
+        (b"[1, 2]", "application/json", "request body must be a JSON object"),
+        (b'{"txt": "the cup"}', "application/json", "field 'text' is missing"),
+        (b'{"text": 5}', "application/json", "field 'text': Input should be a valid string"),
+        (b'{"text": "the cup", "x": 1}', "application/json", "unknown field 'x'"),
+    ],
+)
+def test_malformed_requests_are_named(client, content, content_type, message):
+    sid = new_session(client, example="three_cups")["session_id"]
+    headers = {"content-type": content_type} if content_type else {}
+    response = client.post(f"/api/sessions/{sid}/instruct", content=content, headers=headers)
+    assert response.status_code == 422
+    assert message in response.json()["error"]
+
+
+def test_the_remaining_error_messages(client):
+    sid = new_session(client, example="three_cups")["session_id"]
+    no_image = client.get(f"/api/sessions/{sid}/image")
+    assert no_image.status_code == 404 and no_image.json()["error"] == "this session's scene has no image"
+    many = {"objects": [{"id": f"o{i}", "label": "cup", "box": [i, 0, i + 1, 1]} for i in range(61)]}
+    too_many = client.post("/api/sessions", json={"scene": many})
+    assert too_many.status_code == 400
+    assert too_many.json()["error"] == "a scene may have at most 60 objects, this one has 61"
+    lost = client.get("/api/sessions/not-a-session")
+    assert lost.status_code == 404 and "create one with POST /api/sessions" in lost.json()["error"]
+    huge = client.post(
+        "/api/sessions",
+        content=b"{" + b" " * (21 * 1024 * 1024) + b"}",
+        headers={"content-type": "application/json"},
+    )
+    assert huge.status_code == 413 and "is over the limit of 20971520 bytes" in huge.json()["error"]
+
+
 def test_limits_on_text_and_body(client):
     sid = new_session(client, example="three_cups")["session_id"]
     long = client.post(f"/api/sessions/{sid}/instruct", json={"text": "cup " * 600})
@@ -123,6 +162,18 @@ def test_a_photo_without_weights_is_a_clear_503(client, monkeypatch):
     assert response.status_code == 503 and "no-such-org/no-such-detector" in response.json()["error"]
     broken = client.post("/api/sessions/photo", files={"image": ("x.png", b"not an image", "image/png")})
     assert broken.status_code == 400 and "not a readable image" in broken.json()["error"]
+    boundary = "seeask-test-boundary"
+    head = (
+        f'--{boundary}\r\ncontent-disposition: form-data; name="image"; filename="big.png"\r\n'
+        "content-type: image/png\r\n\r\n"
+    ).encode()
+    chunks = [head, *[b"0" * (1024 * 1024)] * 21, f"\r\n--{boundary}--\r\n".encode()]
+    oversized = client.post(  # chunked, so no content-length: the endpoint's own limit answers
+        "/api/sessions/photo",
+        content=iter(chunks),
+        headers={"content-type": f"multipart/form-data; boundary={boundary}"},
+    )
+    assert oversized.status_code == 413 and "the image is over the limit" in oversized.json()["error"]
 
 
 def test_idle_sessions_expire_and_the_number_is_bounded():
@@ -131,7 +182,7 @@ def test_idle_sessions_expire_and_the_number_is_bounded():
         first = new_session(c, example="three_cups")["session_id"]
         new_session(c, example="three_cups")
         full = c.post("/api/sessions", json={"example": "three_cups"})
-        assert full.status_code == 429
+        assert full.status_code == 429 and "already holds 2 sessions" in full.json()["error"]
         time.sleep(1.2)
         assert c.get(f"/api/sessions/{first}").status_code == 404
         assert c.post("/api/sessions", json={"example": "three_cups"}).status_code == 201

@@ -149,10 +149,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return await call_next(request)
 
     @app.exception_handler(RequestValidationError)
-    async def _invalid(_, exc: RequestValidationError):
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"] if p != "body")
-        return _error(422, f"{where}: {first['msg']}" if where else first["msg"])
+    async def _invalid(request: Request, exc: RequestValidationError):
+        return _error(422, _request_problem(request.headers.get("content-type"), await request.body(), exc))
 
     @app.exception_handler(SeeAskError)
     async def _seeask_error(_, exc: SeeAskError):
@@ -249,6 +247,34 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
             return _step_out(session)
 
     return app
+
+
+def _request_problem(content_type: str | None, body: bytes, exc: RequestValidationError) -> str:
+    """What is wrong with a request body, in words that name it (not pydantic's or FastAPI's jargon)."""
+    first = exc.errors()[0]
+    kind, loc = first["type"], [p for p in first["loc"] if p != "body"]
+    if body and not content_type:
+        return "the request has no content type: send the JSON body with 'content-type: application/json'"
+    if body and "json" not in content_type.lower() and not content_type.startswith("multipart/"):
+        return f"content type {content_type!r} is not JSON: send the body as application/json"
+    if kind == "json_invalid":
+        at = int(loc[0]) if loc and str(loc[0]).isdigit() else 0
+        line = body[:at].count(b"\n") + 1
+        column = at - (body.rfind(b"\n", 0, at) + 1) + 1
+        detail = first.get("ctx", {}).get("error")
+        return f"request body is not valid JSON (line {line}, column {column})" + (
+            f": {detail}" if detail else ""
+        )
+    if kind == "missing" and not loc:
+        return "request body is missing: send a JSON object (the fields are in /openapi.json)"
+    if kind in ("model_attributes_type", "dict_type"):
+        return "request body must be a JSON object ({...})"
+    where = ".".join(str(p) for p in loc)
+    if kind == "missing":
+        return f"field {where!r} is missing"
+    if kind == "extra_forbidden":
+        return f"unknown field {where!r}"
+    return f"field {where!r}: {first['msg']}" if where else first["msg"]
 
 
 def _error(status: int, message: str) -> JSONResponse:
