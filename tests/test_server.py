@@ -268,6 +268,23 @@ def test_the_page_in_headless_chromium(server, tmp_path):
         grasped = page.wait_for_selector("#grasped")
         assert grasped.get_attribute("data-object") == "cup-blue"
         assert page.query_selector(".bar.grasped").get_attribute("data-object") == "cup-blue"
+        messages = page.eval_on_selector_all("#log > div", "els => els.length")
+        page.fill("#text", "   ")
+        page.click("#send")  # an empty send does nothing
+        page.wait_for_timeout(300)
+        assert page.eval_on_selector_all("#log > div", "els => els.length") == messages
+        page.fill("#text", "give me the cup left of the bowl")
+        page.click("#send")  # a new instruction after the grasp starts a new dialogue on the same scene
+        page.wait_for_function(f"document.querySelectorAll('#log > div').length >= {messages + 2}")
+        assert page.query_selector("#log .err") is None
+        if page.eval_on_selector_all("#grasped", "els => els.length"):  # grasped at once: the new target
+            assert page.get_attribute("#grasped", "data-object") == "cup-red"
+            assert page.query_selector(".bar.grasped").get_attribute("data-object") == "cup-red"
+        else:  # a question: the old grasp is no longer marked
+            assert page.query_selector(".bar.grasped") is None
+        in_view = "(() => { const log = document.getElementById('log'); "
+        in_view += "return log.scrollTop + log.clientHeight >= log.scrollHeight - 2; })()"
+        assert page.evaluate(in_view)  # the newest message is scrolled into view
         shot = tmp_path / "demo.png"
         page.screenshot(path=str(shot))
         browser.close()
