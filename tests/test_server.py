@@ -291,3 +291,25 @@ def test_the_page_in_headless_chromium(server, tmp_path):
     assert shot.stat().st_size > 10_000
     Path("test-artifacts").mkdir(exist_ok=True)
     shutil.copy(shot, Path("test-artifacts") / "demo.png")
+
+
+def test_the_page_draws_the_table_before_any_request(server):
+    """Every API request hangs: the page still shows the scene (inlined), not a blank 'loading'."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox", "--disable-gpu"]
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.route("**/api/**", lambda route: None)  # never answered
+        page.goto(f"{server}/?scene=three_cups", wait_until="domcontentloaded")
+        assert page.text_content("#status") == "example three_cups (6 objects)"
+        assert page.eval_on_selector_all(".bar", "els => els.length") == 6
+        # the blue cup's box centre is painted blue on the canvas
+        pixel = page.evaluate(
+            "(() => { const c = document.getElementById('canvas').getContext('2d');"
+            " return Array.from(c.getImageData(320, 370, 1, 1).data); })()"
+        )
+        browser.close()
+    assert pixel[2] > 200 and pixel[0] < 60, pixel

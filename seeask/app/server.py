@@ -19,6 +19,7 @@ Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such sessio
 from __future__ import annotations
 
 import io
+import json
 import threading
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -38,6 +39,7 @@ STATIC = Path(__file__).resolve().parent / "static"
 MAX_BODY = 20 * 1024 * 1024
 MAX_TEXT = 2048
 MAX_OBJECTS = 60
+DEFAULT_EXAMPLE = "three_cups"  # the table the page draws before its first request
 
 
 # -- request and response shapes ---------------------------------------------------------------------
@@ -165,8 +167,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return _error(429, str(exc))
 
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
-    def page() -> HTMLResponse:
-        return HTMLResponse((STATIC / "index.html").read_text(encoding="utf-8"))
+    def page(scene: str = DEFAULT_EXAMPLE) -> HTMLResponse:
+        return HTMLResponse(_page(scene if scene in _example_names() else DEFAULT_EXAMPLE))
 
     @app.get("/api/examples", response_model=ExamplesOut)
     def examples() -> ExamplesOut:
@@ -326,12 +328,11 @@ def _step_out(session: Session) -> StepOut:
     )
 
 
-def _session_out(session: Session) -> SessionOut:
-    scene = session.agent.scene
-    objects, detections = [], []
+def _objects_out(scene: Scene) -> list[ObjectOut]:
+    out = []
     for obj in scene.objects:
         color = obj.attributes.get("color")
-        objects.append(
+        out.append(
             ObjectOut(
                 id=obj.id,
                 label=obj.name,
@@ -339,6 +340,27 @@ def _session_out(session: Session) -> SessionOut:
                 color=max(color, key=color.get) if isinstance(color, dict) else None,
             )
         )
+    return out
+
+
+def _page(example: str) -> str:
+    """The demo page with the example's objects inlined, so it draws the table before any request."""
+    scene = Scene.load(EXAMPLES / f"{example}.json")
+    initial = {
+        "example": example,
+        "source": f"example {example}",
+        "image": {"width": scene.image.width, "height": scene.image.height} if scene.image else None,
+        "objects": [o.model_dump() for o in _objects_out(scene)],
+        "belief": dict(zip(scene.ids, (scene.prior / scene.prior.sum()).tolist(), strict=True)),
+    }
+    inline = json.dumps(initial).replace("</", "<\\/")  # never closes the script element early
+    return (STATIC / "index.html").read_text(encoding="utf-8").replace("/*INITIAL*/null", inline)
+
+
+def _session_out(session: Session) -> SessionOut:
+    scene = session.agent.scene
+    objects, detections = _objects_out(scene), []
+    for obj in scene.objects:
         x0, y0, x1, y1 = obj.box
         detections.append(
             Detection2D(
