@@ -95,6 +95,45 @@ def test_errors_are_json_and_name_the_problem(client, method, path, body, status
     assert message in response.json()["error"]
 
 
+@pytest.mark.parametrize(
+    ("content", "content_type", "message"),
+    [
+        (b'{"text":\n x}', "application/json", "request body is not valid JSON (line 2, column 2)"),
+        (b"", "application/json", "request body is missing"),
+        (b'{"text": "the cup"}', None, "the request has no content type"),
+        (b"text=cup", "application/x-www-form-urlencoded", "'application/x-www-form-urlencoded' is not JSON"),
+        (b"[1, 2]", "application/json", "request body must be a JSON object"),
+        (b'{"txt": "the cup"}', "application/json", "field 'text' is missing"),
+        (b'{"text": 5}', "application/json", "field 'text': Input should be a valid string"),
+        (b'{"text": "the cup", "x": 1}', "application/json", "unknown field 'x'"),
+    ],
+)
+def test_malformed_requests_are_named(client, content, content_type, message):
+    sid = new_session(client, example="three_cups")["session_id"]
+    headers = {"content-type": content_type} if content_type else {}
+    response = client.post(f"/api/sessions/{sid}/instruct", content=content, headers=headers)
+    assert response.status_code == 422
+    assert message in response.json()["error"]
+
+
+def test_the_remaining_error_messages(client):
+    sid = new_session(client, example="three_cups")["session_id"]
+    no_image = client.get(f"/api/sessions/{sid}/image")
+    assert no_image.status_code == 404 and no_image.json()["error"] == "this session's scene has no image"
+    many = {"objects": [{"id": f"o{i}", "label": "cup", "box": [i, 0, i + 1, 1]} for i in range(61)]}
+    too_many = client.post("/api/sessions", json={"scene": many})
+    assert too_many.status_code == 400
+    assert too_many.json()["error"] == "a scene may have at most 60 objects, this one has 61"
+    lost = client.get("/api/sessions/not-a-session")
+    assert lost.status_code == 404 and "create one with POST /api/sessions" in lost.json()["error"]
+    huge = client.post(
+        "/api/sessions",
+        content=b"{" + b" " * (21 * 1024 * 1024) + b"}",
+        headers={"content-type": "application/json"},
+    )
+    assert huge.status_code == 413 and "is over the limit of 20971520 bytes" in huge.json()["error"]
+
+
 def test_limits_on_text_and_body(client):
     sid = new_session(client, example="three_cups")["session_id"]
     long = client.post(f"/api/sessions/{sid}/instruct", json={"text": "cup " * 600})
@@ -123,6 +162,18 @@ def test_a_photo_without_weights_is_a_clear_503(client, monkeypatch):
     assert response.status_code == 503 and "no-such-org/no-such-detector" in response.json()["error"]
     broken = client.post("/api/sessions/photo", files={"image": ("x.png", b"not an image", "image/png")})
     assert broken.status_code == 400 and "not a readable image" in broken.json()["error"]
+    boundary = "seeask-test-boundary"
+    head = (
+        f'--{boundary}\r\ncontent-disposition: form-data; name="image"; filename="big.png"\r\n'
+        "content-type: image/png\r\n\r\n"
+    ).encode()
+    chunks = [head, *[b"0" * (1024 * 1024)] * 21, f"\r\n--{boundary}--\r\n".encode()]
+    oversized = client.post(  # chunked, so no content-length: the endpoint's own limit answers
+        "/api/sessions/photo",
+        content=iter(chunks),
+        headers={"content-type": f"multipart/form-data; boundary={boundary}"},
+    )
+    assert oversized.status_code == 413 and "the image is over the limit" in oversized.json()["error"]
 
 
 def test_idle_sessions_expire_and_the_number_is_bounded():
@@ -131,7 +182,7 @@ def test_idle_sessions_expire_and_the_number_is_bounded():
         first = new_session(c, example="three_cups")["session_id"]
         new_session(c, example="three_cups")
         full = c.post("/api/sessions", json={"example": "three_cups"})
-        assert full.status_code == 429
+        assert full.status_code == 429 and "already holds 2 sessions" in full.json()["error"]
         time.sleep(1.2)
         assert c.get(f"/api/sessions/{first}").status_code == 404
         assert c.post("/api/sessions", json={"example": "three_cups"}).status_code == 201
@@ -217,9 +268,48 @@ def test_the_page_in_headless_chromium(server, tmp_path):
         grasped = page.wait_for_selector("#grasped")
         assert grasped.get_attribute("data-object") == "cup-blue"
         assert page.query_selector(".bar.grasped").get_attribute("data-object") == "cup-blue"
+        messages = page.eval_on_selector_all("#log > div", "els => els.length")
+        page.fill("#text", "   ")
+        page.click("#send")  # an empty send does nothing
+        page.wait_for_timeout(300)
+        assert page.eval_on_selector_all("#log > div", "els => els.length") == messages
+        page.fill("#text", "give me the cup left of the bowl")
+        page.click("#send")  # a new instruction after the grasp starts a new dialogue on the same scene
+        page.wait_for_function(f"document.querySelectorAll('#log > div').length >= {messages + 2}")
+        assert page.query_selector("#log .err") is None
+        if page.eval_on_selector_all("#grasped", "els => els.length"):  # grasped at once: the new target
+            assert page.get_attribute("#grasped", "data-object") == "cup-red"
+            assert page.query_selector(".bar.grasped").get_attribute("data-object") == "cup-red"
+        else:  # a question: the old grasp is no longer marked
+            assert page.query_selector(".bar.grasped") is None
+        in_view = "(() => { const log = document.getElementById('log'); "
+        in_view += "return log.scrollTop + log.clientHeight >= log.scrollHeight - 2; })()"
+        assert page.evaluate(in_view)  # the newest message is scrolled into view
         shot = tmp_path / "demo.png"
         page.screenshot(path=str(shot))
         browser.close()
     assert shot.stat().st_size > 10_000
     Path("test-artifacts").mkdir(exist_ok=True)
     shutil.copy(shot, Path("test-artifacts") / "demo.png")
+
+
+def test_the_page_draws_the_table_before_any_request(server):
+    """Every API request hangs: the page still shows the scene (inlined), not a blank 'loading'."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox", "--disable-gpu"]
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.route("**/api/**", lambda route: None)  # never answered
+        page.goto(f"{server}/?scene=three_cups", wait_until="domcontentloaded")
+        assert page.text_content("#status") == "example three_cups (6 objects)"
+        assert page.eval_on_selector_all(".bar", "els => els.length") == 6
+        # the blue cup's box centre is painted blue on the canvas
+        pixel = page.evaluate(
+            "(() => { const c = document.getElementById('canvas').getContext('2d');"
+            " return Array.from(c.getImageData(320, 370, 1, 1).data); })()"
+        )
+        browser.close()
+    assert pixel[2] > 200 and pixel[0] < 60, pixel

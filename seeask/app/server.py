@@ -19,6 +19,7 @@ Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such sessio
 from __future__ import annotations
 
 import io
+import json
 import threading
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -38,6 +39,7 @@ STATIC = Path(__file__).resolve().parent / "static"
 MAX_BODY = 20 * 1024 * 1024
 MAX_TEXT = 2048
 MAX_OBJECTS = 60
+DEFAULT_EXAMPLE = "three_cups"  # the table the page draws before its first request
 
 
 # -- request and response shapes ---------------------------------------------------------------------
@@ -149,10 +151,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return await call_next(request)
 
     @app.exception_handler(RequestValidationError)
-    async def _invalid(_, exc: RequestValidationError):
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"] if p != "body")
-        return _error(422, f"{where}: {first['msg']}" if where else first["msg"])
+    async def _invalid(request: Request, exc: RequestValidationError):
+        return _error(422, _request_problem(request.headers.get("content-type"), await request.body(), exc))
 
     @app.exception_handler(SeeAskError)
     async def _seeask_error(_, exc: SeeAskError):
@@ -167,8 +167,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return _error(429, str(exc))
 
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
-    def page() -> HTMLResponse:
-        return HTMLResponse((STATIC / "index.html").read_text(encoding="utf-8"))
+    def page(scene: str = DEFAULT_EXAMPLE) -> HTMLResponse:
+        return HTMLResponse(_page(scene if scene in _example_names() else DEFAULT_EXAMPLE))
 
     @app.get("/api/examples", response_model=ExamplesOut)
     def examples() -> ExamplesOut:
@@ -251,6 +251,34 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
     return app
 
 
+def _request_problem(content_type: str | None, body: bytes, exc: RequestValidationError) -> str:
+    """What is wrong with a request body, in words that name it (not pydantic's or FastAPI's jargon)."""
+    first = exc.errors()[0]
+    kind, loc = first["type"], [p for p in first["loc"] if p != "body"]
+    if body and not content_type:
+        return "the request has no content type: send the JSON body with 'content-type: application/json'"
+    if body and "json" not in content_type.lower() and not content_type.startswith("multipart/"):
+        return f"content type {content_type!r} is not JSON: send the body as application/json"
+    if kind == "json_invalid":
+        at = int(loc[0]) if loc and str(loc[0]).isdigit() else 0
+        line = body[:at].count(b"\n") + 1
+        column = at - (body.rfind(b"\n", 0, at) + 1) + 1
+        detail = first.get("ctx", {}).get("error")
+        return f"request body is not valid JSON (line {line}, column {column})" + (
+            f": {detail}" if detail else ""
+        )
+    if kind == "missing" and not loc:
+        return "request body is missing: send a JSON object (the fields are in /openapi.json)"
+    if kind in ("model_attributes_type", "dict_type"):
+        return "request body must be a JSON object ({...})"
+    where = ".".join(str(p) for p in loc)
+    if kind == "missing":
+        return f"field {where!r} is missing"
+    if kind == "extra_forbidden":
+        return f"unknown field {where!r}"
+    return f"field {where!r}: {first['msg']}" if where else first["msg"]
+
+
 def _error(status: int, message: str) -> JSONResponse:
     return JSONResponse({"error": message}, status_code=status)
 
@@ -300,12 +328,11 @@ def _step_out(session: Session) -> StepOut:
     )
 
 
-def _session_out(session: Session) -> SessionOut:
-    scene = session.agent.scene
-    objects, detections = [], []
+def _objects_out(scene: Scene) -> list[ObjectOut]:
+    out = []
     for obj in scene.objects:
         color = obj.attributes.get("color")
-        objects.append(
+        out.append(
             ObjectOut(
                 id=obj.id,
                 label=obj.name,
@@ -313,6 +340,27 @@ def _session_out(session: Session) -> SessionOut:
                 color=max(color, key=color.get) if isinstance(color, dict) else None,
             )
         )
+    return out
+
+
+def _page(example: str) -> str:
+    """The demo page with the example's objects inlined, so it draws the table before any request."""
+    scene = Scene.load(EXAMPLES / f"{example}.json")
+    initial = {
+        "example": example,
+        "source": f"example {example}",
+        "image": {"width": scene.image.width, "height": scene.image.height} if scene.image else None,
+        "objects": [o.model_dump() for o in _objects_out(scene)],
+        "belief": dict(zip(scene.ids, (scene.prior / scene.prior.sum()).tolist(), strict=True)),
+    }
+    inline = json.dumps(initial).replace("</", "<\\/")  # never closes the script element early
+    return (STATIC / "index.html").read_text(encoding="utf-8").replace("/*INITIAL*/null", inline)
+
+
+def _session_out(session: Session) -> SessionOut:
+    scene = session.agent.scene
+    objects, detections = _objects_out(scene), []
+    for obj in scene.objects:
         x0, y0, x1, y1 = obj.box
         detections.append(
             Detection2D(
