@@ -1,0 +1,141 @@
+"""Issue 8's bar: one-shot grounding of referring expressions written as people write them.
+
+The expected targets come from tests/human_phrasing (an oracle written from the scenes alone); the whole
+suite is grounded once per module and each class is judged on its own, so a failure names the phrasings
+that broke.
+"""
+
+from __future__ import annotations
+
+import pytest
+from human_phrasing.evaluate import (
+    CLASS_MINIMUM,
+    HERE,
+    Outcome,
+    SuiteError,
+    by_class,
+    describe_failure,
+    evaluate,
+    load_expressions,
+    load_scene_dicts,
+    score,
+)
+
+CLASS_BAR = 0.9
+OVERALL_BAR = 0.95
+
+
+@pytest.fixture(scope="module")
+def outcomes() -> list[Outcome]:
+    return evaluate(HERE)
+
+
+def assert_class_top1(outcomes: list[Outcome], cls: str) -> None:
+    group = by_class(outcomes)[cls]
+    s = score(group)
+    failures = "\n".join(describe_failure(o) for o in group if not o.correct)
+    assert s.rate >= CLASS_BAR, f"{cls}: top-1 {s.correct}/{s.n} = {s.rate:.3f} < {CLASS_BAR}\n{failures}"
+
+
+def test_suite_meets_the_issue_size():
+    scenes = load_scene_dicts(HERE)
+    expressions = load_expressions(HERE, scenes)
+    counts = {cls: sum(e.cls == cls for e in expressions) for cls in CLASS_MINIMUM}
+    short = {cls: (counts[cls], need) for cls, need in CLASS_MINIMUM.items() if counts[cls] < need}
+    assert len(scenes) >= 22 and len(expressions) >= 320 and not short, (len(scenes), len(expressions), short)
+    assert {e.scene for e in expressions} == set(scenes), "every scene file is used by some expression"
+
+
+def test_negation(outcomes):
+    assert_class_top1(outcomes, "negation")
+
+
+def test_relative_location(outcomes):
+    assert_class_top1(outcomes, "relative_location")
+
+
+def test_stacking(outcomes):
+    assert_class_top1(outcomes, "stacking")
+
+
+def test_proximity(outcomes):
+    assert_class_top1(outcomes, "proximity")
+
+
+def test_between(outcomes):
+    assert_class_top1(outcomes, "between")
+
+
+def test_speaker_frame(outcomes):
+    assert_class_top1(outcomes, "speaker_frame")
+
+
+def test_synonym(outcomes):
+    assert_class_top1(outcomes, "synonym")
+
+
+def test_typo(outcomes):
+    assert_class_top1(outcomes, "typo")
+
+
+def test_near_kind(outcomes):
+    assert_class_top1(outcomes, "near_kind")
+
+
+def test_free_color(outcomes):
+    assert_class_top1(outcomes, "free_color")
+
+
+def test_other_ordinal(outcomes):
+    assert_class_top1(outcomes, "other_ordinal")
+
+
+def test_disjunction(outcomes):
+    assert_class_top1(outcomes, "disjunction")
+
+
+def test_description(outcomes):
+    assert_class_top1(outcomes, "description")
+
+
+def test_plain_human(outcomes):
+    assert_class_top1(outcomes, "plain_human")
+
+
+def test_refuses_absent_objects(outcomes):
+    absent_grounded = [o for o in outcomes if o.expression.refuse and not o.correct]
+    present_refused = [o for o in outcomes if not o.expression.refuse and o.refused]
+    listed = "\n".join(describe_failure(o) for o in absent_grounded + present_refused)
+    assert not absent_grounded and not present_refused, (
+        f"{len(absent_grounded)} absent thing(s) grounded, "
+        f"{len(present_refused)} present object(s) refused\n{listed}"
+    )
+
+
+def test_overall_top1_at_least_95_percent(outcomes):
+    present = [o for o in outcomes if not o.expression.refuse]
+    s = score(present)
+    failures = "\n".join(describe_failure(o) for o in present if not o.correct)
+    assert s.rate >= OVERALL_BAR, f"top-1 {s.correct}/{s.n} = {s.rate:.3f} < {OVERALL_BAR}\n{failures}"
+
+
+def test_a_tie_at_the_top_is_not_a_pick():
+    expr = load_expressions(HERE, load_scene_dicts(HERE))[0]
+    tied = Outcome(expr, {expr.target: 0.5, "other": 0.5}, None)
+    ahead = Outcome(expr, {expr.target: 0.51, "other": 0.49}, None)
+    assert not tied.correct and ahead.correct
+
+
+def test_a_malformed_suite_line_is_named(tmp_path):
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "scenes" / "desk.json").write_text(
+        '{"objects": [{"id": "cup-1", "label": "cup", "box": [0, 0, 9, 9]}]}'
+    )
+    (tmp_path / "expressions.jsonl").write_text(
+        '{"scene": "desk", "text": "the cup", "target": "cup-1", "class": "synonym"}\n'
+        '{"scene": "desk", "text": "the mug", "target": "mug-9", "class": "synonym"}\n'
+    )
+    with pytest.raises(
+        SuiteError, match=r"expressions.jsonl:2: target 'mug-9' is not an object of scene 'desk'"
+    ):
+        evaluate(tmp_path)
