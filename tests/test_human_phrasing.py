@@ -23,6 +23,7 @@ from human_phrasing.evaluate import (
 
 CLASS_BAR = 0.9
 OVERALL_BAR = 0.95
+SHARP = 0.9
 
 
 @pytest.fixture(scope="module")
@@ -44,6 +45,29 @@ def test_suite_meets_the_issue_size():
     short = {cls: (counts[cls], need) for cls, need in CLASS_MINIMUM.items() if counts[cls] < need}
     assert len(scenes) >= 22 and len(expressions) >= 320 and not short, (len(scenes), len(expressions), short)
     assert {e.scene for e in expressions} == set(scenes), "every scene file is used by some expression"
+
+
+def test_wide_photos_keep_every_object_in_the_central_third():
+    """The wide scenes exist to show that image thirds mean nothing when the objects sit in the middle."""
+    wide = {name: d for name, d in load_scene_dicts(HERE).items() if name.startswith("wide_")}
+    assert len(wide) >= 4
+    for name, d in wide.items():
+        w, h = d["image"]["width"], d["image"]["height"]
+        for obj in d["objects"]:
+            x0, y0, x1, y1 = obj["box"]
+            assert w / 3 <= x0 < x1 <= 2 * w / 3 and h / 3 <= y0 < y1 <= 2 * h / 3, (name, obj["id"])
+
+
+def test_positions_agree_with_boxes():
+    """Where 3D positions are given, right in metres is right in pixels and further away is higher up."""
+    for name, d in load_scene_dicts(HERE).items():
+        placed = [o for o in d["objects"] if "position" in o]
+        for a in placed:
+            for b in placed:
+                if a["position"][0] < b["position"][0] - 0.05:
+                    assert a["box"][0] + a["box"][2] < b["box"][0] + b["box"][2], (name, a["id"], b["id"])
+                if a["position"][1] < b["position"][1] - 0.05:
+                    assert a["box"][3] > b["box"][3], (name, a["id"], b["id"])
 
 
 def test_negation(outcomes):
@@ -92,6 +116,14 @@ def test_other_ordinal(outcomes):
 
 def test_disjunction(outcomes):
     assert_class_top1(outcomes, "disjunction")
+
+
+def test_near_kind_names_are_sharp(outcomes):
+    """Issue 8 item 5: naming one of a near-kind pair ("the ladle" beside two spoons) is near certain."""
+    group = by_class(outcomes)["near_kind"]
+    vague = [o for o in group if not o.correct or o.p_expected < SHARP]
+    listed = "\n".join(describe_failure(o) for o in vague)
+    assert len(vague) <= (1 - CLASS_BAR) * len(group), f"{len(vague)}/{len(group)} below p={SHARP}\n{listed}"
 
 
 def test_description(outcomes):
