@@ -154,8 +154,9 @@ def test_overall_top1_at_least_95_percent(outcomes):
 def test_a_tie_at_the_top_is_not_a_pick():
     expr = load_expressions(HERE, load_scene_dicts(HERE))[0]
     tied = Outcome(expr, {expr.target: 0.5, "other": 0.5}, None)
+    noise = Outcome(expr, {expr.target: 0.5 + 1e-12, "other": 0.5 - 1e-12}, None)
     ahead = Outcome(expr, {expr.target: 0.51, "other": 0.49}, None)
-    assert not tied.correct and ahead.correct
+    assert not tied.correct and not noise.correct and ahead.correct
 
 
 def test_a_malformed_suite_line_is_named(tmp_path):

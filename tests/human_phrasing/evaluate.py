@@ -43,6 +43,8 @@ CLASS_MINIMUM = {
 }
 VIEWPOINTS = ("robot", "user")
 REFUSED = "refused"
+#: Probabilities this close count as a tie: floating-point noise must not break a tie in the target's favour.
+TIE = 1e-6
 
 
 class SuiteError(ValueError):
@@ -92,14 +94,14 @@ class Outcome:
 
     @property
     def correct(self) -> bool:
-        """Absent: refused. Otherwise the target's probability beats every other (a tie does not)."""
+        """Absent: refused. Otherwise the target's probability beats every other by more than TIE."""
         target = self.expression.target
         if target is None:
             return self.error is not None and self.error.startswith(REFUSED)
         if self.probs is None:
             return False
         p = self.probs[target]
-        return all(q < p for oid, q in self.probs.items() if oid != target)
+        return all(q < p - TIE for oid, q in self.probs.items() if oid != target)
 
 
 def load_scene_dicts(data_dir: Path) -> dict[str, dict]:
@@ -227,7 +229,7 @@ def describe_failure(o: Outcome) -> str:
         got = o.error
     else:
         p_top = o.probs[o.predicted]
-        tied = [oid for oid, p in o.probs.items() if p == p_top and oid != o.predicted]
+        tied = [oid for oid, p in o.probs.items() if p >= p_top - TIE and oid != o.predicted]
         tie = f" (tied with {', '.join(tied)})" if tied else ""
         p_exp = "" if o.p_expected is None else f", p(expected)={o.p_expected:.2f}"
         got = f"{o.predicted} p={p_top:.2f}{tie}{p_exp}"
