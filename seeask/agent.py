@@ -235,7 +235,7 @@ class Agent:
             antecedent = question.target if question.target is not None else question.reference
             try:
                 entity = parse_expression(parsed.description, allow_anaphora=True)
-                fit = self.grounder.likelihood(entity, antecedent)
+                fit = self.grounder.likelihood(entity, antecedent, context=self._belief)
                 out.append(description_likelihood(fit, eps))
             except NothingMatchesError as exc:
                 problem = str(exc)

@@ -1,11 +1,21 @@
 """Grounding (paper, Section IV-B, Eq. 1-6): P(x | expression) over the objects of a scene.
 
 P(x | e) is proportional to P(x) P(e_self | x) P(e_loc | x) P(e_rel | x): the self-referential part is the
-scorer's match of the phrase ("blue cup" -> "cup" and colour blue), the location part the object's soft
-grid cells, and the relation part sums the landmark out, P(e_rel | x) = sum_y P(y | e_landmark) Rel(x, y).
-Every factor is an absolute probability in [0, 1], so the unnormalised product is also the likelihood of a
-description given the target, which is how answers' descriptions update the belief. Superlatives and
-ordinals rank the objects that fit the rest of the description; negation takes 1 - P of its factor.
+scorer's match of the phrase ("blue cup" -> "cup" and colour blue), the location part where x lies, and
+the relation part sums the landmark out, P(e_rel | x) = sum_y P(y | e_landmark) Rel(x, y). Superlatives
+and ordinals rank the objects that fit the rest of the description; negation takes 1 - P of its factor;
+"the black or the red one" takes the best-fitting reading.
+
+Locations are relative, as people mean them: "the left cup" is the leftmost of the cups and "the upper
+knife" the further up of the knives (ReCLIP's heuristics, ranking among the candidates of the head noun),
+blended with the 3x3 grid over the workspace. Without a head noun ("the one on the right" in an answer)
+the candidates are the objects under discussion, the ``context`` the agent passes.
+
+All evidence beyond the head noun (colour, location, relation, rank) is soft, and softened in one place
+(``_soften``): it is scaled so that the object of the named kind that fits it best keeps full weight,
+and floored, so no term zeroes an object whose noun fits and no object of another kind can overtake the
+best one of the kind the user named. Every factor is in [0, 1], so the unnormalised product is also the
+likelihood of a description given the target, which is how answers' descriptions update the belief.
 """
 
 from __future__ import annotations
@@ -15,8 +25,8 @@ from functools import cached_property
 import numpy as np
 
 from seeask.errors import InstructionError
-from seeask.language.expression import Entity, LocationTerm, Superlative, parse_expression
-from seeask.perception.concepts import SceneConcepts, Viewpoint, extract_concepts
+from seeask.language.expression import Entity, LocationTerm, RelationTerm, Superlative, parse_expression
+from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.probability import normalize
@@ -25,6 +35,9 @@ from seeask.vocabulary import COLORS, RELATIONS
 
 NOTHING_MATCHES = 0.1  # best match below which a phrase names nothing in the scene
 RANK_SOFTNESS = 0.03  # superlative comparisons soften over this fraction of the scene's extent
+RANK_WEIGHT = 0.6  # a location word: this much ranking among the candidates, the rest the workspace grid
+EVIDENCE_FLOOR = 0.02  # the least weight any term beyond the head noun leaves an object
+NAMED_KIND = 0.5  # objects whose noun fit is at least this share of the best are of the kind named
 
 
 class NothingMatchesError(InstructionError):
@@ -54,41 +67,71 @@ class Grounder:
     def concepts(self) -> SceneConcepts:
         return extract_concepts(self.scene, self.scorer, self.viewpoint)
 
-    def ground(self, text: str) -> np.ndarray:
+    def ground(self, text: str, context: np.ndarray | None = None) -> np.ndarray:
         """P(x | text) as a vector over objects."""
-        return self.posterior(parse_expression(text))
+        return self.posterior(parse_expression(text), context=context)
 
-    def posterior(self, entity: Entity, antecedent: int | None = None) -> np.ndarray:
-        return normalize(self.scene.prior * self.likelihood(entity, antecedent))
+    def posterior(
+        self, entity: Entity, antecedent: int | None = None, context: np.ndarray | None = None
+    ) -> np.ndarray:
+        return normalize(self.scene.prior * self.likelihood(entity, antecedent, context))
 
-    def likelihood(self, entity: Entity, antecedent: int | None = None) -> np.ndarray:
-        """(N,) P(entity's description | x is meant); ``antecedent`` resolves "it" and "the other one"."""
+    def likelihood(
+        self, entity: Entity, antecedent: int | None = None, context: np.ndarray | None = None
+    ) -> np.ndarray:
+        """(N,) P(entity's description | x is meant).
+
+        ``antecedent`` (an object index) resolves "it" and "the other one"; ``context`` (a vector over
+        objects, e.g. the current belief) says which objects are under discussion, the candidates that
+        "the one on the right" is ranked among.
+        """
+        fits, missing = [], None
+        for reading in (entity, *entity.alternatives):
+            try:
+                fits.append(self._reading(reading, antecedent, context))
+            except NothingMatchesError as exc:  # "the mug or the stapler": the mug still counts
+                missing = missing or exc
+        if not fits:
+            raise missing
+        return np.max(fits, axis=0)
+
+    def _reading(self, entity: Entity, antecedent: int | None, context: np.ndarray | None) -> np.ndarray:
         c = self.concepts
-        n = c.n
-        fit = np.ones(n)
+        kind = self._kind_fit(entity, antecedent)
+        evidence = np.ones(c.n)
+        for term in entity.colors:
+            evidence *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
+        if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
+            candidates = np.asarray(context, dtype=float) / max(float(np.max(context)), 1e-12)
+        else:
+            candidates = kind
+        candidates = np.clip(candidates * evidence, 0.0, 1.0)
+        for term in entity.locations if self.use_location else ():
+            evidence *= _maybe_not(self._location_fit(term, candidates), term.negated)
+        for rel in entity.relations:
+            evidence *= _maybe_not(self._relation_fit(rel, antecedent), rel.negated)
+        for sup in entity.superlatives:
+            evidence *= _maybe_not(
+                self._rank_fit(sup, np.clip(kind * evidence, 0, 1), antecedent), sup.negated
+            )
+        return kind * _soften(evidence, kind)
+
+    def _kind_fit(self, entity: Entity, antecedent: int | None) -> np.ndarray:
+        """How well each object is of the kind the entity names (ones when it names none).
+
+        "the other one" is another object of the antecedent's kind. "The other mug" with no object
+        under discussion has nothing to contrast with, so it reads as "a mug" and the robot asks.
+        """
+        n = self.concepts.n
         phrase = entity.phrase
         if phrase is None and entity.other and antecedent is not None:
-            phrase = self.scene.objects[antecedent].name  # "the other one": another of the same kind
-        if phrase is not None:
-            fit *= self._phrase_fit(phrase)
-        if entity.anaphor or entity.other:
-            if antecedent is None:
-                raise InstructionError("'it' or 'the other one' needs an object already under discussion")
+            phrase = self.scene.objects[antecedent].name
+        fit = self._phrase_fit(phrase) if phrase is not None else np.ones(n)
+        if (entity.anaphor or (entity.other and phrase is None)) and antecedent is None:
+            raise InstructionError("'it' or 'the other one' needs an object already under discussion")
+        if antecedent is not None and (entity.anaphor or entity.other):
             is_it = np.arange(n) == antecedent
-            fit *= is_it if entity.anaphor else ~is_it
-        for term in entity.colors:
-            fit *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
-        for term in entity.locations if self.use_location else ():
-            fit *= _maybe_not(_location_fit(c, term), term.negated)
-        for rel in entity.relations:
-            landmark = self.posterior(rel.landmark, antecedent)
-            if rel.kind == "near":
-                related = c.near @ landmark
-            else:
-                related = c.relation[:, :, RELATIONS.index(rel.kind)] @ landmark
-            fit *= _maybe_not(related, rel.negated)
-        for sup in entity.superlatives:
-            fit = fit * _maybe_not(self._rank_fit(sup, fit, antecedent), sup.negated)
+            fit = fit * (is_it if entity.anaphor else ~is_it)
         return fit
 
     def _phrase_fit(self, phrase: str) -> np.ndarray:
@@ -100,9 +143,81 @@ class Grounder:
             )
         return fit
 
+    # -- location: rank among the candidates, blended with the workspace grid -----------------------
+
+    def _location_fit(self, term: LocationTerm, candidates: np.ndarray) -> np.ndarray:
+        rows, cols = term.rows, term.cols
+        if self._mirrored(term.frame):
+            rows = None if rows is None else frozenset(2 - r for r in rows)
+            cols = None if cols is None else frozenset(2 - k for k in cols)
+        mask = np.ones((3, 3))
+        if rows is not None:
+            mask *= np.isin(np.arange(3), list(rows))[:, None]
+        if cols is not None:
+            mask *= np.isin(np.arange(3), list(cols))[None, :]
+        grid = np.einsum("nij,ij->n", self.concepts.cells, mask)
+        rank = self._rank_among(rows, cols, term.middle, candidates)
+        return grid if rank is None else RANK_WEIGHT * rank + (1 - RANK_WEIGHT) * grid
+
+    def _rank_among(
+        self, rows: frozenset[int] | None, cols: frozenset[int] | None, middle: bool, candidates: np.ndarray
+    ) -> np.ndarray | None:
+        """Where x stands among the candidates: the leftmost for "left", the centred one for "middle".
+
+        None when the words rank nothing ("the corner"). Two extremes ("bottom-left") rank along the
+        diagonal between them.
+        """
+        x, y = self.concepts.planar[:, 0], self.concepts.planar[:, 1]
+        x_side = {frozenset([0]): -1, frozenset([2]): +1}.get(cols)
+        y_side = {frozenset([0]): +1, frozenset([2]): -1}.get(rows)  # row 0 is the back: y grows away
+        if x_side is not None and y_side is not None:
+            diagonal = x_side * x / max(float(np.ptp(x)), 1e-9) + y_side * y / max(float(np.ptp(y)), 1e-9)
+            return _extreme(diagonal, candidates)
+        scores = []
+        if x_side is not None:
+            scores.append(_extreme(x_side * x, candidates))
+        elif cols == frozenset([1]):
+            scores.append(_centred(x, candidates))
+        if y_side is not None:
+            scores.append(_extreme(y_side * y, candidates))
+        elif rows == frozenset([1]) or middle:
+            scores.append(_centred(y, candidates))
+        return np.prod(scores, axis=0) if scores else None
+
+    def _mirrored(self, frame: str | None) -> bool:
+        """True when a word is said from the robot's side while the scene is read from the user's."""
+        return self.viewpoint == "user" and frame == "listener"
+
+    # -- relations ----------------------------------------------------------------------------------
+
+    def _relation_fit(self, rel: RelationTerm, antecedent: int | None) -> np.ndarray:
+        """P(x stands in the relation to the landmark), the landmark summed out."""
+        c = self.concepts
+        landmark = self.posterior(rel.landmark, antecedent)
+        if rel.kind == "between":
+            second = landmark if rel.second is None else self.posterior(rel.second, antecedent)
+            return between(c.planar, landmark, second)
+        if rel.kind in ("near", "among"):
+            related = c.near
+        elif rel.kind == "far":
+            related = np.where(np.eye(c.n, dtype=bool), 0.0, 1.0 - c.near)
+        elif rel.kind == "on":
+            related = c.on
+        elif rel.kind == "under":
+            related = c.on.T
+        else:
+            related = c.relation[:, :, RELATIONS.index(rel.kind)]
+        fit = related @ landmark
+        if rel.landmark.other:  # "the mug right of the other mug": the landmark is not x itself
+            fit = fit / np.maximum(1.0 - landmark, 1e-9)
+        return np.clip(fit, 0.0, 1.0)
+
+    # -- superlatives and ordinals ------------------------------------------------------------------
+
     def _rank_fit(self, sup: Superlative, candidates: np.ndarray, antecedent: int | None) -> np.ndarray:
         """P(x is the rank-th most extreme of the objects that fit the rest of the description)."""
         c = self.concepts
+        sign = -sup.sign if self._mirrored(sup.frame) and sup.measure in ("x", "y") else sup.sign
         if sup.measure == "x":
             value = c.planar[:, 0]
         elif sup.measure == "y":
@@ -113,29 +228,52 @@ class Grounder:
             value = np.log(self.scene.boxes[:, 3] - self.scene.boxes[:, 1])
         else:  # "near" a landmark: closeness to where the landmark probably is
             value = c.near @ self.posterior(sup.landmark, antecedent)
-        value = sup.sign * value
-        spread = max(float(np.ptp(value)), 1e-9)
-        beyond = 1.0 / (1.0 + np.exp(-(value[None, :] - value[:, None]) / (RANK_SOFTNESS * spread)))
-        np.fill_diagonal(beyond, 0.0)
-        p_beyond = beyond * np.clip(candidates, 0.0, 1.0)[None, :]  # (x, y): y is a candidate beyond x
-        return _poisson_binomial_at(p_beyond, sup.rank - 1)
+        return _extreme(sign * value, candidates, sup.rank)
 
 
 def _maybe_not(p: np.ndarray, negated: bool) -> np.ndarray:
     return 1.0 - p if negated else p
 
 
-def _location_fit(c: SceneConcepts, term: LocationTerm) -> np.ndarray:
-    mask = np.ones((3, 3))
-    if term.rows is not None:
-        mask *= np.isin(np.arange(3), list(term.rows))[:, None]
-    if term.cols is not None:
-        mask *= np.isin(np.arange(3), list(term.cols))[None, :]
-    return np.einsum("nij,ij->n", c.cells, mask)
+def _soften(evidence: np.ndarray, kind: np.ndarray) -> np.ndarray:
+    """The one place where evidence beyond the head noun is made soft.
+
+    Scaled so the best-fitting object of the named kind gets 1 (the description is taken to be true of
+    one of them), clipped to 1, and floored at EVIDENCE_FLOOR. The best object of the named kind thus
+    keeps its full noun fit, which no object of another kind (a fit under NAMED_KIND of the best) reaches.
+    """
+    named = kind >= NAMED_KIND * float(kind.max())
+    best = float(evidence[named].max()) if named.any() else float(evidence.max())
+    relative = np.clip(evidence / max(best, 1e-12), 0.0, 1.0)
+    return EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative
+
+
+def _beyond(value: np.ndarray) -> np.ndarray:
+    """(x, y): soft P(y's value exceeds x's), over RANK_SOFTNESS of the spread; 0 on the diagonal."""
+    spread = max(float(np.ptp(value)), 1e-9)
+    beyond = 1.0 / (1.0 + np.exp(-(value[None, :] - value[:, None]) / (RANK_SOFTNESS * spread)))
+    np.fill_diagonal(beyond, 0.0)
+    return beyond
+
+
+def _extreme(value: np.ndarray, candidates: np.ndarray, rank: int = 1) -> np.ndarray:
+    """P(exactly rank - 1 of the candidates lie beyond x along ``value``): x is the rank-th most extreme."""
+    return _poisson_binomial_at(_beyond(value) * np.clip(candidates, 0.0, 1.0)[None, :], rank - 1)
+
+
+def _centred(value: np.ndarray, candidates: np.ndarray) -> np.ndarray:
+    """1 when as many candidates lie on either side of x along ``value``, 0 at either end."""
+    w = np.clip(candidates, 0.0, 1.0)
+    beyond = _beyond(value)
+    others = w.sum() - w
+    share_beyond = np.where(others > 1e-9, beyond @ w / np.maximum(others, 1e-9), 0.5)
+    return 1.0 - np.abs(2.0 * share_beyond - 1.0)
 
 
 def _poisson_binomial_at(p: np.ndarray, k: int) -> np.ndarray:
     """For each row x: P(exactly k of the independent events p[x, :] happen)."""
+    if k == 0:
+        return np.prod(1.0 - p, axis=1)
     dist = np.zeros((p.shape[0], k + 1))
     dist[:, 0] = 1.0
     for y in range(p.shape[1]):

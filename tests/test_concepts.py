@@ -46,7 +46,8 @@ def test_user_viewpoint_swaps_left_right_and_front_back():
     scene = scene_of([[10, 100, 60, 200], [100, 150, 150, 260]])
     robot, user = concepts(scene, "robot"), concepts(scene, "user")
     assert robot.relation[1, 0, R] == 1.0 and user.relation[1, 0, L] == 1.0
-    assert robot.cells[0, 1, 0] > 0.5 and user.cells[0, 1, 2] > 0.5
+    # workspace grid: o0 is in the left column and the back half from the robot; mirrored for the user
+    assert robot.cells[0, :2, 0].sum() > 0.8 and np.allclose(user.cells, robot.cells[:, ::-1, ::-1])
 
 
 def test_3d_positions_take_over_from_boxes():

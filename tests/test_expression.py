@@ -23,7 +23,7 @@ from seeask.language.expression import parse_expression
         ("the cup that is not red", "cup not red"),
         ("the cup which isn't on the left", "cup not left"),
         ("the cup closest to the bowl", "cup near+#1 to bowl"),
-        ("the one closest to me", "<any> y-#1"),
+        ("the one closest to me", "<any> y-#1@me"),
         ("the cup on the left side of the table", "cup left of the table"),
         ("the bottle behind the plate on the right", "bottle behind of (plate right)"),
         ("the red can on the left", "can red left"),

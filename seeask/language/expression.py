@@ -3,146 +3,65 @@
 "the blue cup on the left in front of the red bowl" becomes an Entity whose self-referential part is
 "cup" with colour blue, whose location part is "on the left", and whose relation part is "in front of"
 another Entity (the red bowl). Relations nest ("the cup left of the bowl behind the bottle": the bottle
-is the bowl's landmark). Beyond the paper: superlatives ("the leftmost cup", "the biggest bowl"),
-ordinals ("the second mug from the right"), negation ("the cup that is not red"), and anaphora for
-answers ("it", "that one", "the other one", "the one next to it").
+is the bowl's landmark). Beyond the paper: stacking ("the fork on the tray", "the book with the cup on
+top"), proximity and sets ("far from", "between the X and the Y", "among the bowls"), superlatives
+("the leftmost cup", "the one closest to the plate"), ordinals ("the second mug from the right"), the
+speaker's frame ("nearest to me", "on your left"), "the other X", disjunctions ("the black or the red
+one"), negation ("the cup that is not red"), and anaphora for answers ("it", "the one next to it").
 
-The spaCy pipeline tokenises, tags and lemmatises; the structure comes from a left-to-right scan over
-spatial and colour lexicons rather than from the dependency tree, because the small English parser
-attaches "on the left" and "in front of" to the verb instead of the noun (measured, see
-docs/design.md). Modifiers attach to the most recent entity; a relation opens a new entity, its landmark.
+The spaCy pipeline tokenises, tags and lemmatises; the structure comes from a left-to-right scan that
+matches the phrase tables of ``seeask.language.lexicon`` (longest phrase first) rather than from the
+dependency tree, because the small English parser attaches "on the left" and "in front of" to the verb
+instead of the noun (measured, see docs/design.md). Modifiers attach to the most recent entity; a
+relation opens a new entity, its landmark.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 from seeask.errors import InstructionError
+from seeask.language.lexicon import (
+    ANAPHORIC_RELATIONS,
+    CLOSEST_WORDS,
+    COL_WORDS,
+    CORNER_WORDS,
+    COUNT_WORDS,
+    DETERMINERS,
+    DIRECTION_MEASURE,
+    DIRECTION_WORDS,
+    DISJUNCTIONS,
+    EXTREME_WORDS,
+    GENERIC_NOUNS,
+    LISTENER_WORDS,
+    LOCATION_FILLER,
+    MIDDLE_WORDS,
+    NEEDS_LANDMARK,
+    NEGATIONS,
+    NOUN_COLORS,
+    ORDINALS,
+    OTHER_WORDS,
+    RELATION_PHRASES,
+    REQUEST_WORDS,
+    ROW_WORDS,
+    SPEAKER_WORDS,
+    SUPERLATIVES,
+    TABLE_WORDS,
+    VIEWER_WORDS,
+    WITH_PHRASES,
+    WITH_TAILS,
+)
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
+from seeask.vocabulary import canonical_color
 
-# -- lexicons --------------------------------------------------------------------------------------
+__all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 
-# colour words that also name things on a table: a colour only when a noun follows ("the orange cup")
-NOUN_COLORS = frozenset(w for w in HOUSEHOLD_OBJECTS if canonical_color(w) is not None)
-GENERIC_NOUNS = frozenset(
-    [
-        "one",
-        "ones",
-        "thing",
-        "things",
-        "object",
-        "objects",
-        "item",
-        "items",
-        "something",
-        "anything",
-        "stuff",
-        "piece",
-        "bit",
-    ]
-)
-TABLE_WORDS = frozenset(
-    [
-        "table",
-        "desk",
-        "surface",
-        "workspace",
-        "counter",
-        "picture",
-        "image",
-        "scene",
-        "photo",
-        "view",
-        "frame",
-    ]
-)
-VIEWER_WORDS = frozenset(["me", "you", "robot", "myself", "yourself", "us"])
-OTHER_WORDS = frozenset(["other", "another", "different", "else"])
-NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
-FILLER = frozenset(
-    [
-        "the",
-        "a",
-        "an",
-        "on",
-        "at",
-        "in",
-        "to",
-        "of",
-        "side",
-        "hand",
-        "corner",
-        "end",
-        "edge",
-        "part",
-        "very",
-        "far",
-    ]
-)
+# Whose side a spatial word is said from: the configured viewpoint (None), the person speaking ("me",
+# "my left"), or the robot spoken to ("you", "your side"). The grounder maps these onto the scene.
+Frame = Literal["speaker", "listener"] | None
 
-ROW_WORDS = {"front": 2, "bottom": 2, "near": 2, "nearer": 2, "back": 0, "rear": 0, "top": 0, "behind": 0}
-COL_WORDS = {"left": 0, "right": 2}
-MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
-DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
-
-# superlative word -> (measure, sign): the object with the largest sign * measure is meant
-SUPERLATIVES: dict[str, tuple[str, int]] = {
-    "leftmost": ("x", -1),
-    "rightmost": ("x", +1),
-    "frontmost": ("y", -1),
-    "backmost": ("y", +1),
-    "rearmost": ("y", +1),
-    "topmost": ("y", +1),
-    "bottommost": ("y", -1),
-    "biggest": ("area", +1),
-    "largest": ("area", +1),
-    "big": ("area", +1),
-    "large": ("area", +1),
-    "bigger": ("area", +1),
-    "larger": ("area", +1),
-    "huge": ("area", +1),
-    "smallest": ("area", -1),
-    "small": ("area", -1),
-    "little": ("area", -1),
-    "tiny": ("area", -1),
-    "smaller": ("area", -1),
-    "tallest": ("height", +1),
-    "tall": ("height", +1),
-    "taller": ("height", +1),
-    "shortest": ("height", -1),
-    "short": ("height", -1),
-    "shorter": ("height", -1),
-}
-EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme"])
-CLOSEST_WORDS = frozenset(["closest", "nearest"])
-DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
-    "left": ("x", -1),
-    "right": ("x", +1),
-    "front": ("y", -1),
-    "bottom": ("y", -1),
-    "near": ("y", -1),
-    "back": ("y", +1),
-    "rear": ("y", +1),
-    "top": ("y", +1),
-    "behind": ("y", +1),
-    "far": ("y", +1),
-}
-ORDINALS = {
-    "first": 1,
-    "1st": 1,
-    "second": 2,
-    "2nd": 2,
-    "third": 3,
-    "3rd": 3,
-    "fourth": 4,
-    "4th": 4,
-    "fifth": 5,
-    "5th": 5,
-    "sixth": 6,
-    "6th": 6,
-    "last": -1,
-}
+_MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
 
 
 # -- the parsed structure --------------------------------------------------------------------------
@@ -156,21 +75,28 @@ class ColorTerm:
 
 @dataclass
 class LocationTerm:
-    """A region of the 3x3 grid: ``rows`` / ``cols`` that qualify (None: any)."""
+    """A region of the workspace's 3x3 grid: ``rows`` / ``cols`` that qualify (None: any).
+
+    ``middle`` marks a bare "the middle one": centred among the candidates on both axes.
+    """
 
     rows: frozenset[int] | None
     cols: frozenset[int] | None
     text: str
     negated: bool = False
+    frame: Frame = None
+    middle: bool = False
 
 
 @dataclass
 class RelationTerm:
-    """ "x is <kind> of landmark", kind one of left / right / front / behind / near."""
+    """ "x is <kind> of landmark": a direction of vocabulary.RELATIONS, near, far, on, under, among, or
+    between ``landmark`` and ``second`` (None: two different objects that both fit ``landmark``)."""
 
     kind: str
     landmark: Entity
     negated: bool = False
+    second: Entity | None = None
 
 
 @dataclass
@@ -182,6 +108,7 @@ class Superlative:
     rank: int = 1
     landmark: Entity | None = None
     negated: bool = False
+    frame: Frame = None
 
 
 @dataclass
@@ -195,7 +122,8 @@ class Entity:
     superlatives: list[Superlative] = field(default_factory=list)
     generic: bool = False  # "the thing", "something": names no kind but is a real reference
     anaphor: bool = False  # "it", "that one": the object under discussion
-    other: bool = False  # "the other one": not the object under discussion
+    other: bool = False  # "the other one": not the object under discussion (or, as a landmark, the target)
+    alternatives: list[Entity] = field(default_factory=list)  # "... or ...": other readings, any may hold
     words: list[str] = field(default_factory=list)  # unconsumed content tokens, kept in order
 
     @property
@@ -217,16 +145,22 @@ class Entity:
         if self.other:
             parts.insert(0, "other")
         parts += [("not " if c.negated else "") + c.color for c in self.colors]
-        parts += [("not " if loc.negated else "") + loc.text for loc in self.locations]
+        parts += [("not " if loc.negated else "") + loc.text + _at(loc.frame) for loc in self.locations]
         parts += [
-            f"{'not ' if s.negated else ''}{s.measure}{'+' if s.sign > 0 else '-'}#{s.rank}"
+            f"{'not ' if s.negated else ''}{s.measure}{'+' if s.sign > 0 else '-'}#{s.rank}{_at(s.frame)}"
             + (f" to {s.landmark.describe()}" if s.landmark else "")
             for s in self.superlatives
         ]
         parts += [
-            f"{'not ' if r.negated else ''}{r.kind} of ({r.landmark.describe()})" for r in self.relations
+            f"{'not ' if r.negated else ''}{r.kind} of ({r.landmark.describe()})"
+            + (f" and ({r.second.describe()})" if r.second is not None else "")
+            for r in self.relations
         ]
-        return " ".join(parts)
+        return " | ".join([" ".join(parts), *(alt.describe() for alt in self.alternatives)])
+
+
+def _at(frame: Frame) -> str:
+    return {"speaker": "@me", "listener": "@you"}.get(frame, "")
 
 
 # -- the scanner -----------------------------------------------------------------------------------
@@ -248,6 +182,7 @@ class _Scanner:
         self.root = Entity()
         self.current = self.root
         self.negate_next = False
+        self.open_between: RelationTerm | None = None  # "between the cup ..." waits for its "and ..."
 
     # helpers
     def word(self, k: int = 0) -> str:
@@ -262,15 +197,24 @@ class _Scanner:
         while self.word() in words:
             self.i += 1
 
+    def _content_after(self, k: int) -> str:
+        """The first word from k tokens ahead that is not a determiner ("" at the end)."""
+        while self.word(k) in DETERMINERS:
+            k += 1
+        return self.word(k)
+
     def parse(self) -> Entity:
         while self.i < len(self.t):
             start = self.i
             for step in (
                 self._negation,
+                self._with_on_top,
                 self._relation,
                 self._superlative,
                 self._ordinal,
                 self._location,
+                self._count,
+                self._second_landmark,
                 self._color,
                 self._anaphor_or_other,
                 self._noun,
@@ -293,35 +237,20 @@ class _Scanner:
         return False
 
     def _match_relation(self, k: int = 0) -> tuple[str, int, bool] | None:
-        """(kind, length, anaphoric) of a relation phrase starting k tokens ahead, or None."""
-        w0, w1, w2, w3 = self.word(k), self.word(k + 1), self.word(k + 2), self.word(k + 3)
-        if (w0, w1, w2) == ("in", "front", "of"):
-            return "front", 3, False
-        if w0 in ("behind", "above", "beyond"):
-            return "behind", 1, False
-        if w0 in ("below", "before") and w1 in ("the", "a", "an", "that", "this", "it"):
-            return "front", 1, False
-        if (w0, w1, w2) == ("in", "back", "of"):
-            return "behind", 3, False
-        if (w0, w1, w2, w3) == ("at", "the", "back", "of"):
-            return "behind", 4, False
-        if (w0, w1) == ("back", "of"):
-            return "behind", 2, False
-        if w0 in ("next", "close", "closer", "adjacent", "near") and w1 == "to":
-            return "near", 2, False
-        if w0 in ("beside", "besides", "near", "nearby", "by", "alongside", "around"):
-            return "near", 1, False
-        j = k + (self.word(k) in ("to", "on", "at"))
-        its = self.word(j) == "its"
-        j += self.word(j) in ("the", "its")
-        if self.word(j) not in ("left", "right"):
-            return None
-        side, end = self.word(j), j + 1
-        end += self.word(end) in ("side", "hand")
-        if self.word(end) in ("of", "from"):
-            return side, end + 1 - k, False
-        if its:  # "to its left": relative to the object under discussion
-            return side, end - k, True
+        """(kind, length, anaphoric) of the longest relation phrase starting k tokens ahead, or None."""
+        for length in range(_MAX_PHRASE, 0, -1):
+            phrase = tuple(self.word(k + j) for j in range(length))
+            if phrase in ANAPHORIC_RELATIONS:
+                return ANAPHORIC_RELATIONS[phrase], length, True
+            kind = RELATION_PHRASES.get(phrase)
+            if kind is None:
+                continue
+            landmark = self._content_after(k + length)
+            if not landmark or (landmark in COUNT_WORDS and kind != "between"):
+                continue  # no landmark ("the cup in front"), or a count ("in the middle of the three")
+            if length == 1 and phrase[0] in NEEDS_LANDMARK and landmark in DIRECTION_WORDS | CORNER_WORDS:
+                continue  # "on the left", "in the corner": a location, not a relation
+            return kind, length, False
         return None
 
     def _relation(self) -> bool:
@@ -336,14 +265,43 @@ class _Scanner:
             self.current = landmark
         return True
 
+    def _with_on_top(self) -> bool:
+        """ "the book with the cup on top": the landmark sits between the opener and a tail that closes it."""
+        for length in (2, 1):
+            kind = WITH_PHRASES.get(tuple(self.word(j) for j in range(length)))
+            if kind is None:
+                continue
+            for start in range(length + 1, length + 6):
+                for tail in WITH_TAILS:
+                    if tuple(self.word(start + j) for j in range(len(tail))) == tail:
+                        del self.t[self.i + start : self.i + start + len(tail)]
+                        self.i += length
+                        landmark = Entity()
+                        self._attach_relation(kind, landmark)
+                        self.current = landmark
+                        return True
+        return False
+
     def _attach_relation(self, kind: str, landmark: Entity) -> None:
-        self.current.relations.append(RelationTerm(kind, landmark, negated=self._take_negation()))
+        term = RelationTerm(kind, landmark, negated=self._take_negation())
+        self.current.relations.append(term)
+        self.open_between = term if kind == "between" else None
+
+    def _second_landmark(self) -> bool:
+        """ "between the cup and the bowl": "and" opens the second landmark of the open "between"."""
+        if self.word() != "and" or self.open_between is None:
+            return False
+        self.i += 1
+        self.open_between.second = Entity()
+        self.current = self.open_between.second
+        self.open_between = None
+        return True
 
     def _superlative(self) -> bool:
         w0 = self.word()
+        frame: Frame = None
         if w0.endswith("most") and w0 not in SUPERLATIVES and w0[:-4].rstrip("-") in DIRECTION_MEASURE:
-            w0 = w0[:-4].rstrip("-") + "most"
-            measure = DIRECTION_MEASURE[w0[:-4]]
+            measure = DIRECTION_MEASURE[w0[:-4].rstrip("-")]
             self.i += 1
         elif (
             w0 in ("left", "right", "front", "back")
@@ -363,12 +321,13 @@ class _Scanner:
             if target in DIRECTION_MEASURE and w0 in EXTREME_WORDS:
                 measure = DIRECTION_MEASURE[target]
                 self.i += j + 1
-            elif target in VIEWER_WORDS or self.word(j) == "" or self.word(1) not in ("to", "from"):
-                # "closest to me", "the nearest cup": nearest the viewer; "furthest from me": away
+            elif target in VIEWER_WORDS or target == "" or j == 1:
+                # "closest to me", "the nearest cup": nearest the viewer; "furthest from you": away
                 measure = ("y", -1) if w0 in CLOSEST_WORDS else ("y", +1)
+                frame = _frame_of([target])
                 self.i += j + 1 if target in VIEWER_WORDS else 1
-            else:  # "closest to the bowl": nearest a landmark
-                self.i += 2
+            else:  # "closest to the bowl", "nearest the plate": nearest a landmark
+                self.i += 2 if self.word(1) in ("to", "from") else 1
                 landmark = Entity()
                 self.current.superlatives.append(
                     Superlative(
@@ -382,7 +341,7 @@ class _Scanner:
                 return True
         else:
             return False
-        self.current.superlatives.append(Superlative(*measure, negated=self._take_negation()))
+        self.current.superlatives.append(Superlative(*measure, negated=self._take_negation(), frame=frame))
         return True
 
     def _ordinal(self) -> bool:
@@ -413,12 +372,14 @@ class _Scanner:
     def _location(self) -> bool:
         j = 0
         words: list[str] = []
-        while (self.word(j) in FILLER or self.word(j) in DIRECTION_WORDS) and self._match_relation(j) is None:
+        while (
+            self.word(j) in LOCATION_FILLER or self.word(j) in DIRECTION_WORDS or self.word(j) in CORNER_WORDS
+        ) and self._match_relation(j) is None:
             if self.word(j) in DIRECTION_WORDS and self.word(j + 1) == "most":
                 break  # "left most": a superlative
             words.append(self.word(j))
             j += 1
-        spatial = [w for w in words if w in DIRECTION_WORDS]
+        spatial = [w for w in words if w in DIRECTION_WORDS or w in CORNER_WORDS]
         if not spatial or spatial == ["far"]:
             return False
         # trailing fillers ("on the left of") belong to what follows, unless "of the table"
@@ -432,7 +393,18 @@ class _Scanner:
         elif self.word(j) == "of" and self.word(j + 1) in TABLE_WORDS:
             j += 2
         self.i += j
-        self.current.locations.append(_location_term(spatial, negated=self._take_negation()))
+        term = _location_term(spatial, negated=self._take_negation(), frame=_frame_of(words))
+        self.current.locations.append(term)
+        return True
+
+    def _count(self) -> bool:
+        """ "of the three", "of the two cups": how many candidates there are, which grounding knows."""
+        j = 1 if self.word() == "of" else 0
+        while self.word(j) in ("the", "these", "those"):
+            j += 1
+        if self.word(j) not in COUNT_WORDS or (j == 0 and self.word(1) in ("", "of")):
+            return False
+        self.i += j + 1
         return True
 
     def _color(self) -> bool:
@@ -487,31 +459,14 @@ class _Scanner:
         after_article = (
             after_modifier
             and tok.pos in ("AUX", "VERB", "ADP", "PRON")
-            and tok.text
-            not in (
-                "it",
-                "that",
-                "this",
-                "is",
-                "are",
-                "was",
-                "of",
-                "to",
-                "on",
-                "in",
-                "at",
-                "from",
-                "by",
-                "near",
-                "with",
-            )
+            and tok.text not in _NOT_NOUNS_AFTER_ARTICLE
         )
         if (
             after_article
             or tok.pos in ("NOUN", "PROPN", "ADJ", "VERB", "X", "NUM", "ADV")
             or (tok.pos in ("ADP", "PART") and self.current.words)
         ):
-            if tok.pos == "ADV" and tok.text in ("please", "just", "very", "really", "also", "too", "then"):
+            if tok.pos == "ADV" and tok.text in _ADVERB_FILLER:
                 self.i += 1
                 return True
             self.current.words.append(tok.lemma if tok.pos == "NOUN" else tok.text)
@@ -520,32 +475,76 @@ class _Scanner:
         return False
 
 
-def _location_term(spatial: list[str], negated: bool) -> LocationTerm:
+_PLACE_NOUNS = frozenset(["side", "end", "edge"])
+_NOT_NOUNS_AFTER_ARTICLE = frozenset(
+    [
+        "it",
+        "that",
+        "this",
+        "is",
+        "are",
+        "was",
+        "of",
+        "to",
+        "on",
+        "in",
+        "at",
+        "from",
+        "by",
+        "near",
+        "with",
+        "and",
+    ]
+)
+_ADVERB_FILLER = frozenset(["please", "just", "very", "really", "also", "too", "then", "either"])
+
+
+def _frame_of(words: list[str]) -> Frame:
+    if any(w in SPEAKER_WORDS for w in words):
+        return "speaker"
+    if any(w in LISTENER_WORDS for w in words):
+        return "listener"
+    return None
+
+
+def _location_term(spatial: list[str], negated: bool, frame: Frame = None) -> LocationTerm:
     rows = {ROW_WORDS[w] for w in spatial if w in ROW_WORDS}
     cols = {COL_WORDS[w] for w in spatial if w in COL_WORDS}
+    middle = any(w in MIDDLE_WORDS for w in spatial)
     if "far" in spatial and not cols and not rows:
         rows = {0}
-    if any(w in MIDDLE_WORDS for w in spatial):
+    if any(w in CORNER_WORDS for w in spatial):  # "the corner", "the left corner": rows / cols at an edge
+        rows, cols = rows or {0, 2}, cols or {0, 2}
+    elif middle:
         if cols and not rows:
             rows = {1}
         elif (rows and not cols) or (not rows and not cols):
             cols = {1}
     return LocationTerm(
-        rows=frozenset(rows) or None, cols=frozenset(cols) or None, text=" ".join(spatial), negated=negated
+        rows=frozenset(rows) or None,
+        cols=frozenset(cols) or None,
+        text=" ".join(spatial),
+        negated=negated,
+        frame=frame,
+        middle=middle and all(w in MIDDLE_WORDS for w in spatial),
     )
 
 
+# a relation to the table or to a person is a place on the table: kind -> (rows, cols)
 _FRAME_LOCATION = {
     "left": (None, {0}),
     "right": (None, {2}),
     "front": ({2}, None),
     "behind": ({0}, None),
     "near": ({2}, None),
+    "on": ({2}, None),  # "on your side"
+    "among": ({2}, None),
+    "far": ({0}, None),  # "away from you"
 }
 
 
 def _frame_landmarks_to_locations(entity: Entity) -> None:
-    """ "left of the table" is a location, and "near me" means the viewer's side: not relations."""
+    """ "left of the table" is a location, and "near me" means the speaker's side: not relations."""
     kept = []
     for rel in entity.relations:
         lm = rel.landmark
@@ -553,18 +552,19 @@ def _frame_landmarks_to_locations(entity: Entity) -> None:
         plain = not (lm.colors or lm.locations or lm.relations or lm.superlatives or lm.anaphor)
         on_table = bool(words & TABLE_WORDS) and plain
         at_viewer = bool(words & VIEWER_WORDS) and plain
-        if on_table and rel.kind == "near":
-            continue  # "near the table" says nothing
+        if (on_table and rel.kind not in ("left", "right", "front", "behind")) or (
+            at_viewer and rel.kind not in _FRAME_LOCATION
+        ):
+            continue  # "on the table", "near the table", "under me" say nothing
         if on_table or at_viewer:
-            rows, cols = _FRAME_LOCATION["near" if at_viewer else rel.kind]
-            if at_viewer and rel.kind in ("left", "right"):
-                rows, cols = _FRAME_LOCATION[rel.kind]
+            rows, cols = _FRAME_LOCATION[rel.kind]
             entity.locations.append(
                 LocationTerm(
                     frozenset(rows) if rows else None,
                     frozenset(cols) if cols else None,
                     text=f"{rel.kind} of the {'table' if on_table else 'viewer'}",
                     negated=rel.negated,
+                    frame=None if on_table else _frame_of(lm.words),
                 )
             )
         else:
@@ -579,24 +579,34 @@ def drop_landmarks(entity: Entity, phrase: str) -> bool:
     the rest of the description still says which object is meant.
     """
     before = len(entity.relations) + len(entity.superlatives)
-    entity.relations = [r for r in entity.relations if r.landmark.phrase != phrase]
+    entity.relations = [
+        r
+        for r in entity.relations
+        if r.landmark.phrase != phrase and (r.second is None or r.second.phrase != phrase)
+    ]
     entity.superlatives = [
         s for s in entity.superlatives if s.landmark is None or s.landmark.phrase != phrase
     ]
     removed = len(entity.relations) + len(entity.superlatives) < before
     for rel in entity.relations:
         removed |= drop_landmarks(rel.landmark, phrase)
+    for alt in entity.alternatives:
+        removed |= drop_landmarks(alt, phrase)
     return removed
 
 
 def walk(entity: Entity):
-    """The entity and every landmark below it, depth first."""
+    """The entity, its alternatives and every landmark below them, depth first."""
     yield entity
     for rel in entity.relations:
         yield from walk(rel.landmark)
+        if rel.second is not None:
+            yield from walk(rel.second)
     for sup in entity.superlatives:
         if sup.landmark is not None:
             yield from walk(sup.landmark)
+    for alt in entity.alternatives:
+        yield from walk(alt)
 
 
 def _finish_phrase(entity: Entity) -> None:
@@ -614,66 +624,48 @@ def _finish_phrase(entity: Entity) -> None:
         return
     has_clause = any(w in ("to", "for", "from", "with") for w in words)
     if not has_clause:
-        while words and words[-1] in ("of", "to", "from", "with", "for", "up", "off"):
+        while words and words[-1] in ("of", "to", "from", "with", "for", "up", "off", "and"):
             words.pop()
         words = [w for w in words if w not in GENERIC_NOUNS]
     entity.phrase = " ".join(words) or None
 
 
-# -- entry point -----------------------------------------------------------------------------------
+# -- disjunction -----------------------------------------------------------------------------------
 
-REQUEST_WORDS = frozenset(
-    [
-        "give",
-        "hand",
-        "pass",
-        "get",
-        "grab",
-        "pick",
-        "bring",
-        "fetch",
-        "take",
-        "want",
-        "need",
-        "like",
-        "would",
-        "could",
-        "can",
-        "will",
-        "please",
-        "me",
-        "us",
-        "i",
-        "i'd",
-        "i'm",
-        "you",
-        "robot",
-        "hey",
-        "ok",
-        "okay",
-        "up",
-        "over",
-        "find",
-        "show",
-        "point",
-        "looking",
-        "look",
-        "for",
-        "where",
-        "is",
-        "which",
-        "select",
-        "choose",
-        "let",
-        "have",
-        "'d",
-        "'m",
-        "do",
-        "just",
-        "kindly",
-        "now",
-    ]
-)
+
+def _parse_disjunction(tokens: list[_Token]) -> Entity:
+    """ "the black or the red one", "the black or red pen": one Entity per reading, sharing the head.
+
+    A reading that names no kind takes the head noun of the nearest reading that does (English puts it
+    last: "black or red pen"), and the trailing location and relations of that reading with it.
+    """
+    parts: list[list[_Token]] = [[]]
+    for tok in tokens:
+        if tok.text in DISJUNCTIONS:
+            parts.append([])
+        else:
+            parts[-1].append(tok)
+    readings = [_Scanner(part).parse() for part in parts if part]
+    readings = [r for r in readings if not r.is_empty] or readings[:1]
+    if not readings:
+        return Entity()
+    for k, reading in enumerate(readings):
+        if reading.phrase is not None or reading.anaphor or reading.other:
+            continue
+        donors = [r for r in readings[k + 1 :] + readings[:k][::-1] if r.phrase is not None]
+        if donors:
+            reading.phrase = donors[0].phrase
+            reading.generic = False
+            if not (reading.locations or reading.relations or reading.superlatives):
+                reading.locations = list(donors[0].locations)
+                reading.relations = list(donors[0].relations)
+                reading.superlatives = list(donors[0].superlatives)
+    first, *rest = readings
+    first.alternatives = rest
+    return first
+
+
+# -- entry point -----------------------------------------------------------------------------------
 
 
 def tokens_of(text: str) -> list[_Token]:
@@ -697,7 +689,7 @@ def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty: say which object you mean, e.g. 'give me the cup'")
     tokens = strip_request(tokens_of(text))
-    entity = _Scanner(tokens).parse()
+    entity = _parse_disjunction(tokens)
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"

@@ -1,10 +1,15 @@
 """Scene understanding (paper, Section IV-A): the concepts every object has, as numpy arrays.
 
 * colour: a categorical distribution over the 13 colours and yes/no probabilities, both from the scorer;
-* location: a soft 3x3 grid, the IoU of the object's box with each cell, normalised over cells;
+* location: a soft 3x3 grid over the *workspace* (the extent of the objects' footprints), the IoU of each
+  footprint with each cell, normalised over cells: objects that fill only the centre of a wide photo still
+  spread over the whole grid, as people see the table;
 * relations: left / right / front / behind from the shortest vector between footprints,
   Rel = max(v . e, 0) normalised over the four directions, plus the paper's "itself" slot (1 when x is y);
-  and a proximity score for "next to" (beyond the paper), decaying with the gap between footprints.
+  and a proximity score for "next to" (beyond the paper), decaying with the gap between footprints;
+* stacking (beyond the paper): P(x rests on y), from 3D heights over overlapping footprints when
+  positions are known, else from image boxes (x's box lies within y's and x's base stands on y's upper
+  part, as a mug on a tray or a fork on a plate is photographed).
 
 Footprints are 3D positions on the table plane when every object has one, else image boxes (a top-down
 reading of the image). All spatial words are from the viewer's side: the robot's (the camera's) by
@@ -31,10 +36,11 @@ class SceneConcepts:
 
     color: np.ndarray  # (N, 13) P(colour | object), rows sum to 1
     color_yes: np.ndarray  # (N, 13) P("yes" to "is it <colour>?" | object)
-    cells: np.ndarray  # (N, 3, 3) soft grid location, rows back->front, columns left->right
+    cells: np.ndarray  # (N, 3, 3) soft workspace-grid location, rows back->front, columns left->right
     regions: np.ndarray  # (N, R) P(object in region) for the regions of vocabulary.REGIONS
     relation: np.ndarray  # (N, N, 5) relation[x, y, d] = P(x is RELATIONS[d] of y); d = ITSELF when x is y
     near: np.ndarray  # (N, N) closeness of x to y in (0, 1], 0 on the diagonal
+    on: np.ndarray  # (N, N) P(x rests on y), 0 on the diagonal; "x under y" is on[y, x]
     planar: np.ndarray  # (N, 2) viewer-frame coordinates: [0] grows to the right, [1] grows away
     area: np.ndarray  # (N,) box area in pixels, for "biggest" / "smallest"
 
@@ -47,11 +53,8 @@ def extract_concepts(scene: Scene, scorer: Scorer, viewpoint: Viewpoint = "robot
     """All concepts of ``scene`` as seen from ``viewpoint``."""
     if viewpoint not in ("robot", "user"):
         raise ValueError(f"viewpoint must be 'robot' or 'user', got {viewpoint!r}")
-    flip = viewpoint == "user"
-    cells = grid_cells(scene.boxes, scene.image_size)
-    if flip:
-        cells = cells[:, ::-1, ::-1]
-    lo, hi = footprints(scene, flip)
+    lo, hi = footprints(scene, viewpoint == "user")
+    cells = grid_cells(lo, hi)
     relation, near = relations(lo, hi)
     return SceneConcepts(
         color=scorer.attribute_distribution("color", COLORS),
@@ -60,38 +63,35 @@ def extract_concepts(scene: Scene, scorer: Scorer, viewpoint: Viewpoint = "robot
         regions=region_probabilities(cells),
         relation=relation,
         near=near,
+        on=stacking(scene),
         planar=(lo + hi) / 2,
         area=(scene.boxes[:, 2] - scene.boxes[:, 0]) * (scene.boxes[:, 3] - scene.boxes[:, 1]),
     )
 
 
-def grid_cells(boxes: np.ndarray, image_size: tuple[float, float]) -> np.ndarray:
-    """(N, 3, 3) IoU of each box with each image cell, normalised to sum to 1 over the cells."""
-    width, height = image_size
-    xs = np.linspace(0, width, 4)
-    ys = np.linspace(0, height, 4)
-    x0, y0, x1, y1 = (boxes[:, i, None, None] for i in range(4))
+def grid_cells(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) IoU of each footprint with each cell of the workspace grid, normalised over the cells.
+
+    The workspace is the extent of all footprints. Point footprints (3D positions) are widened to a
+    square a tenth of the workspace across, so each still overlaps the cells around it.
+    """
+    lo_all, hi_all = lo.min(axis=0), hi.max(axis=0)
+    extent = np.maximum(hi_all - lo_all, 1e-9)
+    pad = np.where((hi - lo) < 1e-9 * extent, 0.05 * extent, 0.0)
+    lo, hi = lo - pad, hi + pad
+    lo_all, hi_all = np.minimum(lo_all, lo.min(axis=0)), np.maximum(hi_all, hi.max(axis=0))
+    xs = np.linspace(lo_all[0], hi_all[0], 4)
+    ys = np.linspace(hi_all[1], lo_all[1], 4)  # row 0 is the back (largest y)
+    x0, x1 = lo[:, 0, None, None], hi[:, 0, None, None]
+    y0, y1 = lo[:, 1, None, None], hi[:, 1, None, None]
     cx0, cx1 = xs[None, None, :-1], xs[None, None, 1:]
-    cy0, cy1 = ys[None, :-1, None], ys[None, 1:, None]
+    cy0, cy1 = ys[None, 1:, None], ys[None, :-1, None]
     inter = np.clip(np.minimum(x1, cx1) - np.maximum(x0, cx0), 0, None) * np.clip(
         np.minimum(y1, cy1) - np.maximum(y0, cy0), 0, None
     )
     union = (x1 - x0) * (y1 - y0) + (cx1 - cx0) * (cy1 - cy0) - inter
-    iou = inter / union
-    total = iou.sum(axis=(1, 2), keepdims=True)
-    # A box entirely outside the image frame (allowed when boxes define the frame) sits in its nearest cell.
-    nearest = _nearest_cell(boxes, xs, ys)
-    return np.where(total > 0, iou / np.where(total > 0, total, 1), nearest)
-
-
-def _nearest_cell(boxes: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    cx = (boxes[:, 0] + boxes[:, 2]) / 2
-    cy = (boxes[:, 1] + boxes[:, 3]) / 2
-    col = np.clip(np.searchsorted(xs, cx) - 1, 0, 2)
-    row = np.clip(np.searchsorted(ys, cy) - 1, 0, 2)
-    onehot = np.zeros((len(boxes), 3, 3))
-    onehot[np.arange(len(boxes)), row, col] = 1.0
-    return onehot
+    iou = inter / np.maximum(union, 1e-12)
+    return iou / np.maximum(iou.sum(axis=(1, 2), keepdims=True), 1e-12)
 
 
 def region_probabilities(cells: np.ndarray) -> np.ndarray:
@@ -161,3 +161,61 @@ def relations(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     near = np.exp(-distance / max(scale, 1e-9))
     near[eye] = 0.0
     return relation, near
+
+
+STACK_REACH = 0.6  # 3D: x is over y when their centres are closer than this many of y's half-extents
+STACK_HALF_EXTENT = 0.08  # metres: half the width of a typical supporting object (tray, plate, book)
+BETWEEN_WIDTH = 0.35  # offset from the line a-b, in lengths of a-b, at which "between" fades
+STACK_LIFT = 0.01  # metres: how much higher x's centre must be to rest on y
+
+
+def stacking(scene: Scene) -> np.ndarray:
+    """(N, N) P(x rests on y): from heights over overlapping footprints in 3D, else from image boxes.
+
+    In an image an object on another (a fork on a tray, a mug on a book) has its box inside the
+    supporter's box horizontally, its base (the bottom edge) within the supporter's box and above the
+    supporter's own base, and is not much bigger than the supporter.
+    """
+    n = len(scene.objects)
+    if scene.has_positions:
+        p = np.array([obj.position for obj in scene.objects], dtype=float)
+        d = np.linalg.norm(p[:, None, :2] - p[None, :, :2], axis=-1)
+        over = np.exp(-((d / (STACK_REACH * 2 * STACK_HALF_EXTENT)) ** 2))
+        higher = 1.0 / (1.0 + np.exp(-((p[:, None, 2] - p[None, :, 2]) - STACK_LIFT) / (STACK_LIFT / 2)))
+        on = over * higher
+    else:
+        b = scene.boxes
+        x0, y0, x1, y1 = (b[:, i] for i in range(4))
+        width, height = x1 - x0, y1 - y0
+        overlap_x = np.clip(
+            np.minimum(x1[:, None], x1[None, :]) - np.maximum(x0[:, None], x0[None, :]), 0, None
+        )
+        within_x = overlap_x / np.maximum(width[:, None], 1e-9)  # share of x's width over y
+        # x's base sits inside y's box, above y's base by a margin of y's height
+        base_in = np.clip((y1[:, None] - y0[None, :]) / np.maximum(0.15 * height[None, :], 1e-9), 0, 1)
+        base_above = np.clip((y1[None, :] - y1[:, None]) / np.maximum(0.1 * height[None, :], 1e-9), 0, 1)
+        area = width * height
+        not_bigger = np.clip(1.5 - area[:, None] / np.maximum(area[None, :], 1e-9), 0, 1)
+        on = within_x * base_in * base_above * not_bigger
+    on[np.eye(n, dtype=bool)] = 0.0
+    return on
+
+
+def between(planar: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """(N,) P(x lies between a landmark drawn from ``first`` and another drawn from ``second``).
+
+    For a pair (a, b), x is between them when its centre projects inside the segment a-b and lies close
+    to it (the offset counted in segment lengths); the landmarks are summed out over pairs with a != b
+    and neither of them x.
+    """
+    d = planar[None, :, :] - planar[:, None, :]  # d[a, b] = b - a
+    length2 = np.maximum((d**2).sum(-1), 1e-12)[:, None, :]  # (a, 1, b)
+    t = np.einsum("axk,abk->axb", d, d) / length2  # where x projects on a-b, 0 at a and 1 at b
+    cross = d[:, :, None, 0] * d[:, None, :, 1] - d[:, :, None, 1] * d[:, None, :, 0]
+    offset = np.abs(cross) / length2  # distance from the line a-b in lengths of a-b
+    score = np.clip(1.0 - np.abs(2.0 * t - 1.0), 0.0, 1.0) ** 0.5 * np.exp(-((offset / BETWEEN_WIDTH) ** 2))
+    eye = np.eye(len(planar), dtype=bool)
+    score[eye[:, :, None] | eye[None, :, :] | eye[:, None, :]] = 0.0
+    pair = np.where(eye, 0.0, first[:, None] * second[None, :])
+    mass = pair.sum() - pair.sum(axis=1) - pair.sum(axis=0)  # pairs in which x is neither landmark
+    return np.einsum("ab,axb->x", pair, score) / np.maximum(mass, 1e-12)

@@ -1,0 +1,330 @@
+"""The words and phrases of referring expressions, as data the scanner in ``expression`` reads.
+
+A new phrasing is a new row here, not new code: "perched on" is one more entry of STACKING_PHRASES,
+"alongside of" one more entry of PROXIMITY_PHRASES. Phrases are tuples of lower-case tokens as spaCy
+splits them; the scanner matches the longest phrase that starts at its position.
+"""
+
+from __future__ import annotations
+
+from itertools import product
+
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
+
+# -- nouns that are not object kinds ---------------------------------------------------------------
+
+# colour words that also name things on a table: a colour only when a noun follows ("the orange cup")
+NOUN_COLORS = frozenset(w for w in HOUSEHOLD_OBJECTS if canonical_color(w) is not None)
+GENERIC_NOUNS = frozenset(
+    [
+        "one",
+        "ones",
+        "thing",
+        "things",
+        "object",
+        "objects",
+        "item",
+        "items",
+        "something",
+        "anything",
+        "stuff",
+        "piece",
+        "bit",
+    ]
+)
+TABLE_WORDS = frozenset(
+    [
+        "table",
+        "desk",
+        "surface",
+        "workspace",
+        "counter",
+        "picture",
+        "image",
+        "scene",
+        "photo",
+        "view",
+        "frame",
+    ]
+)
+
+# who a viewer word stands for: the person speaking, or the robot spoken to (see Frame in expression)
+SPEAKER_WORDS = frozenset(["me", "my", "myself", "us", "our", "i"])
+LISTENER_WORDS = frozenset(["you", "your", "yourself", "robot"])
+VIEWER_WORDS = SPEAKER_WORDS | LISTENER_WORDS
+
+OTHER_WORDS = frozenset(["other", "another", "different", "else"])
+NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+DISJUNCTIONS = frozenset(["or"])
+DETERMINERS = frozenset(["the", "a", "an", "its", "this", "that", "these", "those", "my", "your", "our"])
+
+# "the middle one of the three (cups)": a count of the candidates adds nothing but is not the object
+COUNT_WORDS = frozenset(
+    ["two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "both", "all"]
+)
+
+# -- locations on the table ------------------------------------------------------------------------
+
+# location word -> (rows, cols) of the 3x3 grid it names; rows back->front, columns left->right.
+# ``None`` leaves that axis free; "middle" is resolved against what else is said (see _location_term).
+ROW_WORDS = {
+    "front": 2,
+    "bottom": 2,
+    "lower": 2,
+    "near": 2,
+    "nearer": 2,
+    "back": 0,
+    "rear": 0,
+    "top": 0,
+    "upper": 0,
+    "behind": 0,
+}
+COL_WORDS = {"left": 0, "right": 2}
+MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
+CORNER_WORDS = frozenset(["corner", "corners"])
+DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
+# words that may sit inside a location phrase without changing it ("on the far left hand side of")
+LOCATION_FILLER = frozenset(
+    [
+        "the",
+        "a",
+        "an",
+        "on",
+        "at",
+        "in",
+        "to",
+        "of",
+        "side",
+        "sides",
+        "hand",
+        "end",
+        "edge",
+        "part",
+        "very",
+        "far",
+        "my",
+        "your",
+        "our",
+        "half",
+        "area",
+    ]
+)
+
+# -- ranking words ---------------------------------------------------------------------------------
+
+# superlative word -> (measure, sign): the object with the largest sign * measure is meant
+SUPERLATIVES: dict[str, tuple[str, int]] = {
+    "leftmost": ("x", -1),
+    "rightmost": ("x", +1),
+    "frontmost": ("y", -1),
+    "backmost": ("y", +1),
+    "rearmost": ("y", +1),
+    "topmost": ("y", +1),
+    "uppermost": ("y", +1),
+    "bottommost": ("y", -1),
+    "lowermost": ("y", -1),
+    "biggest": ("area", +1),
+    "largest": ("area", +1),
+    "big": ("area", +1),
+    "large": ("area", +1),
+    "bigger": ("area", +1),
+    "larger": ("area", +1),
+    "huge": ("area", +1),
+    "smallest": ("area", -1),
+    "small": ("area", -1),
+    "little": ("area", -1),
+    "tiny": ("area", -1),
+    "smaller": ("area", -1),
+    "tallest": ("height", +1),
+    "tall": ("height", +1),
+    "taller": ("height", +1),
+    "shortest": ("height", -1),
+    "short": ("height", -1),
+    "shorter": ("height", -1),
+}
+EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme"])
+CLOSEST_WORDS = frozenset(["closest", "nearest"])
+# a direction word -> the measure and sign that "furthest <direction>" ranks by
+DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
+    "left": ("x", -1),
+    "right": ("x", +1),
+    "front": ("y", -1),
+    "bottom": ("y", -1),
+    "lower": ("y", -1),
+    "near": ("y", -1),
+    "back": ("y", +1),
+    "rear": ("y", +1),
+    "top": ("y", +1),
+    "upper": ("y", +1),
+    "behind": ("y", +1),
+    "far": ("y", +1),
+}
+ORDINALS = {
+    "first": 1,
+    "1st": 1,
+    "second": 2,
+    "2nd": 2,
+    "third": 3,
+    "3rd": 3,
+    "fourth": 4,
+    "4th": 4,
+    "fifth": 5,
+    "5th": 5,
+    "sixth": 6,
+    "6th": 6,
+    "last": -1,
+}
+
+# -- relations between two objects -----------------------------------------------------------------
+
+# relation kinds the grounder knows: the four directions (vocabulary.RELATIONS), proximity, distance,
+# stacking (x on y / x under y), "between" two landmarks, and "among" a group
+_SIDE_PREFIXES = ((), ("to", "the"), ("on", "the"), ("at", "the"), ("to",), ("on",), ("towards", "the"))
+_SIDE_SUFFIXES = (("of",), ("from",), ("side", "of"), ("hand", "side", "of"), ("-", "hand", "side", "of"))
+SIDE_PHRASES = {
+    (*pre, side, *suf): side for pre, side, suf in product(_SIDE_PREFIXES, ("left", "right"), _SIDE_SUFFIXES)
+}
+DIRECTION_PHRASES = {
+    ("in", "front", "of"): "front",
+    ("in", "the", "front", "of"): "front",
+    ("before",): "front",
+    ("below",): "front",
+    ("behind",): "behind",
+    ("above",): "behind",
+    ("beyond",): "behind",
+    ("in", "back", "of"): "behind",
+    ("at", "the", "back", "of"): "behind",
+    ("back", "of"): "behind",
+}
+PROXIMITY_PHRASES = {
+    ("next", "to"): "near",
+    ("right", "next", "to"): "near",
+    ("just", "next", "to"): "near",
+    ("close", "to"): "near",
+    ("closer", "to"): "near",
+    ("right", "by"): "near",
+    ("adjacent", "to"): "near",
+    ("near", "to"): "near",
+    ("near",): "near",
+    ("nearby",): "near",
+    ("beside",): "near",
+    ("besides",): "near",
+    ("by",): "near",
+    ("by", "the", "side", "of"): "near",
+    ("alongside",): "near",
+    ("around",): "near",
+    ("touching",): "near",
+    ("far", "from"): "far",
+    ("far", "away", "from"): "far",
+    ("away", "from"): "far",
+    ("distant", "from"): "far",
+    ("between",): "between",
+    ("in", "between"): "between",
+    ("among",): "among",
+    ("amongst",): "among",
+    ("amid",): "among",
+    ("amidst",): "among",
+    ("surrounded", "by"): "among",
+    ("in", "the", "middle", "of"): "among",  # "the cup in the middle of the bowls"
+}
+_RESTING = ("lying", "sitting", "resting", "standing", "placed", "put", "stacked", "kept", "set", "that's")
+STACKING_PHRASES = {
+    ("on", "top", "of"): "on",
+    ("on", "top", "of", "the"): "on",
+    ("on",): "on",
+    ("onto",): "on",
+    ("upon",): "on",
+    ("atop",): "on",
+    ("in",): "on",
+    ("inside",): "on",
+    ("inside", "of"): "on",
+    ("within",): "on",
+    **{(verb, prep): "on" for verb in _RESTING for prep in ("on", "in", "atop", "upon", "inside")},
+    **{(verb, "on", "top", "of"): "on" for verb in _RESTING},
+    ("under",): "under",
+    ("underneath",): "under",
+    ("beneath",): "under",
+    ("holding",): "under",
+    ("supporting",): "under",
+    ("carrying",): "under",
+    **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
+}
+# "the book with the cup on top": the relation word comes first and the tail closes the landmark
+WITH_PHRASES = {("with",): "under", ("that", "has"): "under", ("which", "has"): "under", ("having",): "under"}
+WITH_TAILS = (
+    ("on", "top", "of", "it"),
+    ("on", "its", "top"),
+    ("on", "top"),
+    ("on", "it"),
+    ("in", "it"),
+    ("inside",),
+    ("inside", "it"),
+    ("on",),
+)
+RELATION_PHRASES: dict[tuple[str, ...], str] = {
+    **SIDE_PHRASES,
+    **DIRECTION_PHRASES,
+    **PROXIMITY_PHRASES,
+    **STACKING_PHRASES,
+}
+# relation phrases that refer to the object under discussion without naming it: "to its left"
+ANAPHORIC_RELATIONS: dict[tuple[str, ...], str] = {
+    (*pre, "its", side, *suf): side
+    for pre, side, suf in product((("to",), ("on",), ("at",)), ("left", "right"), ((), ("side",)))
+}
+# one-word relations that also read as a location or a verb particle, so a landmark must follow them
+NEEDS_LANDMARK = frozenset(["on", "in", "by", "around", "near", "before", "below", "above", "within"])
+
+# the leading request before the object phrase ("could you please hand me ...")
+REQUEST_WORDS = frozenset(
+    [
+        "give",
+        "hand",
+        "pass",
+        "get",
+        "grab",
+        "pick",
+        "bring",
+        "fetch",
+        "take",
+        "want",
+        "need",
+        "like",
+        "would",
+        "could",
+        "can",
+        "will",
+        "please",
+        "me",
+        "us",
+        "i",
+        "i'd",
+        "i'm",
+        "you",
+        "robot",
+        "hey",
+        "ok",
+        "okay",
+        "up",
+        "over",
+        "find",
+        "show",
+        "point",
+        "looking",
+        "look",
+        "for",
+        "where",
+        "is",
+        "which",
+        "select",
+        "choose",
+        "let",
+        "have",
+        "'d",
+        "'m",
+        "do",
+        "just",
+        "kindly",
+        "now",
+    ]
+)
