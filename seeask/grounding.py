@@ -244,7 +244,7 @@ def _soften(evidence: np.ndarray, kind: np.ndarray) -> np.ndarray:
     """
     named = kind >= NAMED_KIND * float(kind.max())
     best = float(evidence[named].max()) if named.any() else float(evidence.max())
-    relative = np.clip(evidence / max(best, 1e-12), 0.0, 1.0)
+    relative = np.clip((evidence + 1e-9) / (best + 1e-9), 0.0, 1.0)  # the best of the kind gets exactly 1
     return EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative
 
 

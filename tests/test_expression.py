@@ -40,6 +40,53 @@ def test_decomposition(text, structure):
 @pytest.mark.parametrize(
     ("text", "structure"),
     [
+        ("the fork on the tray", "fork on of (tray)"),
+        ("the tray under the mug", "tray under of (mug)"),
+        ("the book with the cup on top", "book under of (cup)"),
+        ("the tray with a mug on it", "tray under of (mug)"),
+        ("the cup on top of the book", "cup on of (book)"),
+        ("the pen lying on the notebook", "pen on of (notebook)"),
+        ("the box underneath the lamp", "box under of (lamp)"),
+        ("the bird perched on the mug", "bird on of (mug)"),
+        ("the cup far from the plate", "cup far of (plate)"),
+        ("the one between the cup and the bowl", "<any> between of (cup) and (bowl)"),
+        ("the cup between the two bowls", "cup between of (bowl)"),
+        ("the cup among the bowls", "cup among of (bowl)"),
+        ("the cup right next to the bowl", "cup near of (bowl)"),
+        ("the cup nearest the plate", "cup near+#1 to plate"),
+        ("the mug nearest to me", "mug y-#1@me"),
+        ("the one away from you", "<any> far of the viewer@you"),
+        ("the bowl close to your side", "bowl near of the viewer@you"),
+        ("the cup on your left", "cup left@you"),
+        ("the cup on my right", "cup right@me"),
+        ("the mug right of the other mug", "mug right of (other mug)"),
+        ("the other mug", "other mug"),
+        ("the second bowl", "bowl x-#2"),
+        ("the cup in the middle of the three", "cup middle"),
+        ("the upper knife", "knife upper"),
+        ("the cup in the bottom-left corner", "cup bottom left corner"),
+        ("the cup in the corner", "cup corner"),
+        ("the cup on the left side", "cup left"),
+        ("the cup on the table", "cup"),
+        ("the black or the red one", "<any> black | <any> red"),
+        ("the black or red pen", "pen black | pen red"),
+        ("the pen that is black or red", "pen black | pen red"),
+    ],
+)
+def test_spatial_phrases_decompose(text, structure):
+    assert parse_expression(text).describe() == structure
+
+
+def test_location_words_are_not_stacking():
+    # "on the left" and "in the corner" are places; "on the tray" is a relation
+    assert parse_expression("the cup on the left").relations == []
+    assert parse_expression("the cup in the corner").relations == []
+    assert [r.kind for r in parse_expression("the cup on the tray").relations] == ["on"]
+
+
+@pytest.mark.parametrize(
+    ("text", "structure"),
+    [
         ("the other one to the right", "other <any> right"),
         ("the one next to it", "<any> near of (<it>)"),
         ("the cup to its left", "cup left of (<it>)"),

@@ -117,3 +117,28 @@ def test_grounding_never_raises_anything_but_instruction_errors(three_cups, text
         return
     values = np.array(list(probs.values()))
     assert np.all(values > 0) and abs(values.sum() - 1) < 1e-9
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "the cup on the left",
+        "the cup behind the bottle",
+        "the cup on the bowl",
+        "the cup between the apple and the bowl",
+        "the cup far from the green cup",
+        "the leftmost cup at the back next to the apple",
+        "the cup that is not green on the right",
+    ],
+)
+def test_no_spatial_term_zeroes_an_object_of_the_named_kind(three_cups, text):
+    _, probs = top(three_cups, text)
+    cups = [probs[k] for k in ("cup-red", "cup-blue", "cup-green")]
+    assert min(cups) > 5e-3  # every cup stays possible: a wrong word is recoverable
+    assert max(probs, key=probs.get).startswith("cup")
+
+
+def test_locations_rank_within_the_workspace_not_the_image(three_cups):
+    # the bowl and the apple share the back row; "the thing at the back on the left" is the apple
+    assert top(three_cups, "the thing at the back on the left")[0] == "apple"
+    assert top(three_cups, "the object in the middle at the back")[0] == "bowl"

@@ -227,7 +227,19 @@ PROXIMITY_PHRASES = {
     ("surrounded", "by"): "among",
     ("in", "the", "middle", "of"): "among",  # "the cup in the middle of the bowls"
 }
-_RESTING = ("lying", "sitting", "resting", "standing", "placed", "put", "stacked", "kept", "set", "that's")
+_RESTING = (
+    "lying",
+    "sitting",
+    "resting",
+    "standing",
+    "placed",
+    "put",
+    "stacked",
+    "kept",
+    "set",
+    "perched",
+    "that's",
+)
 STACKING_PHRASES = {
     ("on", "top", "of"): "on",
     ("on", "top", "of", "the"): "on",
