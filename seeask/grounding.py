@@ -85,17 +85,23 @@ class Grounder:
         objects, e.g. the current belief) says which objects are under discussion, the candidates that
         "the one on the right" is ranked among.
         """
-        fits, missing = [], None
+        kinds, evidences, missing = [], [], None
         for reading in (entity, *entity.alternatives):
             try:
-                fits.append(self._reading(reading, antecedent, context))
+                kind, evidence = self._reading(reading, antecedent, context)
             except NothingMatchesError as exc:  # "the mug or the stapler": the mug still counts
                 missing = missing or exc
-        if not fits:
+                continue
+            kinds.append(kind)
+            evidences.append(evidence)
+        if not kinds:
             raise missing
-        return np.max(fits, axis=0)
+        return np.max(_soften(np.array(evidences), np.array(kinds)), axis=0)
 
-    def _reading(self, entity: Entity, antecedent: int | None, context: np.ndarray | None) -> np.ndarray:
+    def _reading(
+        self, entity: Entity, antecedent: int | None, context: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(kind fit, evidence of the rest) of one reading, before softening."""
         c = self.concepts
         kind = self._kind_fit(entity, antecedent)
         evidence = np.ones(c.n)
@@ -114,7 +120,7 @@ class Grounder:
             evidence *= _maybe_not(
                 self._rank_fit(sup, np.clip(kind * evidence, 0, 1), antecedent), sup.negated
             )
-        return kind * _soften(evidence, kind)
+        return kind, evidence
 
     def _kind_fit(self, entity: Entity, antecedent: int | None) -> np.ndarray:
         """How well each object is of the kind the entity names (ones when it names none).
@@ -150,17 +156,25 @@ class Grounder:
         if self._mirrored(term.frame):
             rows = None if rows is None else frozenset(2 - r for r in rows)
             cols = None if cols is None else frozenset(2 - k for k in cols)
+        if term.middle:  # "the middle one": the middle along the line the candidates are spread on
+            along_x = self._spread_axis(candidates) == 0
+            rows, cols = (None, frozenset([1])) if along_x else (frozenset([1]), None)
         mask = np.ones((3, 3))
         if rows is not None:
             mask *= np.isin(np.arange(3), list(rows))[:, None]
         if cols is not None:
             mask *= np.isin(np.arange(3), list(cols))[None, :]
         grid = np.einsum("nij,ij->n", self.concepts.cells, mask)
-        rank = self._rank_among(rows, cols, term.middle, candidates)
+        rank = self._rank_among(rows, cols, candidates)
         return grid if rank is None else RANK_WEIGHT * rank + (1 - RANK_WEIGHT) * grid
 
+    def _spread_axis(self, candidates: np.ndarray) -> int:
+        """0 when the candidates spread more from left to right than from front to back, else 1."""
+        x, y = self.concepts.planar[:, 0], self.concepts.planar[:, 1]
+        return 0 if _spread(x, candidates) >= _spread(y, candidates) else 1
+
     def _rank_among(
-        self, rows: frozenset[int] | None, cols: frozenset[int] | None, middle: bool, candidates: np.ndarray
+        self, rows: frozenset[int] | None, cols: frozenset[int] | None, candidates: np.ndarray
     ) -> np.ndarray | None:
         """Where x stands among the candidates: the leftmost for "left", the centred one for "middle".
 
@@ -180,7 +194,7 @@ class Grounder:
             scores.append(_centred(x, candidates))
         if y_side is not None:
             scores.append(_extreme(y_side * y, candidates))
-        elif rows == frozenset([1]) or middle:
+        elif rows == frozenset([1]):
             scores.append(_centred(y, candidates))
         return np.prod(scores, axis=0) if scores else None
 
@@ -207,6 +221,8 @@ class Grounder:
             related = c.on.T
         else:
             related = c.relation[:, :, RELATIONS.index(rel.kind)]
+        if _names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or
+            return 1.0 - np.prod(1.0 - related, axis=1)
         fit = related @ landmark
         if rel.landmark.other:  # "the mug right of the other mug": the landmark is not x itself
             fit = fit / np.maximum(1.0 - landmark, 1e-9)
@@ -231,21 +247,44 @@ class Grounder:
         return _extreme(sign * value, candidates, sup.rank)
 
 
+def _names_anything(entity: Entity) -> bool:
+    """ "something", "anything", "nothing": a landmark that is any object at all."""
+    return (
+        entity.generic
+        and entity.phrase is None
+        and not (
+            entity.colors
+            or entity.locations
+            or entity.relations
+            or entity.superlatives
+            or entity.alternatives
+        )
+    )
+
+
 def _maybe_not(p: np.ndarray, negated: bool) -> np.ndarray:
     return 1.0 - p if negated else p
 
 
 def _soften(evidence: np.ndarray, kind: np.ndarray) -> np.ndarray:
-    """The one place where evidence beyond the head noun is made soft.
+    """The one place where evidence beyond the head noun is made soft: kind x softened evidence.
 
-    Scaled so the best-fitting object of the named kind gets 1 (the description is taken to be true of
-    one of them), clipped to 1, and floored at EVIDENCE_FLOOR. The best object of the named kind thus
-    keeps its full noun fit, which no object of another kind (a fit under NAMED_KIND of the best) reaches.
+    ``kind`` and ``evidence`` are (R, N), one row per reading of a disjunction. The evidence is scaled so
+    the best-fitting object of a named kind, over all readings, gets 1 (the description is taken to be
+    true of one of them), clipped to 1, and floored at EVIDENCE_FLOOR. That object thus keeps its full
+    noun fit, which no object of another kind (a fit under NAMED_KIND of the best) reaches.
     """
     named = kind >= NAMED_KIND * float(kind.max())
-    best = float(evidence[named].max()) if named.any() else float(evidence.max())
+    best = float(evidence[named].max())
     relative = np.clip((evidence + 1e-9) / (best + 1e-9), 0.0, 1.0)  # the best of the kind gets exactly 1
-    return EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative
+    return kind * (EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative)
+
+
+def _spread(value: np.ndarray, weights: np.ndarray) -> float:
+    """Weighted standard deviation of ``value`` over the candidates."""
+    w = np.clip(weights, 0.0, None) + 1e-12
+    mean = float(np.average(value, weights=w))
+    return float(np.sqrt(np.average((value - mean) ** 2, weights=w)))
 
 
 def _beyond(value: np.ndarray) -> np.ndarray:

@@ -33,15 +33,20 @@ from seeask.language.lexicon import (
     DIRECTION_WORDS,
     DISJUNCTIONS,
     EXTREME_WORDS,
+    FILLER_WORDS,
     GENERIC_NOUNS,
+    HEDGE_PHRASES,
     LISTENER_WORDS,
     LOCATION_FILLER,
     MIDDLE_WORDS,
     NEEDS_LANDMARK,
+    NEGATION_PHRASES,
     NEGATIONS,
     NOUN_COLORS,
     ORDINALS,
     OTHER_WORDS,
+    PLACE_NOUNS,
+    POSSESSIVES,
     RELATION_PHRASES,
     REQUEST_WORDS,
     ROW_WORDS,
@@ -49,6 +54,7 @@ from seeask.language.lexicon import (
     SUPERLATIVES,
     TABLE_WORDS,
     VIEWER_WORDS,
+    WITH_NEGATIONS,
     WITH_PHRASES,
     WITH_TAILS,
 )
@@ -183,6 +189,7 @@ class _Scanner:
         self.current = self.root
         self.negate_next = False
         self.open_between: RelationTerm | None = None  # "between the cup ..." waits for its "and ..."
+        self.heads: dict[int, Entity] = {}  # an alternative reading -> the entity it is an alternative of
 
     # helpers
     def word(self, k: int = 0) -> str:
@@ -207,7 +214,9 @@ class _Scanner:
         while self.i < len(self.t):
             start = self.i
             for step in (
+                self._filler,
                 self._negation,
+                self._disjunction,
                 self._with_on_top,
                 self._relation,
                 self._superlative,
@@ -226,15 +235,57 @@ class _Scanner:
         for entity in list(walk(self.root)):
             _finish_phrase(entity)
             _frame_landmarks_to_locations(entity)
+        for entity in list(walk(self.root)):
+            if entity.alternatives:
+                _share_head(entity)
+            _other_landmarks_take_the_kind(entity)
+        if self.root.is_empty and self.root.alternatives:  # "or the red one": the first reading is empty
+            first, *rest = self.root.alternatives
+            first.alternatives = rest
+            self.root = first
         return self.root
 
     # one method per construction; each returns True when it consumed tokens
-    def _negation(self) -> bool:
-        if self.word() in NEGATIONS or (self.word() == "other" and self.word(1) == "than"):
-            self.negate_next = True
-            self.i += 2 if self.word() == "other" else 1
+    def _filler(self) -> bool:
+        if self.word() in FILLER_WORDS:
+            self.i += 1
+            return True
+        if (self.word(), self.word(1)) in HEDGE_PHRASES:
+            self.i += 2
             return True
         return False
+
+    def _negation(self) -> bool:
+        if (self.word(), self.word(1)) in NEGATION_PHRASES:
+            self.negate_next = True
+            self.i += 2
+            return True
+        if self.word() in NEGATIONS:
+            self.negate_next = True
+            self.i += 1
+            return True
+        return False
+
+    def _disjunction(self) -> bool:
+        """ "the black or the red one": "or" opens another reading of the entity being described.
+
+        Under a negation, "or" joins instead: "not white or red" is neither (De Morgan).
+        """
+        if self.word() not in DISJUNCTIONS:
+            return False
+        self.i += 1
+        colors = self.current.colors
+        if colors and colors[-1].negated and canonical_color(self._content_after(0)) is not None:
+            self.negate_next = True
+            return True
+        head = self.heads.get(id(self.current), self.current)
+        if head is not self.root and self.heads.get(id(head)) is self.root:
+            head = self.root
+        alternative = Entity()
+        head.alternatives.append(alternative)
+        self.heads[id(alternative)] = head
+        self.current = alternative
+        return True
 
     def _match_relation(self, k: int = 0) -> tuple[str, int, bool] | None:
         """(kind, length, anaphoric) of the longest relation phrase starting k tokens ahead, or None."""
@@ -276,6 +327,9 @@ class _Scanner:
                     if tuple(self.word(start + j) for j in range(len(tail))) == tail:
                         del self.t[self.i + start : self.i + start + len(tail)]
                         self.i += length
+                        if self.word() in WITH_NEGATIONS:  # "with no mug on it", "with nothing on top"
+                            self.negate_next = True
+                            self.i += self.word() != "nothing"
                         landmark = Entity()
                         self._attach_relation(kind, landmark)
                         self.current = landmark
@@ -402,7 +456,7 @@ class _Scanner:
         j = 1 if self.word() == "of" else 0
         while self.word(j) in ("the", "these", "those"):
             j += 1
-        if self.word(j) not in COUNT_WORDS or (j == 0 and self.word(1) in ("", "of")):
+        if self.word(j) not in COUNT_WORDS:
             return False
         self.i += j + 1
         return True
@@ -443,6 +497,9 @@ class _Scanner:
 
     def _noun(self) -> bool:
         tok = self.t[self.i]
+        if tok.text in POSSESSIVES and self.word(1) not in PLACE_NOUNS:
+            self.i += 1  # "my mobile": the mobile
+            return True
         if tok.text in VIEWER_WORDS or tok.text in TABLE_WORDS:
             self.current.words.append(tok.text)
             self.i += 1
@@ -630,25 +687,16 @@ def _finish_phrase(entity: Entity) -> None:
     entity.phrase = " ".join(words) or None
 
 
-# -- disjunction -----------------------------------------------------------------------------------
+# -- readings that share words -------------------------------------------------------------------
 
 
-def _parse_disjunction(tokens: list[_Token]) -> Entity:
-    """ "the black or the red one", "the black or red pen": one Entity per reading, sharing the head.
+def _share_head(entity: Entity) -> None:
+    """ "the black or red pen": a reading that names no kind takes the head noun of the nearest one that does.
 
-    A reading that names no kind takes the head noun of the nearest reading that does (English puts it
-    last: "black or red pen"), and the trailing location and relations of that reading with it.
+    English puts the head last ("black or red pen"), so later readings are asked first; the trailing
+    location and relations of that reading come with it unless the reading has its own.
     """
-    parts: list[list[_Token]] = [[]]
-    for tok in tokens:
-        if tok.text in DISJUNCTIONS:
-            parts.append([])
-        else:
-            parts[-1].append(tok)
-    readings = [_Scanner(part).parse() for part in parts if part]
-    readings = [r for r in readings if not r.is_empty] or readings[:1]
-    if not readings:
-        return Entity()
+    readings = [entity, *entity.alternatives]
     for k, reading in enumerate(readings):
         if reading.phrase is not None or reading.anaphor or reading.other:
             continue
@@ -660,9 +708,16 @@ def _parse_disjunction(tokens: list[_Token]) -> Entity:
                 reading.locations = list(donors[0].locations)
                 reading.relations = list(donors[0].relations)
                 reading.superlatives = list(donors[0].superlatives)
-    first, *rest = readings
-    first.alternatives = rest
-    return first
+
+
+def _other_landmarks_take_the_kind(entity: Entity) -> None:
+    """ "the spoon left of the other one": the landmark is another object of the described kind."""
+    landmarks = [r.landmark for r in entity.relations] + [r.second for r in entity.relations if r.second]
+    landmarks += [s.landmark for s in entity.superlatives if s.landmark is not None]
+    for landmark in landmarks:
+        if landmark.other and landmark.phrase is None and entity.phrase is not None:
+            landmark.phrase = entity.phrase
+            landmark.generic = False
 
 
 # -- entry point -----------------------------------------------------------------------------------
@@ -689,7 +744,7 @@ def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty: say which object you mean, e.g. 'give me the cup'")
     tokens = strip_request(tokens_of(text))
-    entity = _parse_disjunction(tokens)
+    entity = _Scanner(tokens).parse()
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"

@@ -30,6 +30,7 @@ GENERIC_NOUNS = frozenset(
         "stuff",
         "piece",
         "bit",
+        "nothing",
     ]
 )
 TABLE_WORDS = frozenset(
@@ -52,9 +53,18 @@ TABLE_WORDS = frozenset(
 SPEAKER_WORDS = frozenset(["me", "my", "myself", "us", "our", "i"])
 LISTENER_WORDS = frozenset(["you", "your", "yourself", "robot"])
 VIEWER_WORDS = SPEAKER_WORDS | LISTENER_WORDS
+# possessives name a viewer only before a place noun ("your side"); "my mobile" is just the mobile
+POSSESSIVES = frozenset(["my", "your", "our"])
+PLACE_NOUNS = frozenset(["side", "end", "edge", "half", "part"])
 
 OTHER_WORDS = frozenset(["other", "another", "different", "else"])
 NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+NEGATION_PHRASES = frozenset(
+    [("other", "than"), ("anything", "but"), ("everything", "but"), ("except", "for")]
+)
+# words and phrases that carry nothing about the object, wherever they stand ("the cup pls", "i guess")
+FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly"])
+HEDGE_PHRASES = frozenset([("i", "guess"), ("i", "think"), ("i", "suppose"), ("i", "believe"), ("i", "mean")])
 DISJUNCTIONS = frozenset(["or"])
 DETERMINERS = frozenset(["the", "a", "an", "its", "this", "that", "these", "those", "my", "your", "our"])
 
@@ -142,7 +152,7 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "short": ("height", -1),
     "shorter": ("height", -1),
 }
-EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme"])
+EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme", "further", "farther"])
 CLOSEST_WORDS = frozenset(["closest", "nearest"])
 # a direction word -> the measure and sign that "furthest <direction>" ranks by
 DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
@@ -215,6 +225,8 @@ PROXIMITY_PHRASES = {
     ("around",): "near",
     ("touching",): "near",
     ("far", "from"): "far",
+    ("farther", "away", "from"): "far",
+    ("further", "away", "from"): "far",
     ("far", "away", "from"): "far",
     ("away", "from"): "far",
     ("distant", "from"): "far",
@@ -263,6 +275,8 @@ STACKING_PHRASES = {
 }
 # "the book with the cup on top": the relation word comes first and the tail closes the landmark
 WITH_PHRASES = {("with",): "under", ("that", "has"): "under", ("which", "has"): "under", ("having",): "under"}
+# "the tray with no mug on it", "the book with nothing on top": the relation negated
+WITH_NEGATIONS = frozenset(["no", "nothing", "not"])
 WITH_TAILS = (
     ("on", "top", "of", "it"),
     ("on", "its", "top"),
@@ -338,5 +352,9 @@ REQUEST_WORDS = frozenset(
         "just",
         "kindly",
         "now",
+        "u",
+        "pls",
+        "plz",
+        "so",
     ]
 )
