@@ -107,6 +107,8 @@ class Grounder:
         evidence = np.ones(c.n)
         for term in entity.colors:
             evidence *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
+        if entity.excluded is not None:
+            evidence *= 1.0 - self.scorer.match([entity.excluded])[0]
         if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
             candidates = np.asarray(context, dtype=float) / max(float(np.max(context)), 1e-12)
         else:
@@ -133,7 +135,9 @@ class Grounder:
         if phrase is None and entity.other and antecedent is not None:
             phrase = self.scene.objects[antecedent].name
         fit = self._phrase_fit(phrase) if phrase is not None else np.ones(n)
-        if (entity.anaphor or (entity.other and phrase is None)) and antecedent is None:
+        if (
+            entity.anaphor or (entity.other and phrase is None and not entity.excluded)
+        ) and antecedent is None:
             raise InstructionError("'it' or 'the other one' needs an object already under discussion")
         if antecedent is not None and (entity.anaphor or entity.other):
             is_it = np.arange(n) == antecedent

@@ -412,3 +412,9 @@ def test_no_object_of_another_category_overtakes_the_named_one(scene, phrase, da
     target, probs = best(scene, text)
     assert scene.objects[scene.index(target)].name == named, text
     assert min(probs.values()) > 0
+
+
+def test_a_negated_noun_rules_out_that_kind():
+    # the red cup is red too, but the user ruled its kind out
+    target, probs = best(PENS, "the red thing that isn't the cup")
+    assert target == "pen-red" and probs["cup-red"] < 0.05

@@ -130,6 +130,7 @@ class Entity:
     anaphor: bool = False  # "it", "that one": the object under discussion
     other: bool = False  # "the other one": not the object under discussion (or, as a landmark, the target)
     alternatives: list[Entity] = field(default_factory=list)  # "... or ...": other readings, any may hold
+    excluded: str | None = None  # "the fruit that's not an orange": a kind the object is not
     words: list[str] = field(default_factory=list)  # unconsumed content tokens, kept in order
 
     @property
@@ -143,6 +144,7 @@ class Entity:
             or self.anaphor
             or self.other
             or self.generic
+            or self.excluded
         )
 
     def describe(self) -> str:
@@ -150,6 +152,8 @@ class Entity:
         parts = [self.phrase or ("<it>" if self.anaphor else "<any>")]
         if self.other:
             parts.insert(0, "other")
+        if self.excluded:
+            parts.append(f"not-a {self.excluded}")
         parts += [("not " if c.negated else "") + c.color for c in self.colors]
         parts += [("not " if loc.negated else "") + loc.text + _at(loc.frame) for loc in self.locations]
         parts += [
@@ -524,6 +528,11 @@ class _Scanner:
             or (tok.pos in ("ADP", "PART") and self.current.words)
         ):
             if tok.pos == "ADV" and tok.text in _ADVERB_FILLER:
+                self.i += 1
+                return True
+            if self.negate_next and tok.pos in ("NOUN", "PROPN"):  # "not the mug", "isn't an orange"
+                self.current.excluded = " ".join(filter(None, [self.current.excluded, tok.lemma]))
+                self._take_negation()
                 self.i += 1
                 return True
             self.current.words.append(tok.lemma if tok.pos == "NOUN" else tok.text)
