@@ -71,6 +71,14 @@ def test_decomposition(text, structure):
         ("the black or the red one", "<any> black | <any> red"),
         ("the black or red pen", "pen black | pen red"),
         ("the pen that is black or red", "pen black | pen red"),
+        ("the mug that is not white or red", "mug not white not red"),
+        ("the cup not near the bowls or the plate", "cup not near of (bowl | plate)"),
+        ("the red thing that isn't the mug", "<any> not-a mug red"),
+        ("not the banana on the plate", "banana not on of (plate)"),
+        ("the spoon left of the other one", "spoon left of (other spoon)"),
+        ("the tray with no mug on it", "tray not under of (mug)"),
+        ("could u grab me the wine bottle pls", "wine bottle"),
+        ("my mobile", "mobile"),
     ],
 )
 def test_spatial_phrases_decompose(text, structure):

@@ -499,6 +499,11 @@ class _Scanner:
             return True
         return False
 
+    def _negation_reaches_on(self) -> bool:
+        """ "not the banana on the plate": a leading negation covers the relation after the noun."""
+        described = self.current.words or self.current.colors or self.current.generic
+        return not described and self._match_relation(1) is not None
+
     def _noun(self) -> bool:
         tok = self.t[self.i]
         if tok.text in POSSESSIVES and self.word(1) not in PLACE_NOUNS:
@@ -530,7 +535,8 @@ class _Scanner:
             if tok.pos == "ADV" and tok.text in _ADVERB_FILLER:
                 self.i += 1
                 return True
-            if self.negate_next and tok.pos in ("NOUN", "PROPN"):  # "not the mug", "isn't an orange"
+            if self.negate_next and tok.pos in ("NOUN", "PROPN") and not self._negation_reaches_on():
+                # "the red thing that isn't the mug", "not the hammer, the other one": not that kind
                 self.current.excluded = " ".join(filter(None, [self.current.excluded, tok.lemma]))
                 self._take_negation()
                 self.i += 1
