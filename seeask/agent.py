@@ -27,6 +27,7 @@ from seeask.language.expression import drop_landmarks, parse_expression
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
+from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
@@ -76,15 +77,14 @@ class Agent:
         self._grasped: int | None = None
         self.notices: list[str] = []  # what the robot could not find in the last instruction
         self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
+        self._said = Said()  # what the user said of the target: questions it answers are not asked
         self.last_plan: Plan | None = None
 
     # -- the scene's decision model, built once ---------------------------------------------------------
 
     @cached_property
     def referring(self) -> ReferringExpressionGenerator:
-        return ReferringExpressionGenerator(
-            self.scene, self.grounder.concepts, self.grounder.scorer, relations=self.config.relations
-        )
+        return ReferringExpressionGenerator(self.grounder, relations=self.config.relations)
 
     @cached_property
     def questions(self) -> list[Question]:
@@ -165,6 +165,8 @@ class Agent:
                 if not drop_landmarks(entity, exc.phrase):
                     raise
                 self.notices.append(f"I can't see {_with_article(exc.phrase)}.")
+        self._said = Said()
+        self._said.hear(entity, self.grounder.posterior)
         self.history = [Turn("user", text)]
         self._belief = belief
         self._asked = []
@@ -192,6 +194,7 @@ class Agent:
         likelihoods = self._evidence(parsed, question)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
+        self._hear(question, parsed)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
 
@@ -250,6 +253,18 @@ class Agent:
             )
         return out
 
+    def _hear(self, question: Question, parsed: Answer) -> None:
+        """Keep what an answer said of the target, so no later question asks it again."""
+        self._said.hear_response(question, parsed.response, len(self.scene))
+        if parsed.description is None:
+            return
+        try:
+            entity = parse_expression(parsed.description, allow_anaphora=True)
+        except InstructionError:
+            return
+        antecedent = question.target if question.target is not None else question.reference
+        self._said.hear(entity, lambda landmark: self.grounder.posterior(landmark, antecedent))
+
     def _act(self) -> Action:
         remaining = self.config.max_questions - len(self._asked)
         depth = min(self.config.depth, remaining) if self.config.interaction else 0
@@ -267,7 +282,9 @@ class Agent:
                     self._confirmed if self._confirmed is not None else int(np.argmax(self._belief))
                 )
             return self.ask(choice)
-        plan = self.planner.plan(self._belief, self._asked, depth=depth)
+        cells, candidate = self.grounder.concepts.cells, self.config.candidate_belief
+        odd = ruled_out(self.questions, self._belief, self._said, cells, candidate)
+        plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
 

@@ -40,6 +40,13 @@ class AgentConfig(BaseModel):
     ask_cost: float = Field(1.0, ge=0.0)  # the paper's -1 per question
     point_cost: float = Field(1.2, ge=0.0)  # pointing moves the arm: a spoken question wins a tie
     user_error: float = Field(0.05, ge=0.0, lt=0.5)  # the planner's model of a wrong yes/no or option
+    # P(a person asked where an object is names the neighbouring third of the table), per axis: people
+    # judge thirds coarsely, so a location answer carries less information than the 3x3 grid suggests
+    location_confusion: float = Field(0.1, ge=0.0, le=1.0 / 3.0)
+    # objects at least this likely are candidates for the target: no relational question uses one as its
+    # landmark ("where is it relative to the kettle?" is odd while the kettle may be meant), and a place
+    # the user said leaves doubt when it fits a candidate only partly (see seeask.pomdp.natural)
+    candidate_belief: float = Field(0.05, gt=0.0, le=1.0)
     viewpoint: Literal["robot", "user"] = "robot"
     beam: tuple[int, int] | None = (8, 4)  # actions expanded at the first two levels; None: exact search
     min_outcome_probability: float = Field(1e-3, ge=0.0, lt=1.0)  # answers rarer than this are not searched

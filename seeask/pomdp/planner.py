@@ -79,8 +79,18 @@ class Planner:
 
     # -- public ---------------------------------------------------------------------------------------
 
-    def plan(self, belief: np.ndarray, asked: Iterable[int] = (), depth: int | None = None) -> Plan:
-        """Best first action for ``belief`` with the questions ``asked`` already used."""
+    def plan(
+        self,
+        belief: np.ndarray,
+        asked: Iterable[int] = (),
+        depth: int | None = None,
+        excluded: Iterable[int] = (),
+    ) -> Plan:
+        """Best first action for ``belief`` with the questions ``asked`` already used.
+
+        ``excluded`` questions would be odd to ask now (``seeask.pomdp.natural``); like asked ones, they
+        are left out of the whole look-ahead.
+        """
         belief = np.asarray(belief, dtype=float)
         depth = self.depth if depth is None else depth
         grasp = int(np.argmax(belief))
@@ -92,7 +102,7 @@ class Planner:
         support = np.flatnonzero(belief >= self.support_floor)
         b = belief[support] / belief[support].sum()
         allowed = np.ones(len(self.questions), dtype=bool)
-        allowed[list(asked)] = False
+        allowed[[*asked, *excluded]] = False
         if self.prune_uninformative:
             allowed &= self._informative(support)
         active = np.flatnonzero(allowed)

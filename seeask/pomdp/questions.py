@@ -5,6 +5,12 @@ scene's concepts and mixed with the user-error rate (a user says the wrong yes/n
 with probability ``user_error``). Columns sum to 1. The planner sees only these matrices; the agent uses
 the same ones to update its belief from a parsed response, so planning and updating agree.
 
+Location answers are modelled as coarse: a person asked where an object is judges the table's thirds by
+eye and names the neighbouring third with probability ``location_confusion`` per axis (more often for an
+object in the middle third, which has two neighbours). Without this the grid cells, known exactly from
+the boxes, made "Where is it on the table?" look like a near-perfect 9-way split and the planner opened
+with it even where colour tells the candidates apart at a glance; it also "confirmed" 94%-sure objects.
+
 | kind            | text                                   | answers                          |
 |-----------------|----------------------------------------|----------------------------------|
 | what_color      | What colour is it?                     | the 13 colours                   |
@@ -24,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from seeask.config import AgentConfig
-from seeask.perception.concepts import SceneConcepts
+from seeask.perception.concepts import SceneConcepts, region_probabilities
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS, RELATION_PHRASES, RELATIONS
 
@@ -64,6 +70,13 @@ def _options(p: np.ndarray, error: float) -> np.ndarray:
     return ((1 - error) * p + error / p.shape[1]).T
 
 
+def perceived_cells(cells: np.ndarray, confusion: float) -> np.ndarray:
+    """(N, 3, 3) the cell a person would name: ``cells`` blurred into neighbouring thirds on each axis."""
+    c = confusion
+    thirds = np.array([[1 - c, c, 0.0], [c, 1 - 2 * c, c], [0.0, c, 1 - c]])  # P(named third | true third)
+    return np.einsum("ri,nij,cj->nrc", thirds, cells, thirds)
+
+
 def build_questions(
     concepts: SceneConcepts, referring: ReferringExpressionGenerator, config: AgentConfig
 ) -> list[Question]:
@@ -74,6 +87,7 @@ def build_questions(
     eps, cost = config.user_error, config.ask_cost
     enabled = set(config.enabled_questions)
     n = concepts.n
+    named_cells = perceived_cells(concepts.cells, config.location_confusion)
     out: list[Question] = []
     if "what_color" in enabled:
         out.append(Question("what_color", "What colour is it?", COLORS, _options(concepts.color, eps), cost))
@@ -90,16 +104,17 @@ def build_questions(
                 )
             )
     if "where" in enabled:
-        cells = concepts.cells.reshape(n, 9)
+        cells = named_cells.reshape(n, 9)
         out.append(Question("where", "Where is it on the table?", CELL_REGIONS, _options(cells, eps), cost))
     if "is_location" in enabled:
+        regions = region_probabilities(named_cells)
         for r, (name, (phrase, _)) in enumerate(REGIONS.items()):
             out.append(
                 Question(
                     "is_location",
                     f"Is it {phrase}?",
                     YES_NO,
-                    _yes_no(concepts.regions[:, r], eps),
+                    _yes_no(regions[:, r], eps),
                     cost,
                     region=name,
                 )
