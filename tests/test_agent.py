@@ -148,3 +148,26 @@ def test_a_landmark_out_of_sight_is_dropped_and_said(three_cups):
     assert max(cups) - min(cups) < 0.02  # the rest of the instruction still counts
     with pytest.raises(seeask.InstructionError, match="stapler"):
         agent.instruct("give me the stapler")  # the target itself must be there
+
+
+@pytest.mark.parametrize(("scene_name", "target"), EXAMPLE_TARGETS)
+def test_dialogues_ask_nothing_odd(example_scenes, scene_name, target):
+    """Over every bundled dialogue: no landmark that may be the target, nothing the user already said."""
+    scene = example_scenes[scene_name]
+    user = TruthfulUser(scene, target)
+    agent = seeask.Agent(scene)
+    color = user.color()
+    instruction = f"give me the {color} {scene.objects[scene.index(target)].name}" if color else None
+    action = agent.instruct(instruction or user.instruction())
+    said_colour, said_place = color is not None, False
+    while action.kind != "grasp":
+        if action.question in ("where_relative", "is_relative"):
+            assert agent.belief[action.args["reference"]] < 0.05, action.text
+        if said_colour:
+            assert action.question not in ("what_color", "is_color"), action.text
+        if said_place:
+            assert action.question != "where", action.text
+        said_colour |= action.question == "what_color"
+        said_place |= action.question == "where"
+        action = agent.answer(user.reply(action))
+    assert action.target == target

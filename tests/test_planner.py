@@ -115,3 +115,28 @@ def test_beam_search_matches_exact_search_on_small_scenes():
         assert exact.value - chosen < 0.05
         agree += abs(exact.value - chosen) < 1e-9
     assert agree >= 11
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), n_objects=st.integers(2, 4), n_questions=st.integers(3, 6))
+def test_excluded_questions_are_left_out_of_the_whole_search(seed, n_objects, n_questions):
+    questions, belief = small_problem(seed, n_objects, n_questions)
+    excluded = set(np.random.default_rng(seed).choice(len(questions), size=2, replace=False).tolist())
+    plan = Planner(questions, beam=None).plan(belief, excluded=excluded)
+    value, _ = brute_force(list(belief), questions, 3, frozenset(excluded))
+    assert plan.question not in excluded
+    assert plan.value == pytest.approx(value, abs=1e-9)
+
+
+def test_a_fairly_sure_object_is_grasped_not_confirmed_by_a_place(example_scenes):
+    # 94% on the stapler, the rest spread over the desk: a location answer is too coarse to be worth a
+    # question (it used to look like a near-perfect 9-way split, and the robot asked "Where is it?")
+    desk = example_scenes["office_desk"]
+    agent = seeask.Agent(desk)
+    belief = np.full(len(desk), 0.06 / (len(desk) - 1))
+    belief[desk.index("stapler")] = 0.94
+    plan = agent.planner.plan(belief)
+    assert plan.question is None and desk.ids[plan.grasp] == "stapler"
+    belief = np.full(len(desk), 0.3 / (len(desk) - 1))
+    belief[desk.index("stapler")] = 0.7
+    assert agent.planner.plan(belief).question is not None  # ... while a 70%-sure one is worth asking
