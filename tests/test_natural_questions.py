@@ -113,11 +113,13 @@ def test_a_place_the_user_said_is_not_asked_again(two_cups_on_the_left):
 
 
 def test_a_place_that_left_doubt_may_be_asked_about():
-    # the left cup straddles the edge of the left third: "on the left" did not settle which cup it is
+    # two cups straddle the edge of the left third of the table (the plate and the third cup span it),
+    # one at the back and one at the front: "on the left" did not settle which one is meant
     scene = make_scene(
-        obj("cup-a", "cup", [150, 200, 270, 280], "red"),
-        obj("cup-b", "cup", [20, 200, 100, 280], "red"),
-        obj("cup-c", "cup", [520, 200, 600, 280], "red"),
+        obj("cup-a", "cup", [150, 60, 270, 140], "red"),
+        obj("cup-b", "cup", [155, 340, 275, 420], "red"),
+        obj("cup-c", "cup", [560, 200, 640, 280], "red"),
+        obj("plate", "plate", [0, 0, 60, 480], "white"),
     )
     agent = seeask.Agent(scene, AgentConfig(question_types=("where",), pointing=False))
     action = agent.instruct("the cup on the left")

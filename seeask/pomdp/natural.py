@@ -59,7 +59,23 @@ class Said:
     # -- hearing --------------------------------------------------------------------------------------
 
     def hear(self, entity: Entity, landmark: Callable[[Entity], np.ndarray]) -> None:
-        """Record the parts of a description of the target; ``landmark`` grounds a landmark's entity."""
+        """Record the parts of a description of the target; ``landmark`` grounds a landmark's entity.
+
+        A disjunction ("the black or the red one") says only what all its readings say: a colour
+        question still has something to settle there.
+        """
+        alternatives = getattr(entity, "alternatives", None) or []
+        if not alternatives:
+            self._hear_one(entity, landmark)
+            return
+        readings = []
+        for reading in [entity, *alternatives]:
+            said = Said()
+            said._hear_one(reading, landmark)
+            readings.append(said)
+        self._keep_common(readings)
+
+    def _hear_one(self, entity: Entity, landmark: Callable[[Entity], np.ndarray]) -> None:
         for term in entity.colors:
             (self.not_colors if term.negated else self.colors).add(term.color)
         for loc in entity.locations:
@@ -72,11 +88,25 @@ class Said:
                 self.located = True
         self.located |= any(s.measure in LOCATED_BY and not s.negated for s in entity.superlatives)
         for rel in entity.relations:
-            try:
-                where = landmark(rel.landmark)
-            except InstructionError:  # a landmark nothing fits tells nothing about the questions
-                continue
-            self.relations.append((rel.kind, np.asarray(where, dtype=float), rel.negated))
+            for spoken in (rel.landmark, getattr(rel, "second", None)):  # "between the X and the Y"
+                if spoken is None:
+                    continue
+                try:
+                    where = landmark(spoken)
+                except InstructionError:  # a landmark nothing fits tells nothing about the questions
+                    continue
+                self.relations.append((rel.kind, np.asarray(where, dtype=float), rel.negated))
+
+    def _keep_common(self, readings: list[Said]) -> None:
+        """Add what every one of ``readings`` says."""
+        self.colors |= set.intersection(*(r.colors for r in readings))
+        self.not_colors |= set.intersection(*(r.not_colors for r in readings))
+        self.located |= all(r.located for r in readings)
+        first, rest = readings[0], readings[1:]
+        for name, key in (("places", _mask_key), ("not_places", _mask_key), ("relations", _relation_key)):
+            keys_of_rest = [{key(item) for item in getattr(r, name)} for r in rest]
+            common = [item for item in getattr(first, name) if all(key(item) in k for k in keys_of_rest)]
+            getattr(self, name).extend(common)
 
     def hear_response(self, question: Question, response: str | None, n: int) -> None:
         """Record the response to ``question`` (an option, "yes" or "no"); ``n`` objects in the scene."""
@@ -136,6 +166,15 @@ class Said:
             if np.any((fit > DOUBT[0]) & (fit < DOUBT[1])):
                 return True
         return False
+
+
+def _mask_key(mask: np.ndarray) -> bytes:
+    return mask.tobytes()
+
+
+def _relation_key(relation: tuple[str, np.ndarray, bool]) -> tuple[str, int, bool]:
+    kind, landmark, negated = relation
+    return kind, int(np.argmax(landmark)), negated
 
 
 def _axis(indices: frozenset[int] | None) -> list[int]:
