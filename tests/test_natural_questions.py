@@ -6,12 +6,18 @@ asserts what the user would notice: the kind of question, what it is about, and 
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from truthful_user import TruthfulUser
 
 import seeask
 from seeask.config import AgentConfig
+from seeask.pomdp.natural import Said
+from seeask.sim.random_scenes import random_scene
 
 RELATIONAL = ("where_relative", "is_relative")
 COLOUR = ("what_color", "is_color")
@@ -138,6 +144,26 @@ def test_what_was_said_is_forgotten_with_a_new_instruction(three_cups):
     agent = seeask.Agent(three_cups)
     assert agent.instruct("the blue cup").kind == "grasp"
     assert agent.instruct("the cup").question == "what_color"
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 50), pick=st.integers(0, 10_000), reply=st.integers(0, 100))
+def test_whatever_the_user_answers_the_same_question_is_not_asked_again(seed, pick, reply):
+    agent = _agent_for(seed)
+    informative = [q for q in agent.questions if q.kind not in ("do_you_mean", "point", "where")]
+    question = informative[pick % len(informative)]
+    response = question.outcomes[reply % len(question.outcomes)]
+    if response == "itself":  # "it is the landmark itself" places it relative to nothing
+        return
+    said = Said()
+    said.hear_response(question, response, len(agent.scene))
+    belief = np.full(len(agent.scene), 1.0 / len(agent.scene))
+    assert said.answers(question, belief, agent.grounder.concepts.cells, 0.05)
+
+
+@cache
+def _agent_for(seed: int) -> seeask.Agent:
+    return seeask.Agent(random_scene(5, seed))
 
 
 # -- 2. open with the question that splits the candidates best ----------------------------------------
