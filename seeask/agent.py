@@ -31,7 +31,7 @@ from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.scene import Scene
-from seeask.vocabulary import REGIONS
+from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS
 
 
 @dataclass(frozen=True)
@@ -73,6 +73,7 @@ class Agent:
         self._belief: np.ndarray | None = None
         self._asked: list[int] = []
         self._pending: Question | None = None
+        self._repeats = 0  # times the pending question was said again on request
         self._grasped: int | None = None
         self.notices: list[str] = []  # what the robot could not find in the last instruction
         self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
@@ -145,8 +146,16 @@ class Agent:
         return action
 
     def answer(self, text: str) -> Action:
-        """Reply to the pending question; returns the next action."""
-        self.observe(text)
+        """Reply to the pending question; returns the next action.
+
+        A request to hear the question again ("what?", "sorry?") gets the same question, said more
+        explicitly, with the belief untouched and no question counted; asked for a second repeat, the
+        robot moves on to another question instead of looping.
+        """
+        parsed = self.observe(text)
+        if parsed.clarify and self._repeats == 0:
+            self._repeats += 1
+            return self._repeat()
         return self._act()
 
     # -- the same steps without the planner, for external policies (the Gymnasium environment) --------
@@ -172,8 +181,11 @@ class Agent:
         self._grasped = None
         self._confirmed = None
 
-    def observe(self, text: str) -> None:
-        """Update the belief from an answer to the pending question; no action is chosen."""
+    def observe(self, text: str) -> Answer:
+        """Update the belief from an answer to the pending question; no action is chosen.
+
+        Returns the parsed answer; one that is unsure or asks for the question again changes nothing.
+        """
         if self._belief is None:
             raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
         if self._grasped is not None:
@@ -186,14 +198,15 @@ class Agent:
         question = self._pending
         options = None if question.outcomes == YES_NO else question.outcomes
         parsed = parse_answer(text, options)
-        if parsed.unsure:
+        if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
-            return
+            return parsed
         likelihoods = self._evidence(parsed, question)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
+        return parsed
 
     def ask(self, index: int) -> Action:
         """Ask ``questions[index]`` (chosen by an outside policy)."""
@@ -204,6 +217,7 @@ class Agent:
         question = self.questions[index]
         self._asked.append(index)
         self._pending = question
+        self._repeats = 0
         action = _action_for(question, self.scene)
         self.history.append(Turn("robot", action.text))
         return action
@@ -232,7 +246,7 @@ class Agent:
             out.append(description_likelihood(self.grounder.concepts.regions[:, region], eps))
         problem = None
         if parsed.description is not None:
-            antecedent = question.target if question.target is not None else question.reference
+            antecedent = self._antecedent(question)
             try:
                 entity = parse_expression(parsed.description, allow_anaphora=True)
                 fit = self.grounder.likelihood(entity, antecedent)
@@ -249,6 +263,45 @@ class Agent:
                 f"answer {expected}, or describe the object you mean"
             )
         return out
+
+    def _antecedent(self, question: Question) -> int | None:
+        """The object "it" and "the other one" refer to: the one this question names, else the last named."""
+        for q in (question, *(self.questions[i] for i in reversed(self._asked))):
+            named = q.target if q.target is not None else q.reference
+            if named is not None:
+                return named
+        return None
+
+    def _repeat(self) -> Action:
+        """The pending question again, its words first, then what makes it easier to answer."""
+        question = self._pending
+        action = _action_for(question, self.scene)
+        c = self.grounder.concepts
+        if question.target is not None:
+            x = question.target
+            color = COLORS[int(np.argmax(c.color[x]))] + " " if c.color[x].max() >= 0.6 else ""
+            cell = CELL_REGIONS[int(np.argmax(c.regions[x, : len(CELL_REGIONS)]))]
+            explicit = f"the {color}{self.scene.objects[x].name} {REGIONS[cell][0]}"
+            if question.kind == "point":
+                text = f"Is it this one, {explicit}, the one I am pointing at?"
+            else:
+                text = f"{question.text[:-1]}, {explicit}? Yes or no?"
+        elif question.kind == "what_color":
+            likely = [COLORS[k] for k in np.argsort(-(self._belief @ c.color))[:3]]
+            text = f"What colour is it: {', '.join(likely[:-1])} or {likely[-1]}, or another colour?"
+        elif question.kind == "where":
+            text = "Where is it on the table: left, right, at the back, at the front, or in the middle?"
+        elif question.kind == "where_relative":
+            landmark = question.text.removeprefix("Where is it relative to ").rstrip("?")
+            text = (
+                f"{question.text[:-1]}: to its left, to its right, in front of it, behind it, "
+                f"or is it {landmark} itself?"
+            )
+        else:
+            text = f"{question.text} Yes or no?"
+        action = replace(action, text=text)
+        self.history.append(Turn("robot", action.text))
+        return action
 
     def _act(self) -> Action:
         remaining = self.config.max_questions - len(self._asked)

@@ -4,6 +4,13 @@
 "yes" / "that's right" / "yep, that one" -> "yes" with no description (pointing words add nothing).
 "the red one" -> no response, description "the red one"; to "What colour is it?" the same words give the
 option "red". "I'm not sure" -> neither, flagged ``unsure`` so the agent moves on without updating.
+
+People answer with fillers and repairs ("uh, yes", "well... no, the small one", "no no, the left one",
+"not quite, further right"): fillers are dropped, a repeated yes or no counts once, and a later "yes" or
+"no" replaces an earlier one. "what?", "sorry?", "can you repeat that?" ask for the question again and
+are flagged ``clarify``. Negation is kept, never dropped: "it's not blue" is a "no" whose description is
+"not blue", and to "What colour is it?" a negated colour ("not the blue one", "anything but blue") is not
+the option; it stays in the description, whose grounding rules blue out.
 Parsing never raises: an answer that yields nothing is returned empty, and the agent decides what to say.
 """
 
@@ -14,25 +21,51 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from seeask.errors import InstructionError
-from seeask.language.expression import ROW_WORDS, parse_expression
+from seeask.language.expression import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS, parse_expression
 from seeask.vocabulary import REGIONS, canonical_color
 
 UNSURE = re.compile(
     r"\b(not sure|unsure|don'?t know|do not know|dunno|no idea|can'?t tell|cannot tell|can'?t say|"
-    r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b"
+    r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b|^(?:maybe|perhaps|possibly)$"
 )
+# the whole answer asks for the question again
+CLARIFY = re.compile(
+    r"^(?:what|what\?|what was that|what did you say|what do you mean|what was the question|say what|"
+    r"which|which one|which one do you mean|which one is that|sorry|sorry what|pardon|pardon me|"
+    r"(?:i )?beg your pardon|excuse me|huh|eh|come again|once more|again|"
+    r"(?:can|could|would) you (?:please )?(?:repeat|say) (?:that|it|the question)(?: again)?(?: please)?|"
+    r"(?:please )?repeat(?: that| it| the question)?(?: please)?|"
+    r"(?:please )?say (?:that|it) again(?: please)?|"
+    r"i didn'?t (?:catch|get|hear|understand)(?: that| it| you| the question)?|"
+    r"i (?:don'?t|do not) understand(?: the question)?)$"
+)
+# sounds and hedges that carry no answer ("uh", "well...", "I think"); never "mm-hmm" or "uh-huh"
+_FILLER = r"(?:uh+|um+|erm*|er+|ah+|oh+|hmm+|hm+|mm+|well|so|like|actually|sorry|oh wait|wait|okay so|ok so)"
+_HEDGE = r"(?:i think|i guess|i believe|i suppose|i'd say|probably|maybe|perhaps)"
+LEAD_FILLER = re.compile(rf"^(?:(?:{_FILLER}|{_HEDGE}(?! so\b| not\b))(?![\w'-])[\s,.!;:-]*)+")
+_END = r"(?=\s*(?:[,.!;:-]|$))"  # the phrase is the whole clause: "right" but not "right side"
+_YES_CORE = r"yes|yeah|yea|yep|yup|ya"
+_NO_CORE = r"no|nope|nah"
 _YES = (
-    r"yes|yeah|yea|yep|yup|ya|y(?=[\s.!]*$)|sure|correct|exactly|indeed|affirmative|right(?=\s*(?:[,.!]|$))|"
-    r"true|absolutely|definitely|"
-    r"of course|uh-huh|that'?s (it|right|correct|the one|true)|it is|it does|that is|this is it|bingo|ok|okay"
+    rf"{_YES_CORE}|y{_END}|sure|correct|exactly|indeed|affirmative|right{_END}|true|absolutely|definitely|"
+    r"of course|uh-?huh|uh huh|mm-?hmm|mm hmm|mhm|that'?s (it|right|correct|the one|true)|"
+    rf"(?:it is|it does|that is|it'?s|this is)(?: (?:that|this|the) one)?{_END}|this is it|bingo|ok|okay|"
+    r"i (?:think|guess|believe|suppose) so"
 )
 _NO = (
-    r"no|nope|nah|n(?=[\s.!]*$)|negative|wrong|incorrect|false|not really|not quite|not at all|"
-    r"not (that|this) one|not it|not that|not this|that'?s (not|wrong)|that is not|it'?s not|it is not|"
-    r"it isn'?t|isn'?t|wrong one|neither"
+    rf"{_NO_CORE}|n{_END}|negative|wrong|incorrect|false|not really|not quite|not at all|"
+    rf"not (?:that|this|the same)(?: one)?{_END}|not (?:it|the one){_END}|that'?s wrong|wrong one|neither|"
+    r"i (?:don'?t|do not) think so|i (?:guess|think|suppose) not|probably not|nothing like it"
 )
 YES_AT_START = re.compile(rf"^(?:{_YES})\b[\s,.!;:-]*")
 NO_AT_START = re.compile(rf"^(?:{_NO})\b[\s,.!;:-]*")
+CORE_AT_START = {"yes": re.compile(rf"^(?:{_YES_CORE})\b"), "no": re.compile(rf"^(?:{_NO_CORE})\b")}
+# "it's not blue", "that isn't the one": a "no" whose remaining words are negated, not affirmed
+NEGATED_HEAD = re.compile(
+    r"^(?:(?:it|that|this)(?:'s| is|s) not|(?:it|that|this) (?:isn'?t|is not)|isn'?t it|isn'?t|it'?s no)\b"
+    r"[\s,.!;:-]*"
+)
+POINTER_AT_START = re.compile(r"^(?:it|that one|this one|that|this|the one)\b[\s,.!;:-]*")
 FILLER_AT_START = re.compile(
     r"^(?:(?:i mean|i meant|i want|i wanted|i'?d like|give me|it'?s|it is|its|that'?s|that is|"
     r"this is|the one i want is|i said|well|um+|uh+|hmm+|oh|actually|sorry|please|rather|instead|but|and|"
@@ -42,13 +75,31 @@ POINTING_ONLY = re.compile(
     r"^(?:(?:that|this|the same|it|the one|that'?s the|this'?s the) ?(?:one)?|it is|"
     r"the one you (said|mean|pointed at|pointed to))[\s.!]*$"
 )
+# "further right", "a bit more to the left": a correction relative to the object just named
+REPAIR = re.compile(
+    r"\b(?:a (?:bit|little|tad) |slightly |much )?(?:further|farther|more)"
+    r"(?: to(?: the)?| towards(?: the)?)? "
+    r"(?P<way>left|right|back|away|behind|forward|forwards|front|closer)\b"
+)
+REPAIR_PHRASES = {
+    "left": "to the left of it",
+    "right": "to the right of it",
+    "back": "behind it",
+    "away": "behind it",
+    "behind": "behind it",
+    "forward": "in front of it",
+    "forwards": "in front of it",
+    "front": "in front of it",
+    "closer": "in front of it",
+}
 
 RELATIVE_PHRASE = re.compile(
     r"(?:(?:to|on|at|in) (?:the |its )?)?\b(?P<word>left|right|front|back|behind|itself|same)\b"
     r"(?: side| hand side)?(?: of)?(?: (?:it|that|this)\b)?(?: one\b)?"
 )
 HEDGES = re.compile(
-    r"[\s,]*\b(?:i'?d say|i think|i guess|i believe|probably|maybe|perhaps|i suppose)\b[\s,]*"
+    r"[\s,]*\b(?:(?:i think|i guess|i believe|i suppose) so|i'?d say|i think|i guess|i believe|probably|"
+    r"maybe|perhaps|i suppose)\b[\s,]*"
 )
 RELATIVE_WORDS = {
     "left": "left",
@@ -59,67 +110,126 @@ RELATIVE_WORDS = {
     "itself": "itself",
     "same": "itself",
 }
+# negation scope in an answer: a cue negates the words after it up to the end of its clause
+NEGATION_CUES = NEGATIONS | {"neither", "nothing"}
+CLAUSE_BREAKS = frozenset([",", ";", "but", "rather", "instead", "just", "only", "and"])
 
 
 @dataclass(frozen=True)
 class Answer:
-    """A parsed answer. ``response`` is "yes", "no", one of the question's options, or None."""
+    """A parsed answer. ``response`` is "yes", "no", one of the question's options, or None.
+
+    ``description`` keeps the answer's own negation ("not blue"); ``clarify`` is True when the user asked
+    for the question again ("what?"), ``unsure`` when they cannot say.
+    """
 
     text: str
     response: str | None
     description: str | None
     unsure: bool = False
+    clarify: bool = False
 
     @property
     def is_empty(self) -> bool:
-        return self.response is None and self.description is None and not self.unsure
+        return self.response is None and self.description is None and not (self.unsure or self.clarify)
 
 
 def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
     """Split ``text`` into response and description; ``options`` are the question's answer options."""
     raw = text if isinstance(text, str) else ""
-    cleaned = " ".join(raw.lower().replace("’", "'").split()).strip(" .!?")
+    cleaned = _normalise(raw)
     if not cleaned:
         return Answer(raw, None, None)
+    if CLARIFY.match(cleaned) or CLARIFY.match(LEAD_FILLER.sub("", cleaned)):
+        return Answer(raw, None, None, clarify=True)
     opens_unsure = UNSURE.match(re.sub(r"^(?:i'?m|i am|i|well|sorry|um+|hmm+)\b\s*", "", cleaned))
     if opens_unsure or (
         UNSURE.search(cleaned) and not NO_AT_START.match(cleaned) and not YES_AT_START.match(cleaned)
     ):
         return Answer(raw, None, None, unsure=True)
 
-    option, option_rest = _option(cleaned, options) if options else (None, cleaned)
-    if option is not None:
+    response, rest = _yes_no(cleaned)
+    if options:
         # to a question with options, "no, behind it" answers "behind", and "right side" is a place
-        response, (_, rest) = option, _yes_no(option_rest.strip(" ,.;:!?-"))
-    else:
-        response, rest = _yes_no(cleaned)
-        if options and response == "yes" and "itself" in options:
+        option, option_rest = _option(rest, options)
+        if option is not None:
+            response, rest = option, option_rest
+        elif response == "yes" and "itself" in options:
             response = "itself"  # "yes, that one" to "where is it relative to the bowl?": the bowl itself
-        elif options and response is not None:
+        else:
             response = None  # a bare yes or no does not answer "what colour?" or "where?"
-    description = _description(rest)
-    return Answer(raw, response, description)
+    return Answer(raw, response, _description(rest))
+
+
+def _normalise(raw: str) -> str:
+    text = raw.lower().replace("’", "'").replace("…", "...")
+    text = re.sub(r"\.{2,}", ", ", text)  # "well... no": a pause, not the end of the answer
+    return " ".join(text.split()).strip(" .!?,;:-")
 
 
 def _yes_no(text: str) -> tuple[str | None, str]:
-    for word, pattern in (("no", NO_AT_START), ("yes", YES_AT_START)):
-        m = pattern.match(text)
-        if m:
-            rest = text[m.end() :]
-            # "no, it's red" / "yes it is, the red one": drop the rest of the yes/no itself
-            rest = re.sub(
-                r"^(?:it'?s not|it is not|it isn'?t|it is|it'?s|that'?s right|that one|this one)\b"
-                r"[\s,.!;:-]*",
-                "",
-                rest,
-            )
-            return word, rest
-    return None, text
+    """The answer's yes or no and the words after it.
+
+    Fillers between are skipped; "no no" is one no; a later core "yes" or "no" repairs an earlier one
+    ("yes... no, the small one"), while a weaker word of the other polarity is content ("no, right").
+    """
+    response = None
+    while True:
+        text = LEAD_FILLER.sub("", text)
+        head = NEGATED_HEAD.match(text)
+        if head:  # "it's not blue": a no, and "not blue" stays in the words
+            remainder = text[head.end() :]
+            pointer = POINTER_AT_START.match(remainder)
+            rest = remainder[pointer.end() :] if pointer else (f"not {remainder}" if remainder else "")
+            return "no", rest
+        found = [(w, m) for w, p in (("no", NO_AT_START), ("yes", YES_AT_START)) if (m := p.match(text))]
+        if not found:
+            return response, text
+        word, m = found[0]
+        if response is not None and word != response and not CORE_AT_START[word].match(text):
+            return response, text
+        response, text = word, text[m.end() :]
+
+
+def _negated_tokens(tokens: list[str]) -> list[bool]:
+    """For each token, whether a negation cue of its clause precedes it ("not the blue one")."""
+    out = []
+    negated = False
+    quantified = False  # "anything but blue": "but" after "any" excludes
+    for i, w in enumerate(tokens):
+        if w in CLAUSE_BREAKS and not (w == "but" and quantified):
+            negated = quantified = False
+            out.append(False)
+            continue
+        is_cue = (
+            w in NEGATION_CUES
+            or w.endswith("n't")
+            or w in ("isnt", "arent", "doesnt", "dont")
+            or w == "but"
+            or (w in ("other", "apart") and i + 1 < len(tokens) and tokens[i + 1] in ("than", "from"))
+        )
+        quantified = quantified or w in EXCEPTIVE_QUANTIFIERS
+        negated = negated or is_cue
+        out.append(negated)
+    return out
 
 
 def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
-    """The option the words name, and the words left once it is taken out."""
-    words = text.replace(",", " , ").split()
+    """The option the words name outside any negation, and the words left once it is taken out.
+
+    Negated words are hidden from the option finders behind placeholders, then put back into the rest.
+    """
+    tokens = text.replace(",", " , ").replace(";", " ; ").split()
+    negated = _negated_tokens(tokens)
+    view = [f"\x00{i}" if neg else w for i, (w, neg) in enumerate(zip(tokens, negated, strict=True))]
+    option, rest = _positive_option(" ".join(view), view, options)
+    if option is None:
+        return None, text
+    restored = re.sub(r"\x00(\d+)", lambda m: tokens[int(m.group(1))], rest)
+    return option, " ".join(restored.split()).replace(" ,", ",").replace(" ;", ";")
+
+
+def _positive_option(text: str, words: list[str], options: Sequence[str]) -> tuple[str | None, str]:
     if all(canonical_color(o) == o for o in options):
         for i, w in enumerate(words):
             color = canonical_color(w.strip(".,!?"))
@@ -173,6 +283,7 @@ def _region(words: list[str]) -> tuple[str | None, str]:
 def _description(rest: str) -> str | None:
     rest = HEDGES.sub(" ", rest)
     rest = FILLER_AT_START.sub("", rest.strip(" ,.;:!?-")).strip(" ,.;:!?-")
+    rest = REPAIR.sub(lambda m: REPAIR_PHRASES[m.group("way")], rest)
     if not rest or POINTING_ONLY.match(rest):
         return None
     try:

@@ -60,6 +60,8 @@ TABLE_WORDS = frozenset(
 VIEWER_WORDS = frozenset(["me", "you", "robot", "myself", "yourself", "us"])
 OTHER_WORDS = frozenset(["other", "another", "different", "else"])
 NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+# "but" excludes after one of these ("anything but the blue one", "any marker but the red one")
+EXCEPTIVE_QUANTIFIERS = frozenset(["any", "anything", "everything", "all", "anyone", "whatever", "whichever"])
 FILLER = frozenset(
     [
         "the",
@@ -286,7 +288,8 @@ class _Scanner:
 
     # one method per construction; each returns True when it consumed tokens
     def _negation(self) -> bool:
-        if self.word() in NEGATIONS or (self.word() == "other" and self.word(1) == "than"):
+        exceptive = self.word() == "but" and any(t.text in EXCEPTIVE_QUANTIFIERS for t in self.t[: self.i])
+        if self.word() in NEGATIONS or exceptive or (self.word() == "other" and self.word(1) == "than"):
             self.negate_next = True
             self.i += 2 if self.word() == "other" else 1
             return True
@@ -464,7 +467,10 @@ class _Scanner:
             if self.word(1) in ("is", "'s", "was") and self.current is self.root and w0 == "it":
                 self.i += 2  # "it's the red one": the subject of the answer, not a landmark
                 return True
-            self.current.anaphor = True
+            if self._take_negation():  # "not that one": any object but the one under discussion
+                self.current.other = True
+            else:
+                self.current.anaphor = True
             self.i += 2 if self.word(1) == "one" else 1
             return True
         return False
