@@ -33,6 +33,8 @@ from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.scene import Scene
 from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS
 
+RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
+
 
 @dataclass(frozen=True)
 class Action:
@@ -250,7 +252,8 @@ class Agent:
             try:
                 entity = parse_expression(parsed.description, allow_anaphora=True)
                 fit = self.grounder.likelihood(entity, antecedent)
-                out.append(description_likelihood(fit, eps))
+                if not (out and _restates(fit, question, eps)):
+                    out.append(description_likelihood(fit, eps))
             except NothingMatchesError as exc:
                 problem = str(exc)
             except InstructionError:
@@ -279,13 +282,14 @@ class Agent:
         c = self.grounder.concepts
         if question.target is not None:
             x = question.target
-            color = COLORS[int(np.argmax(c.color[x]))] + " " if c.color[x].max() >= 0.6 else ""
+            color = COLORS[int(np.argmax(c.color[x]))] if c.color[x].max() >= 0.6 else ""
             cell = CELL_REGIONS[int(np.argmax(c.regions[x, : len(CELL_REGIONS)]))]
-            explicit = f"the {color}{self.scene.objects[x].name} {REGIONS[cell][0]}"
             if question.kind == "point":
-                text = f"Is it this one, {explicit}, the one I am pointing at?"
+                text = f"Is it this one, the {color} {self.scene.objects[x].name} {REGIONS[cell][0]}?"
             else:
-                text = f"{question.text[:-1]}, {explicit}? Yes or no?"
+                color = "" if color in question.text else color
+                text = f"{question.text[:-1]}, the {color} one {REGIONS[cell][0]}? Yes or no?"
+            text = " ".join(text.split())
         elif question.kind == "what_color":
             likely = [COLORS[k] for k in np.argsort(-(self._belief @ c.color))[:3]]
             text = f"What colour is it: {', '.join(likely[:-1])} or {likely[-1]}, or another colour?"
@@ -323,6 +327,17 @@ class Agent:
         plan = self.planner.plan(self._belief, self._asked, depth=depth)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+
+def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:
+    """True when a description only says the yes or no again ("no, it's not blue" to "Is it blue?").
+
+    Counting it as well would square one observation, and a wrong "no" could then hardly be taken back.
+    """
+    if question.outcomes != YES_NO:
+        return False
+    asked = (question.likelihood[0] - eps) / (1 - 2 * eps)  # P(yes | x) before the user-error mix
+    return min(np.abs(fit - asked).max(), np.abs(fit - (1 - asked)).max()) < RESTATEMENT_TOLERANCE
 
 
 def _with_article(phrase: str) -> str:
