@@ -53,6 +53,7 @@ _YES = (
     r"i (?:think|guess|believe|suppose) so"
 )
 _NO = (
+    r"(?:definitely|absolutely|certainly|of course|surely) not|"
     rf"{_NO_CORE}|n{_END}|negative|wrong|incorrect|false|not really|not quite|not at all|"
     rf"not (?:that|this|the same)(?: one)?{_END}|not (?:it|the one){_END}|that'?s wrong|wrong one|neither|"
     r"i (?:don'?t|do not) think so|i (?:guess|think|suppose) not|probably not|nothing like it"
@@ -189,6 +190,13 @@ def _yes_no(text: str) -> tuple[str | None, str]:
         if response is not None and word != response and not CORE_AT_START[word].match(text):
             return response, text
         response, text = word, text[m.end() :]
+        if (
+            text
+            and word == "no"
+            and "not" in m.group(0).split()
+            and not m.group(0).rstrip().endswith(tuple(",.!;:-"))
+        ):
+            return "no", f"not {text}"  # "definitely not red": the no goes on to negate red
 
 
 def _negated_tokens(tokens: list[str]) -> list[bool]:
