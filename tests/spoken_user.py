@@ -73,11 +73,13 @@ class SpokenUser:
         row, col = self.cell(i)
         rows = {ROW_OF[w] for w in words if w in ROW_OF}
         cols = {COL_OF[w] for w in words if w in COL_OF}
-        middle = bool(words & {"middle", "centre", "center"})
-        if middle and not cols:
-            cols = {1} if rows else cols
-        if middle and not rows:
-            rows = {1}
+        if words & {"middle", "centre", "center"}:
+            if not rows and not cols:
+                rows, cols = {1}, {1}  # "in the middle": the centre cell
+            elif not rows:
+                rows = {1}  # "on the left in the middle"
+            elif not cols:
+                cols = {1}  # "at the back in the middle"
         return (not rows or row in rows) and (not cols or col in cols)
 
     # -- reading the robot's words ----------------------------------------------------------------------
@@ -141,6 +143,16 @@ class SpokenUser:
             return "I'm not sure"
         self.asked_which.add(key)
         return "which one?"
+
+
+def ask_matching(agent: seeask.Agent, kind: str, **fields) -> seeask.Action:
+    """Ask the first question of ``kind`` whose fields match (an outside policy's choice)."""
+    index = next(
+        i
+        for i, q in enumerate(agent.questions)
+        if q.kind == kind and all(getattr(q, k) == v for k, v in fields.items())
+    )
+    return agent.ask(index)
 
 
 def finish_dialogue(agent: seeask.Agent, action: seeask.Action, user: SpokenUser, limit: int = 20):

@@ -3,7 +3,7 @@
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from spoken_user import SpokenUser, finish_dialogue
+from spoken_user import SpokenUser, ask_matching, finish_dialogue
 
 import seeask
 from seeask.language.expression import parse_expression
@@ -41,12 +41,7 @@ def _asking(scene, instruction, kind, **fields):
     """An agent that heard ``instruction`` and asked the first question of ``kind`` matching ``fields``."""
     agent = seeask.Agent(scene)
     agent.listen(instruction)
-    index = next(
-        i
-        for i, q in enumerate(agent.questions)
-        if q.kind == kind and all(getattr(q, k) == v for k, v in fields.items())
-    )
-    return agent, agent.ask(index)
+    return agent, ask_matching(agent, kind, **fields)
 
 
 @pytest.mark.parametrize("target", ["marker-red", "marker-black"])
