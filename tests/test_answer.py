@@ -22,6 +22,14 @@ from seeask.vocabulary import CELL_REGIONS, COLORS
         ("no, it's at the front.", "no", "at the front"),
         ("Yes, the first one on the left.", "yes", "the first one on the left"),
         ("no.", "no", None),
+        # negation stays in the description, so grounding it rules out what it names
+        ("it's not blue", "no", "not blue"),
+        ("no, it's not blue", "no", "not blue"),
+        ("no, not the red one, the green one", "no", "not the red one, the green one"),
+        ("definitely not red", "no", "not red"),
+        ("that's not it", "no", None),
+        ("that's not it, the red one", "no", "the red one"),
+        ("it is red", None, "red"),  # "it is" is a yes only on its own
     ],
 )
 def test_response_and_description(text, response, description):
@@ -48,6 +56,13 @@ def test_unsure(text):
         ("behind it", RELATIVE_OPTIONS, "behind", None),
         ("no, to the left of it", RELATIVE_OPTIONS, "left", None),
         ("yes, that's the one", RELATIVE_OPTIONS, "itself", None),
+        ("not the blue one", COLORS, None, "not the blue one"),
+        ("not blue, red", COLORS, "red", "not blue"),
+        ("anything but blue", COLORS, None, "anything but blue"),
+        ("not on the left, on the right", CELL_REGIONS, "right", "not on the left"),
+        ("not to the left of it", RELATIVE_OPTIONS, None, "not to the left of it"),
+        ("no, it isn't behind it", RELATIVE_OPTIONS, None, "not behind it"),
+        ("uh, red", COLORS, "red", None),
     ],
 )
 def test_options(text, options, response, description):

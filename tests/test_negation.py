@@ -121,10 +121,14 @@ def test_no_not_the_red_one_the_black_one_rules_red_out_and_black_in(desk):
     assert agent.belief["marker-red"] < 0.01
 
 
-def test_not_that_one_after_a_no_negates_the_pointed_object_only(desk):
+@pytest.mark.parametrize(
+    "reply",
+    ["no, not that one, the black one", "the black one, not that one", "not that one but the black one"],
+)
+def test_not_that_one_negates_the_pointed_object_only(desk, reply):
     agent, _ = _asking(desk, "I need a marker", "point", target=desk.index("marker-red"))
-    agent.observe("no, not that one, the black one")
-    assert max(agent.belief, key=agent.belief.get) == "marker-black"
+    agent.observe(reply)
+    assert agent.belief["marker-black"] > 0.9
 
 
 @pytest.mark.parametrize(
