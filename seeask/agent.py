@@ -24,6 +24,7 @@ from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
 from seeask.language.expression import drop_landmarks, parse_expression
+from seeask.language.rephrase import rephrase
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
@@ -31,7 +32,7 @@ from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.scene import Scene
-from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS
+from seeask.vocabulary import REGIONS
 
 RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 
@@ -276,34 +277,10 @@ class Agent:
         return None
 
     def _repeat(self) -> Action:
-        """The pending question again, its words first, then what makes it easier to answer."""
+        """The pending question again, said more explicitly (seeask.language.rephrase)."""
         question = self._pending
-        action = _action_for(question, self.scene)
-        c = self.grounder.concepts
-        if question.target is not None:
-            x = question.target
-            color = COLORS[int(np.argmax(c.color[x]))] if c.color[x].max() >= 0.6 else ""
-            cell = CELL_REGIONS[int(np.argmax(c.regions[x, : len(CELL_REGIONS)]))]
-            if question.kind == "point":
-                text = f"Is it this one, the {color} {self.scene.objects[x].name} {REGIONS[cell][0]}?"
-            else:
-                color = "" if color in question.text else color
-                text = f"{question.text[:-1]}, the {color} one {REGIONS[cell][0]}? Yes or no?"
-            text = " ".join(text.split())
-        elif question.kind == "what_color":
-            likely = [COLORS[k] for k in np.argsort(-(self._belief @ c.color))[:3]]
-            text = f"What colour is it: {', '.join(likely[:-1])} or {likely[-1]}, or another colour?"
-        elif question.kind == "where":
-            text = "Where is it on the table: left, right, at the back, at the front, or in the middle?"
-        elif question.kind == "where_relative":
-            landmark = question.text.removeprefix("Where is it relative to ").rstrip("?")
-            text = (
-                f"{question.text[:-1]}: to its left, to its right, in front of it, behind it, "
-                f"or is it {landmark} itself?"
-            )
-        else:
-            text = f"{question.text} Yes or no?"
-        action = replace(action, text=text)
+        text = rephrase(question, self.scene, self.grounder.concepts, self.referring, self._belief)
+        action = replace(_action_for(question, self.scene), text=text)
         self.history.append(Turn("robot", action.text))
         return action
 

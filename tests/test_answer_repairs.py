@@ -219,3 +219,12 @@ def test_further_right_after_pointing_moves_belief_to_the_right(desk):
     agent.observe("not quite, further right")
     assert agent.belief["marker-blue"] > max(before, agent.belief["marker-black"])
     assert agent.belief["marker-red"] < 0.05
+
+
+def test_a_repeated_colour_question_offers_the_colours_of_the_likely_objects(desk):
+    agent = seeask.Agent(desk)
+    agent.listen("I need a marker")
+    ask_matching(agent, "what_color")
+    again = agent.answer("pardon?")
+    offered = set(again.text.replace(",", " ").replace("?", " ").split())
+    assert {"red", "black", "blue"} <= offered and "orange" not in offered  # the notebook is orange
