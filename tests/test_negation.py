@@ -152,3 +152,17 @@ def test_a_negated_instruction_dialogue_never_grasps_the_excluded_marker(desk, t
     action = agent.instruct("any marker but the blue one")
     grasped, transcript = finish_dialogue(agent, action, SpokenUser(desk, target))
     assert grasped == target, transcript
+
+
+def test_do_you_mean_the_red_cup_no_not_the_red_one_the_green_one():
+    # three cups (red, blue, green) beside a green bottle and a red apple
+    scene = seeask.Scene.load("examples/three_cups.json")
+    agent = seeask.Agent(scene)
+    agent.listen("give me the cup")
+    asked = ask_matching(agent, "do_you_mean", target=scene.index("cup-red"))
+    assert "red cup" in asked.text
+    action = agent.answer("no, not the red one, the green one")
+    assert agent.belief["cup-green"] > 0.85
+    assert agent.belief["cup-red"] < 0.01 and agent.belief["cup-green"] > 10 * agent.belief["bottle"]
+    grasped, transcript = finish_dialogue(agent, action, SpokenUser(scene, "cup-green"))
+    assert grasped == "cup-green", transcript
