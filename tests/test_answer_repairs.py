@@ -58,6 +58,7 @@ def desk():
         ("hmm, I don't think so", "no", None),
         ("Uh-huh, that one", "yes", None),
         ("no, a bit more to the left", "no", "to the left of it"),
+        ("no, right", "no", "on the right"),  # "right" after a no is the side, not a yes
     ],
 )
 def test_fillers_and_repairs(text, response, description):

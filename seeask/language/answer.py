@@ -292,6 +292,7 @@ def _description(rest: str) -> str | None:
     rest = HEDGES.sub(" ", rest)
     rest = FILLER_AT_START.sub("", rest.strip(" ,.;:!?-")).strip(" ,.;:!?-")
     rest = REPAIR.sub(lambda m: REPAIR_PHRASES[m.group("way")], rest)
+    rest = re.sub(r"^(left|right)$", r"on the \1", rest)  # "no, right": a side, which a tagger misreads alone
     if not rest or POINTING_ONLY.match(rest):
         return None
     try:
