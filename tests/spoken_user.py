@@ -54,6 +54,10 @@ class SpokenUser:
         c = self.scene.objects[i].attributes["color"]
         return max(c, key=c.get) if isinstance(c, dict) else c
 
+    def centre(self, i: int) -> tuple[float, float]:
+        x0, y0, x1, y1 = self.scene.objects[i].box
+        return (x0 + x1) / 2, (y0 + y1) / 2  # image y grows towards the front
+
     def cell(self, i: int) -> tuple[int, int]:
         x0, y0, x1, y1 = self.scene.objects[i].box
         w, h = self.scene.image_size
@@ -93,6 +97,14 @@ class SpokenUser:
             named = [
                 i for i in named if self.colour(i) in colours | ({"gray"} if "grey" in colours else set())
             ]
+        extreme = re.search(
+            r"(?:furthest|nearest) (?:to )?the (left|right|front)|furthest back", phrase.lower()
+        )
+        if len(named) > 1 and extreme:  # among the objects named, as people mean "the left one"
+            way = extreme.group(1) or "back"
+            sign = {"left": -1, "right": 1, "front": 1, "back": -1}[way]
+            axis = 0 if way in ("left", "right") else 1
+            return max(named, key=lambda i: sign * self.centre(i)[axis])
         if len(named) > 1:
             named = [i for i in named if self.place_fits(i, words)]
         return named[0] if len(named) == 1 else None

@@ -16,6 +16,13 @@ from seeask.scene import Scene
 from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS
 
 SAY_COLOUR = 0.6  # an object's colour is said only when perception is this sure of it
+CLEARLY_EXTREME = 0.05  # fraction of the scene's extent by which an object must lead the others of its kind
+EXTREMES = (
+    (0, -1, "furthest to the left"),
+    (0, +1, "furthest to the right"),
+    (1, -1, "nearest the front"),
+    (1, +1, "furthest back"),
+)
 
 
 def rephrase(
@@ -31,11 +38,14 @@ def rephrase(
         x = question.target
         color = COLORS[int(np.argmax(concepts.color[x]))] if concepts.color[x].max() >= SAY_COLOUR else ""
         place = REGIONS[CELL_REGIONS[int(np.argmax(concepts.regions[x, : len(CELL_REGIONS)]))]][0]
-        if question.kind == "point":
-            text = f"{asked}, the {color} {scene.objects[x].name} {place}?"
-        else:
-            text = f"{asked}, the {'' if color in asked else color} one {place}? Yes or no?"
-        return " ".join(text.split())
+        name = scene.objects[x].name
+        place = _among_its_kind(x, scene, concepts) or place
+        said = [w for w in (color, name, place) if w and w in asked]  # no need to say these twice
+        color, who, place = ("" if w in said else w for w in (color, name, place))
+        if not (color or place):
+            return f"{question.text} Yes or no?"
+        text = " ".join(f"{asked}, the {color} {who or 'one'} {place}".split())
+        return f"{text}?" + ("" if question.kind == "point" else " Yes or no?")
     if question.kind == "what_color":
         likely = [COLORS[k] for k in np.argsort(-(belief @ concepts.color))[:3]]
         return f"{asked}: {', '.join(likely[:-1])} or {likely[-1]}, or another colour?"
@@ -45,3 +55,23 @@ def rephrase(
         landmark = referring.landmarks[question.reference][0]
         return f"{asked}: to its left, to its right, in front of it, behind it, or is it {landmark} itself?"
     return f"{question.text} Yes or no?"
+
+
+def _among_its_kind(x: int, scene: Scene, concepts: SceneConcepts) -> str | None:
+    """Where ``x`` stands among the objects of its name, as people place things ("furthest to the left").
+
+    The direction in which it leads the others of its kind by most; None when it leads in none clearly.
+    """
+    same = [i for i, o in enumerate(scene.objects) if o.name == scene.objects[x].name]
+    if len(same) < 2:
+        return None
+    planar = concepts.planar
+    extent = np.ptp(planar, axis=0).clip(min=1e-9)
+    k = same.index(x)
+    best, said = CLEARLY_EXTREME, None
+    for axis, sign, words in EXTREMES:
+        value = sign * planar[same, axis] / extent[axis]
+        lead = value[k] - np.delete(value, k).max()
+        if lead > best:
+            best, said = lead, words
+    return said
