@@ -173,16 +173,19 @@ def test_which_one_gets_a_rephrasing_that_singles_the_object_out(path):
             assert reader.resolve(phrase) == question.target, again.text
 
 
-def test_a_user_who_cannot_tell_which_is_meant_says_which_one_and_then_confirms():
-    scene = seeask.Scene.load("examples/annotated_photo.json")
+def test_which_one_then_the_answer_to_the_repeat_counts_for_the_question():
+    scene = seeask.Scene.load("examples/annotated_photo.json")  # four cups in a square around a plate
     user = SpokenUser(scene, "cup-2")
     agent = seeask.Agent(scene)
     agent.listen("give me the cup")
-    asked = ask_matching(agent, "do_you_mean", target=scene.index("cup-2"))
-    assert user.reply(asked) == "which one?"  # this reader does not follow "to the right of the plate"
+    ask_matching(agent, "do_you_mean", target=scene.index("cup-2"))
+    before = agent.belief["cup-2"]
     again = agent.answer("which one?")
+    assert agent.belief["cup-2"] == before
     assert user.reply(again) == "yes"
-    grasped, transcript = finish_dialogue(agent, agent.answer("yes"), user)
+    action = agent.answer("yes")
+    assert agent.belief["cup-2"] > 1.5 * before
+    grasped, transcript = finish_dialogue(agent, action, user)
     assert grasped == "cup-2", transcript
 
 

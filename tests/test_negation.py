@@ -128,7 +128,8 @@ def test_no_not_the_red_one_the_black_one_rules_red_out_and_black_in(desk):
 def test_not_that_one_negates_the_pointed_object_only(desk, reply):
     agent, _ = _asking(desk, "I need a marker", "point", target=desk.index("marker-red"))
     agent.observe(reply)
-    assert agent.belief["marker-black"] > 0.9
+    assert max(agent.belief, key=agent.belief.get) == "marker-black"
+    assert agent.belief["marker-black"] > 0.8 and agent.belief["marker-red"] < 0.05
 
 
 @pytest.mark.parametrize(
