@@ -2,8 +2,9 @@
 
 It reads the scene's annotations (labels, colours, boxes) and the robot's sentence, never the Action's ids
 (except the object pointed at, which a person sees) nor the agent's belief, and shares no code with the
-agent's parser or grounding: its reading of a phrase is its own (label, colour and place words), its
-places are image thirds of box centres, and its directions the dominant axis between two box centres.
+agent's parser or grounding: its reading of a phrase is its own (label, colour and place words; "furthest
+to the left" picks among the objects the phrase names, as people mean it), its places are image thirds of
+box centres, and its directions the dominant axis between two box centres.
 A phrase it cannot pin down to one object gets "which one?", and then "I'm not sure".
 """
 
