@@ -59,6 +59,8 @@ PLACE_NOUNS = frozenset(["side", "end", "edge", "half", "part"])
 
 OTHER_WORDS = frozenset(["other", "another", "different", "else"])
 NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+# "but" excludes after one of these ("anything but the blue one", "any marker but the red one")
+EXCEPTIVE_QUANTIFIERS = frozenset(["any", "anything", "everything", "all", "anyone", "whatever", "whichever"])
 NEGATION_PHRASES = frozenset(
     [("other", "than"), ("anything", "but"), ("everything", "but"), ("except", "for")]
 )
