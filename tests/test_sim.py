@@ -2,22 +2,34 @@
 
 from __future__ import annotations
 
-import inspect
+import csv
+from collections import Counter
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-import seeask.sim.users as users_module
+import seeask.sim.episode as episode_module
 from seeask.agent import Action
+from seeask.errors import SeeAskError
 from seeask.sim.benchmark import run_benchmark, write_outputs
 from seeask.sim.catalogue import CATALOGUE
 from seeask.sim.env import N_ACTIONS, SeeAskEnv
-from seeask.sim.episode import paper_episodes, run_episode
-from seeask.sim.methods import BY_NAME, METHODS
-from seeask.sim.metrics import bootstrap, summarise
-from seeask.sim.perception import perceive
+from seeask.sim.episode import EpisodeResult, entropy_bits, run_episode, truth_gain_bits
+from seeask.sim.methods import ATTRIBUTES, BY_NAME, CONFIRM_ONLY, METHODS
+from seeask.sim.metrics import Comparison, Estimate, claim, cluster_bootstrap, paired_difference, summarise
+from seeask.sim.perception import _to_closed_set, perceive
+from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import PROFILES, SimulatedUser
 from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
+
+
+@pytest.fixture(scope="module")
+def small_run():
+    """Every method on 8 episodes (2 worlds) of the calibrated paper protocol, in this process."""
+    specs = protocol_episodes("paper", seed=1, n_episodes=8)
+    return specs, run_benchmark(specs, METHODS, workers=1)
 
 
 def test_worlds_are_seeded_ambiguous_and_exact():
@@ -36,6 +48,21 @@ def test_worlds_are_seeded_ambiguous_and_exact():
             assert mask.any() and xs.min() >= x0 - 1 and xs.max() <= x1 + 1 and ys.min() >= y0 - 1
     assert generate_world(7) == generate_world(7)
     assert generate_world(7) != generate_world(8)
+
+
+def test_severe_worlds_hold_many_look_alikes_sharing_few_colours():
+    easy_groups, severe_groups = [], []
+    for seed in range(40):
+        for style, groups in (("easy", easy_groups), ("severe", severe_groups)):
+            world = generate_world(seed, style=style)
+            names = Counter(o.category.name for o in world.objects)
+            name, size = names.most_common(1)[0]
+            groups.append(size)
+            if style == "severe":
+                assert 5 <= size <= 7 and 8 <= len(world.objects) <= 13
+                assert len({o.color for o in world.objects if o.category.name == name}) <= 2
+    assert min(easy_groups) >= 2 and max(easy_groups) <= 4
+    assert np.mean(severe_groups) > np.mean(easy_groups) + 2
 
 
 def test_nearer_objects_are_lower_in_the_image():
@@ -77,6 +104,47 @@ def test_confusions_go_to_similar_categories():
     assert rows[mug, names.index("cup")] > 20 * rows[mug, names.index("banana")]
 
 
+def test_runner_up_is_the_truth_in_about_two_thirds_of_the_errors():
+    category = [0, 0]  # errors, errors whose runner-up is the truth
+    color = [0, 0]
+    for seed in range(120):
+        world = generate_world(seed)
+        truth = {o.id: o for o in world.objects}
+        for obj in perceive(world, "high", seed=2).objects:
+            if obj.id not in truth:
+                continue
+            for dist, true, tally in (
+                (obj.label_distribution, truth[obj.id].category.name, category),
+                (obj.attributes["color"], truth[obj.id].color, color),
+            ):
+                ranked = sorted(dist, key=dist.get, reverse=True)
+                if ranked[0] != true:
+                    tally[0] += 1
+                    tally[1] += len(ranked) > 1 and ranked[1] == true
+    assert category[0] > 100 and color[0] > 100
+    assert 0.55 <= category[1] / category[0] <= 0.75
+    assert 0.55 <= color[1] / color[0] <= 0.75
+
+
+def test_closed_and_open_vocabulary_share_one_noise_draw():
+    same_missed = compared = 0
+    for seed in range(25):
+        world = generate_world(seed)
+        open_scene = perceive(world, "high", seed=3)
+        closed_scene = perceive(world, "high", seed=3, closed_vocabulary=True)
+        open_objects = {o.id: o for o in open_scene.objects}
+        for obj in closed_scene.objects:
+            assert obj.id in open_objects  # closed-set never sees what open-set missed
+            seen = open_objects[obj.id]
+            assert obj.box == seen.box and obj.position == seen.position
+            assert obj.attributes["color"] == seen.attributes["color"]
+            assert obj.label_distribution == pytest.approx(_to_closed_set(seen.label_distribution))
+            compared += 1
+        missed = {o.id for o in world.objects} - set(open_objects)
+        same_missed += missed.isdisjoint(o.id for o in closed_scene.objects)
+    assert compared > 100 and same_missed == 25
+
+
 def test_closed_vocabulary_reports_only_coco_classes():
     from seeask.sim.catalogue import COCO_CLASSES
 
@@ -105,12 +173,6 @@ def test_users_give_both_instruction_kinds_and_vary_their_answers():
     assert any(w in relational for w in ("next to", "left of", "right of", "front of", "behind"))
 
 
-def test_users_read_only_ground_truth_and_the_robots_words():
-    source = inspect.getsource(users_module)
-    for internal in ("belief", ".questions", "planner", "last_plan", "_asked"):
-        assert internal not in source.replace("agent's belief", "")
-
-
 def test_a_user_answers_a_referring_expression_the_way_it_fits():
     world = generate_world(5)
     scene = world.scene()
@@ -131,42 +193,175 @@ def test_a_user_answers_a_referring_expression_the_way_it_fits():
 
 
 def test_same_seed_same_results():
-    specs = paper_episodes(6, seed=3)
+    specs = protocol_episodes("easy", seed=3, n_episodes=6)
     a = [run_episode(s, BY_NAME["SeeAsk"]).row() for s in specs]
     b = [run_episode(s, BY_NAME["SeeAsk"]).row() for s in specs]
     for ra, rb in zip(a, b, strict=True):
         ra.pop("decision_ms"), rb.pop("decision_ms")
         assert {k: str(v) for k, v in ra.items()} == {k: str(v) for k, v in rb.items()}  # nan == nan
-    assert paper_episodes(6, seed=3) == specs and paper_episodes(6, seed=4) != specs
+    assert protocol_episodes("easy", seed=3, n_episodes=6) == specs
+    assert protocol_episodes("easy", seed=4, n_episodes=6) != specs
 
 
-def test_benchmark_smoke_run_writes_every_output(tmp_path):
-    specs = paper_episodes(4, seed=1)
-    results = run_benchmark(specs, METHODS, workers=1)
+def test_protocol_draws_200_episodes_from_50_worlds_disjoint_across_seeds():
+    specs = protocol_episodes("paper")
+    worlds = Counter(s.world_seed for s in specs)
+    assert len(specs) == 200 and len(worlds) == 50 and set(worlds.values()) == {4}
+    assert Counter(s.kind for s in specs) == {"self": 100, "relational": 100}
+    assert Counter(s.profile for s in specs) == {p.name: 20 for p in PROFILES}
+    assert all(s.world_style == "severe" for s in specs)
+    other = protocol_episodes("paper", seed=1)
+    assert not set(worlds) & {s.world_seed for s in other}
+    easy = protocol_episodes("easy", n_episodes=12, kinds=["self"], profiles=["terse", "careless"])
+    assert {s.kind for s in easy} == {"self"} and {s.profile for s in easy} == {"terse", "careless"}
+    with pytest.raises(SeeAskError, match="unknown user profiles"):
+        protocol_episodes("paper", profiles=["nobody"])
+    with pytest.raises(SeeAskError, match="--protocol must be one of"):
+        protocol_episodes("hard")
+
+
+def test_calibrated_paper_protocol_leaves_reclip_near_the_papers_22_percent():
+    results = [run_episode(s, BY_NAME["ReCLIP"]) for s in protocol_episodes("paper", seed=0)]
+    success = np.mean([r.success for r in results])
+    assert 0.12 <= success <= 0.32
+    assert np.mean([r.fitting_objects for r in results]) >= 4.5
+
+
+ALLOWED = {
+    "ReCLIP": set(),
+    "SeeAsk w/o interaction": set(),
+    "Greedy Asking": set(CONFIRM_ONLY),
+    "INGRESS": set(CONFIRM_ONLY),
+    "INGRESS-POMDP": set(CONFIRM_ONLY),
+    "Open INGRESS": set(CONFIRM_ONLY),
+    "Open Attr-POMDP": set(ATTRIBUTES),
+}
+RELATIONAL = {"where_relative", "is_relative"}
+
+
+def test_each_method_asks_only_its_own_question_types(small_run):
+    _, results = small_run
+    asked = {name: Counter(q for r in rs for q in r.question_types) for name, rs in results.items()}
+    for name, allowed in ALLOWED.items():
+        assert set(asked[name]) <= allowed, name
+    assert ALLOWED["Open Attr-POMDP"] == {"what_color", "is_color", "where", "is_location", "do_you_mean"}
+    assert "point" not in asked["SeeAsk w/o pointing"]
+    assert not RELATIONAL & set(asked["SeeAsk w/o relations"])
+    assert sum(asked["SeeAsk"].values()) > 0 and sum(asked["Greedy Asking"].values()) > 0
+    for rs in results.values():
+        assert all(len(r.question_types) == r.questions for r in rs)
+
+
+def test_benchmark_smoke_run_writes_every_output(small_run, tmp_path):
+    specs, results = small_run
     assert set(results) == {m.name for m in METHODS}
-    assert all(len(rs) == 4 for rs in results.values())
+    order = [(s.seed, s.index) for s in specs]
+    assert all([(r.seed, r.index) for r in rs] == order for rs in results.values())
     summaries = [summarise(m.name, results[m.name]) for m in METHODS]
-    assert all(0 <= s.success.mean <= 1 for s in summaries)
+    for s in summaries:
+        rs = results[s.method]
+        assert s.success.mean == pytest.approx(np.mean([r.grasped == r.target for r in rs]))
+        assert s.reward.mean == pytest.approx(np.mean([(10 if r.success else -10) - r.questions for r in rs]))
+        assert s.worlds == 2 and s.episodes == 8
     assert summaries[0].questions.mean == 0  # ReCLIP never asks
     assert all(r.questions <= 5 for rs in results.values() for r in rs)
-    paths = write_outputs(tmp_path, results, summaries, "seeask bench --episodes 4", {"episodes": 4})
+    for r in results["SeeAsk"]:
+        world = episode_module.world_of(specs[r.index])
+        name = world.objects[world.index(r.target)].category.name
+        assert r.fitting_objects == sum(o.category.name == name for o in world.objects) >= 2
+    paths = write_outputs(tmp_path, results, summaries, "seeask bench --episodes 8", {"episodes": 8})
     assert {p.name for p in paths} == {
         "episodes.csv",
         "summary.json",
         "summary.md",
         "success_vs_questions.png",
+        "paired_differences.png",
         "ablations.png",
     }
     assert (tmp_path / "success_vs_questions.png").read_bytes()[:4] == b"\x89PNG"
+    with (tmp_path / "episodes.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 8 * len(METHODS)
+    assert {"truth_gain_bits", "entropy_drop_bits", "first_entropy_bits", "fitting_objects"} <= set(rows[0])
+    text = (tmp_path / "summary.md").read_text()
+    assert text.count("| Greedy Asking | success |") == 1
 
 
-def test_bootstrap_interval_contains_the_mean():
-    est = bootstrap([1, 0, 1, 1, 0, 1, 1, 1])
-    assert est.low <= est.mean <= est.high and est.mean == pytest.approx(0.75)
+def test_the_user_hears_the_robots_words_exactly(monkeypatch):
+    heard = []
+    reply = SimulatedUser.reply
+
+    def listening(self, action):
+        heard.append(action.text)
+        return reply(self, action)
+
+    monkeypatch.setattr(SimulatedUser, "reply", listening)
+    for spec in protocol_episodes("paper", seed=2, n_episodes=3):
+        heard.clear()
+        result = run_episode(spec, BY_NAME["SeeAsk"])
+        said = [text for who, text in result.transcript if who == "robot"][:-1]  # the last one is the grasp
+        assert heard[: len(said)] == said and len(said) == result.questions
+
+
+def test_information_about_the_truth_counts_an_overconfident_wrong_update_negative():
+    before = np.array([0.4, 0.3, 0.3])
+    wrong = np.array([0.94, 0.03, 0.03])  # sure of object 0; the target is object 1
+    assert entropy_bits(before) - entropy_bits(wrong) > 1.0  # the agent's own entropy fell a lot
+    gain = truth_gain_bits(before, wrong, 1)
+    assert gain == pytest.approx(np.log2(0.03 / 0.3)) and gain < -3  # but it moved away from the truth
+    right = np.array([0.03, 0.94, 0.03])
+    assert truth_gain_bits(before, right, 1) == pytest.approx(np.log2(0.94 / 0.3))
+    assert np.isnan(truth_gain_bits(before, right, None))  # perception missed the target
+
+
+@given(st.lists(st.floats(0.01, 1.0), min_size=2, max_size=8), st.lists(st.floats(0.01, 1.0), min_size=2))
+def test_truth_gains_add_up_over_a_dialogue(a, b):
+    n = min(len(a), len(b))
+    p, q = np.array(a[:n]) / sum(a[:n]), np.array(b[:n]) / sum(b[:n])
+    r = (p + q) / 2
+    total = truth_gain_bits(p, r, 0) + truth_gain_bits(r, q, 0)
+    assert total == pytest.approx(truth_gain_bits(p, q, 0), abs=1e-9)
+
+
+def test_world_clustered_interval_is_wider_when_a_world_decides_its_episodes():
+    rng = np.random.default_rng(0)
+    worlds = np.repeat(np.arange(30), 8)
+    outcome = np.repeat(rng.random(30) < 0.5, 8).astype(float)  # every episode of a world alike
+    clustered = cluster_bootstrap(outcome, worlds)
+    naive = cluster_bootstrap(outcome, np.arange(len(outcome)))  # each episode its own cluster
+    assert clustered.low <= outcome.mean() <= clustered.high
+    width = (clustered.high - clustered.low) / (naive.high - naive.low)
+    assert 2.0 < width < 4.0  # about sqrt(8)
+    assert np.isnan(cluster_bootstrap([np.nan, np.nan], [1, 2]).mean)
+    with pytest.raises(ValueError, match="cluster labels"):
+        cluster_bootstrap([1.0, 0.0], [1])
+
+
+def _result(index, world, success, questions):
+    r = EpisodeResult("m", 0, index, world, "terse", "self", "cup-1", "the cup", 3)
+    r.success, r.questions = success, questions
+    r.reward = (10.0 if success else -10.0) - questions
+    return r
+
+
+def test_paired_difference_and_the_claim_it_allows():
+    a = [_result(i, i // 2, True, 1) for i in range(40)]
+    b = [_result(i, i // 2, i % 4 == 0, 1) for i in range(40)]
+    d = paired_difference(a, b, "success")
+    assert d.mean == pytest.approx(0.75) and d.low > 0
+    assert claim(Comparison("A", "B", "success", d)).startswith("A beats B on success (A - B = +75.0 [")
+    fewer = Comparison("A", "B", "questions", Estimate(-0.5, -0.8, -0.2))  # fewer questions is better
+    assert claim(fewer).startswith("A beats B on questions")
+    worse = Comparison("A", "B", "reward", Estimate(-2.0, -3.0, -1.0))
+    assert claim(worse).startswith("B beats A on reward")
+    unsure = Comparison("A", "B", "success", Estimate(0.05, -0.01, 0.1))
+    assert "beats" not in claim(unsure) and "includes zero" in claim(unsure)
+    with pytest.raises(ValueError, match="same episodes"):
+        paired_difference(a, [_result(i, 99, True, 1) for i in range(40)], "success")
 
 
 def test_gymnasium_environment_runs_an_episode():
-    env = SeeAskEnv(episodes=paper_episodes(3, seed=2))
+    env = SeeAskEnv(episodes=protocol_episodes("easy", seed=2, n_episodes=3))
     obs, info = env.reset(options={"episode": 0})
     assert env.action_space.n == N_ACTIONS and info["action_mask"].any()
     assert obs["instruction"] and abs(obs["belief"].sum() - 1) < 1e-6

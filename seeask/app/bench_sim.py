@@ -1,9 +1,10 @@
-"""CLI glue for the simulated benchmarks: the paper protocol and the user-error robustness sweep."""
+"""CLI glue for the simulated benchmarks: a protocol over several seeds, and the user-error sweep."""
 
 from __future__ import annotations
 
 import json
 import sys
+import time
 from pathlib import Path
 
 from rich.console import Console
@@ -11,10 +12,11 @@ from rich.table import Table
 
 from seeask.errors import SeeAskError
 from seeask.sim.benchmark import run_benchmark, summary_table, write_outputs
-from seeask.sim.episode import paper_episodes
+from seeask.sim.episode import EpisodeSpec
 from seeask.sim.methods import BY_NAME, METHODS, Method
 from seeask.sim.metrics import summarise
 from seeask.sim.perception import NOISE_LEVELS
+from seeask.sim.protocol import protocol_episodes
 
 
 def parse_methods(text: str | None) -> list[Method]:
@@ -37,8 +39,27 @@ def command_line() -> str:
     return "seeask " + " ".join(sys.argv[1:]) if sys.argv and "seeask" in sys.argv[0] else "seeask bench"
 
 
+def benchmark_specs(
+    protocol: str, episodes: int | None, seeds: int, seed: int, kinds: str | None, users: str | None
+) -> list[EpisodeSpec]:
+    """Episodes of ``seeds`` consecutive seeds from ``seed`` on (disjoint worlds), in seed order."""
+    if seeds < 1:
+        raise SeeAskError(f"--seeds must be at least 1, got {seeds}")
+    return [
+        spec
+        for s in range(seed, seed + seeds)
+        for spec in protocol_episodes(protocol, s, episodes, _names(kinds), _names(users))
+    ]
+
+
+def _names(text: str | None) -> list[str] | None:
+    return [n.strip() for n in text.split(",") if n.strip()] if text else None
+
+
 def run_paper(
-    episodes: int,
+    protocol: str,
+    episodes: int | None,
+    seeds: int,
     noise: str,
     user_error: float | None,
     methods: str | None,
@@ -46,26 +67,46 @@ def run_paper(
     seed: int,
     out: Path,
     console: Console,
+    kinds: str | None = None,
+    users: str | None = None,
 ) -> None:
     chosen = parse_methods(methods)
-    specs = paper_episodes(episodes, seed)
-    results = run_benchmark(specs, chosen, check_noise(noise), user_error, workers=workers, console=console)
+    specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
+    start = time.perf_counter()
+    results = run_benchmark(
+        specs, chosen, check_noise(noise), user_error, workers=workers, console=console, label=protocol
+    )
+    elapsed = time.perf_counter() - start
     summaries = [summarise(m.name, results[m.name]) for m in chosen]
     meta = {
-        "protocol": "paper",
+        "protocol": protocol,
         "episodes": len(specs),
+        "episodes_per_seed": len(specs) // seeds,
+        "seeds": list(range(seed, seed + seeds)),
+        "worlds": len({s.world_seed for s in specs}),
+        "instruction_kinds": sorted({s.kind for s in specs}),
+        "user_profiles": sorted({s.profile for s in specs}),
         "noise": noise,
-        "seed": seed,
         "user_error": user_error,
         "user_error_label": "per profile" if user_error is None else f"{user_error:.0%}",
         "max_questions": 5,
+        "workers": workers,
+        "wall_seconds": round(elapsed, 1),
+        "episodes_per_second": round(len(specs) / elapsed, 2),
     }
-    console.print(summary_table(summaries, f"{len(specs)} episodes, noise '{noise}'"))
+    console.print(
+        summary_table(
+            summaries, f"protocol '{protocol}', {seeds} seeds, {len(specs)} episodes, noise '{noise}'"
+        )
+    )
+    rate = len(specs) / elapsed
+    console.print(f"{len(specs)} episodes x {len(chosen)} methods in {elapsed:.0f} s ({rate:.2f} episodes/s)")
     for path in write_outputs(out, results, summaries, command_line(), meta):
         console.print(f"wrote {path}")
 
 
 def run_robustness(
+    protocol: str,
     rates: list[float],
     episodes: int,
     noise: str,
@@ -76,7 +117,7 @@ def run_robustness(
     console: Console,
 ) -> None:
     chosen = parse_methods(methods or "Greedy Asking,Open Attr-POMDP,SeeAsk")
-    specs = paper_episodes(episodes, seed)
+    specs = protocol_episodes(protocol, seed, episodes)
     rows: dict[str, dict[float, dict]] = {m.name: {} for m in chosen}
     for rate in rates:
         results = run_benchmark(

@@ -242,9 +242,19 @@ def _viewpoint(value: str) -> str:
 def bench(
     ctx: typer.Context,
     protocol: Annotated[
-        str, typer.Option(help="Episode protocol: 'paper' (scenes x users x 2 kinds).")
+        str,
+        typer.Option(help="Episode protocol: 'paper' (severe ambiguity, 50 worlds a seed) or 'easy'."),
     ] = "paper",
-    episodes: Annotated[int, typer.Option(help="Number of episodes (the paper's protocol has 200).")] = 200,
+    episodes: Annotated[
+        int | None, typer.Option(help="Episodes per seed (default: the protocol's 200).")
+    ] = None,
+    seeds: Annotated[int, typer.Option(help="Independent seeds (disjoint worlds), from --seed on.")] = 1,
+    kinds: Annotated[
+        str | None, typer.Option(help="Comma-separated instruction kinds (default: self,relational).")
+    ] = None,
+    users: Annotated[
+        str | None, typer.Option(help="Comma-separated user profiles (default: all), e.g. 'literal'.")
+    ] = None,
     noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
     user_error: Annotated[
         float | None, typer.Option(help="Every user's rate of wrong answers (default: per profile).")
@@ -257,18 +267,19 @@ def bench(
     """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
     if ctx.invoked_subcommand is not None:
         return
-    if protocol != "paper":
-        raise SeeAskError(f"--protocol must be 'paper', got {protocol!r}")
-    if episodes < 1:
+    if episodes is not None and episodes < 1:
         raise SeeAskError("--episodes must be at least 1")
     from seeask.app.bench_sim import run_paper
 
-    run_paper(episodes, noise, user_error, methods, workers, seed, out, console)
+    run_paper(
+        protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users
+    )
 
 
 @bench_app.command("robustness")
 def bench_robustness(
     rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",
+    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
     episodes: int = 200,
     noise: str = "paper",
     methods: Annotated[str | None, typer.Option(help="Comma-separated method names.")] = None,
@@ -285,7 +296,7 @@ def bench_robustness(
         raise SeeAskError(f"--rates must be comma-separated numbers, got {rates!r}") from None
     if not values or any(not 0 <= r < 0.5 for r in values):
         raise SeeAskError("--rates must lie in [0, 0.5)")
-    run_robustness(values, episodes, noise, methods, workers, seed, out, console)
+    run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
 
 
 @bench_app.command("planner")

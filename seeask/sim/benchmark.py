@@ -1,10 +1,10 @@
-"""`seeask bench --protocol paper`: every method on identical episodes, with tables, CSV, JSON and plots.
+"""`seeask bench --protocol paper --seeds 5`: every method on identical episodes; tables, CSV, JSON, plots.
 
-The paper's protocol is 10 scenes x 10 users x 2 instruction kinds = 200 episodes with at most 5
-questions. Scenes are seeded simulated worlds, the users are the 10 profiles of ``seeask.sim.users``,
-and every method meets the same world, the same perception (per vocabulary), the same target, the same
-instruction and users seeded alike. Episodes run in worker processes (``--workers``, both cores by
-default); each worker loads the language models once.
+A protocol (``seeask.sim.protocol``) gives 200 episodes from 50 worlds per seed; several seeds give
+disjoint worlds. Every method meets the same world, the same perception draw, the same target, the same
+instruction and users seeded alike, so per-episode differences between methods are paired. Episodes of
+all seeds run in one pool of worker processes (``--workers``, both cores by default; each worker loads
+the language models once) under one progress bar.
 """
 
 from __future__ import annotations
@@ -13,19 +13,38 @@ import csv
 import json
 import os
 import platform
-from collections import defaultdict
+import time
+from collections import Counter, defaultdict
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 from pathlib import Path
 
+import numpy as np
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TaskProgressColumn,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 from rich.table import Table
 
 from seeask.sim.episode import EpisodeResult, EpisodeSpec, run_episode
 from seeask.sim.methods import BY_NAME, METHODS, Method
-from seeask.sim.metrics import MethodSummary
+from seeask.sim.metrics import (
+    Comparison,
+    MethodSummary,
+    claim,
+    cluster_bootstrap,
+    compare,
+    difference_text,
+)
+
+AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's first belief
 
 
 def _worker_init() -> None:
@@ -55,56 +74,129 @@ def run_benchmark(
     """Run every method on every episode; results per method, in episode order."""
     names = tuple(m.name for m in methods)
     results: dict[str, list[EpisodeResult]] = defaultdict(list)
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TaskProgressColumn(),
+        TextColumn("{task.fields[rate]} episodes/s"),
+        TimeElapsedColumn(),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
+    )
     with Progress(*columns, console=console, transient=False) as progress:
-        task = progress.add_task(label, total=len(specs))
+        task = progress.add_task(label, total=len(specs), rate="-")
+        start = time.perf_counter()
+
+        def done(rs: list[EpisodeResult]) -> None:
+            for r in rs:
+                results[r.method].append(r)
+            progress.advance(task)
+            finished = progress.tasks[task].completed
+            progress.update(task, rate=f"{finished / (time.perf_counter() - start):.2f}")
+
         if workers <= 1:
             for spec in specs:
-                for r in _run_spec(spec, names, noise, user_error, max_questions):
-                    results[r.method].append(r)
-                progress.advance(task)
+                done(_run_spec(spec, names, noise, user_error, max_questions))
         else:
             with ProcessPoolExecutor(
                 workers, mp_context=get_context("spawn"), initializer=_worker_init
             ) as pool:
                 futures = [pool.submit(_run_spec, s, names, noise, user_error, max_questions) for s in specs]
                 for future in as_completed(futures):
-                    for r in future.result():
-                        results[r.method].append(r)
-                    progress.advance(task)
+                    done(future.result())
     for rs in results.values():
-        rs.sort(key=lambda r: r.index)
+        rs.sort(key=lambda r: (r.seed, r.index))
     return dict(results)
 
 
 def summary_table(summaries: Sequence[MethodSummary], title: str) -> Table:
-    table = Table(title=title + " (95% bootstrap CIs)", title_justify="left")
-    for col in ("method", "success %", "questions", "reward", "bits / question", "decision ms"):
+    table = Table(title=title + " (world-clustered 95% CIs; range across seeds)", title_justify="left")
+    for col in ("method", "success %", "seeds", "questions", "seeds", "reward", "truth bits / answer"):
         table.add_column(col, justify="left" if col == "method" else "right", no_wrap=True)
     for s in summaries:
         table.add_row(
             s.method,
             s.success.text("{:.1f}", 100),
+            s.spread["success"].text("{:.1f}", 100),
             s.questions.text(),
+            s.spread["questions"].text(),
             s.reward.text(),
-            s.info_gain_bits.text(),
-            f"{s.decision_ms:.0f}",
+            s.truth_gain_bits.text(),
         )
     return table
 
 
 def markdown_table(summaries: Sequence[MethodSummary]) -> str:
     lines = [
-        "| method | success % [95% CI] | questions [95% CI] | reward [95% CI] | bits per question "
+        "| method | success % [95% CI] | success % across seeds | questions [95% CI] "
+        "| questions across seeds | reward [95% CI] | reward across seeds | truth bits per answer "
+        "| belief-entropy drop per answer "
         "| median decision ms |",
-        "|---|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for s in summaries:
         lines.append(
-            f"| {s.method} | {s.success.text('{:.1f}', 100)} | {s.questions.text()} | "
-            f"{s.reward.text()} | {s.info_gain_bits.text()} | {s.decision_ms:.0f} |"
+            f"| {s.method} | {s.success.text('{:.1f}', 100)} | {s.spread['success'].text('{:.1f}', 100)} | "
+            f"{s.questions.text()} | {s.spread['questions'].text()} | {s.reward.text()} | "
+            f"{s.spread['reward'].text()} | {s.truth_gain_bits.text()} | {s.entropy_drop_bits.text()} | "
+            f"{s.decision_ms:.0f} |"
         )
     return "\n".join(lines)
+
+
+def comparison_table(comparisons: Sequence[Comparison]) -> str:
+    """Paired differences and the claim each interval allows (``metrics.claim``)."""
+    lines = ["| baseline | metric | difference [95% CI] | claim |", "|---|---|---:|---|"]
+    for c in comparisons:
+        lines.append(f"| {c.baseline} | {c.metric} | {difference_text(c)} | {claim(c)} |")
+    return "\n".join(lines)
+
+
+def ambiguity_report(results: dict[str, list[EpisodeResult]]) -> dict:
+    """How ambiguous the episodes were: objects the bare category fits, and one-shot grounding entropy."""
+    episodes = next(iter(results.values()))
+    fitting = np.array([r.fitting_objects for r in episodes])
+    report: dict = {
+        "fitting_objects": {
+            "mean": float(fitting.mean()),
+            "histogram": {int(k): int((fitting == k).sum()) for k in np.unique(fitting)},
+        },
+        "first_entropy_bits": {},
+    }
+    for name in AMBIGUITY_METHODS:
+        if name in results:
+            rs = results[name]
+            est = cluster_bootstrap([r.first_entropy_bits for r in rs], [r.world_seed for r in rs])
+            report["first_entropy_bits"][name] = est.to_dict()
+            by_kind = {}
+            for kind in sorted({r.kind for r in rs}):
+                by_kind[kind] = float(np.nanmean([r.first_entropy_bits for r in rs if r.kind == kind]))
+            report["first_entropy_bits"][name]["by_kind"] = by_kind
+    return report
+
+
+def ambiguity_markdown(report: dict) -> str:
+    hist = ", ".join(f"{k}: {v}" for k, v in report["fitting_objects"]["histogram"].items())
+    lines = [
+        f"- Objects of the target's category in the world (what a bare category name fits): mean "
+        f"{report['fitting_objects']['mean']:.2f}; episodes per count: {hist}.",
+    ]
+    for name, est in report["first_entropy_bits"].items():
+        kinds = ", ".join(f"{k} {v:.2f}" for k, v in est["by_kind"].items())
+        lines.append(
+            f"- Entropy of {name}'s belief after the instruction alone: {est['mean']:.2f} bits "
+            f"[{est['low']:.2f}, {est['high']:.2f}] (by instruction kind: {kinds})."
+        )
+    return "\n".join(lines)
+
+
+def question_mix(results: dict[str, list[EpisodeResult]]) -> dict[str, dict[str, int]]:
+    """How often each method asked each question type (and pointed)."""
+    return {
+        name: dict(Counter(q for r in rs for q in r.question_types).most_common())
+        for name, rs in results.items()
+    }
 
 
 def write_outputs(
@@ -113,6 +205,7 @@ def write_outputs(
     summaries: Sequence[MethodSummary],
     command: str,
     meta: dict,
+    reference: str = "SeeAsk",
 ) -> list[Path]:
     """episodes.csv, summary.json, summary.md and the plots, into ``out``."""
     out.mkdir(parents=True, exist_ok=True)
@@ -121,18 +214,44 @@ def write_outputs(
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+    baselines = [s.method for s in summaries if s.method != reference]
+    comparisons = compare(results, reference, baselines) if reference in results else []
+    ambiguity = ambiguity_report(results)
     meta = {**meta, "command": command, "machine": f"{platform.machine()} {platform.python_version()}"}
     (out / "summary.json").write_text(
-        json.dumps({"meta": meta, "methods": [s.to_dict() for s in summaries]}, indent=2) + "\n",
+        json.dumps(
+            {
+                "meta": meta,
+                "methods": [s.to_dict() for s in summaries],
+                "paired": [c.to_dict() for c in comparisons],
+                "ambiguity": ambiguity,
+                "question_types": question_mix(results),
+            },
+            indent=2,
+        )
+        + "\n",
         encoding="utf-8",
     )
-    (out / "summary.md").write_text(
-        f"<!-- generated by `{command}` -->\n{markdown_table(summaries)}\n", encoding="utf-8"
-    )
-    from seeask.sim.plots import plot_ablations, plot_success_vs_questions
+    sections = [
+        f"<!-- generated by `{command}` -->",
+        markdown_table(summaries),
+        "",
+        f"Paired, per episode ({reference} minus each method on the same episodes; success in percentage "
+        "points), world-clustered 95% CIs:",
+        "",
+        comparison_table(comparisons),
+        "",
+        "Ambiguity of the episodes:",
+        "",
+        ambiguity_markdown(ambiguity),
+    ]
+    (out / "summary.md").write_text("\n".join(sections) + "\n", encoding="utf-8")
+    from seeask.sim.plots import plot_ablations, plot_paired_differences, plot_success_vs_questions
 
     paths = [out / "episodes.csv", out / "summary.json", out / "summary.md"]
     paths.append(plot_success_vs_questions(summaries, out / "success_vs_questions.png", meta))
+    if comparisons:
+        paths.append(plot_paired_differences(comparisons, out / "paired_differences.png"))
     ablation = plot_ablations(summaries, out / "ablations.png")
     if ablation is not None:
         paths.append(ablation)

@@ -30,8 +30,9 @@ from gymnasium import spaces
 
 from seeask.agent import Action, Agent
 from seeask.errors import AnswerError, InstructionError
-from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, paper_episodes, perceived_scene, world_for_seed
+from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, perceived_scene, world_of
 from seeask.sim.methods import BY_NAME
+from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import SimulatedUser
 from seeask.vocabulary import COLORS, REGIONS, RELATIONS
 
@@ -83,7 +84,7 @@ class SeeAskEnv(gym.Env):
         perception: str = "SeeAsk",
         render_mode: str | None = None,
     ):
-        self.episodes = episodes if episodes is not None else paper_episodes(200)
+        self.episodes = episodes if episodes is not None else protocol_episodes("paper")
         self.noise = noise
         self.user_error = user_error
         self.max_questions = max_questions
@@ -113,7 +114,7 @@ class SeeAskEnv(gym.Env):
         self.spec_now = self.episodes[self._next % len(self.episodes)]
         self._next += 1
         spec = self.spec_now
-        world = world_for_seed(spec.world_seed)
+        world = world_of(spec)
         profile = PROFILE_BY_NAME[spec.profile]
         self.instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
         self.user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=self.user_error)

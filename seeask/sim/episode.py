@@ -1,8 +1,10 @@
 """One episode: a world, a user with a target and an instruction, a method; run to the grasp.
 
-The harness (not the user) may read the agent's belief, to measure the information each answer gave.
+The harness (not the user) may read the agent's belief, to measure what each answer was worth: the drop
+in the entropy of the agent's own belief, and the drop in its cross-entropy on the true target
+(-log2 b(target) before minus after), which counts an overconfident wrong update as negative.
 Everything a method sees comes from simulated perception; everything the user says comes from ground
-truth and the robot's words.
+truth and the robot's words, passed to the user exactly as the robot said them.
 """
 
 from __future__ import annotations
@@ -31,75 +33,85 @@ class EpisodeSpec:
     world_seed: int
     profile: str
     target: str
-    kind: str  # "self" | "relational"
+    kind: str  # an instruction kind the users know: "self", "relational", ...
     seed: int
+    world_style: str = "easy"
 
 
 @dataclass
 class EpisodeResult:
     method: str
+    seed: int
     index: int
     world_seed: int
     profile: str
     kind: str
     target: str
     instruction: str
-    grasped: str | None
-    success: bool
-    questions: int
-    reward: float
-    info_gain_bits: list[float] = field(default_factory=list)
+    fitting_objects: int  # true objects of the target's category: how many the bare name fits
+    grasped: str | None = None
+    success: bool = False
+    questions: int = 0
+    reward: float = 0.0
+    first_entropy_bits: float = float("nan")  # entropy of the belief after the instruction alone
+    entropy_drop_bits: list[float] = field(default_factory=list)  # per answer, of the agent's belief
+    truth_gain_bits: list[float] = field(default_factory=list)  # per answer, on the true target
+    question_types: list[str] = field(default_factory=list)  # each action before the grasp
     decision_ms: list[float] = field(default_factory=list)
     unusable_answers: int = 0
     failure: str | None = None
     transcript: list[tuple[str, str]] = field(default_factory=list)
 
     def row(self) -> dict:
-        """A flat CSV row."""
+        """A flat CSV row (per-answer lists become their episode mean)."""
         d = asdict(self)
-        d["info_gain_bits"] = float(np.mean(self.info_gain_bits)) if self.info_gain_bits else float("nan")
+        for key in ("entropy_drop_bits", "truth_gain_bits"):
+            d[key] = _mean(getattr(self, key))
         d["decision_ms"] = float(np.median(self.decision_ms)) if self.decision_ms else float("nan")
+        d["question_types"] = " ".join(self.question_types)
         d["transcript"] = " | ".join(f"{who}: {text}" for who, text in self.transcript)
         return d
 
 
-def paper_episodes(n_episodes: int = 200, seed: int = 0, n_users: int = len(PROFILES)) -> list[EpisodeSpec]:
-    """Scenes x users x {self-referential, relational}, in that order, cut to ``n_episodes``."""
-    specs: list[EpisodeSpec] = []
-    scene = 0
-    while len(specs) < n_episodes:
-        world = world_for_seed(seed * 1000 + scene)
-        rng = np.random.default_rng([seed, scene])
-        for u in range(n_users):
-            target = str(rng.choice(world.ambiguous_ids))
-            for kind in ("self", "relational"):
-                specs.append(
-                    EpisodeSpec(len(specs), world.seed, PROFILES[u % len(PROFILES)].name, target, kind, seed)
-                )
-        scene += 1
-    return specs[:n_episodes]
+def _mean(values: list[float]) -> float:
+    finite = [v for v in values if np.isfinite(v)]
+    return float(np.mean(finite)) if finite else float("nan")
 
 
-@lru_cache(maxsize=64)
-def world_for_seed(seed: int) -> World:
-    """The world of a seed, generated once per process."""
-    return generate_world(seed)
+@lru_cache(maxsize=256)
+def world_for_seed(seed: int, style: str = "easy") -> World:
+    """The world of a seed and style, generated once per process."""
+    return generate_world(seed, style=style)
+
+
+def world_of(spec: EpisodeSpec) -> World:
+    return world_for_seed(spec.world_seed, spec.world_style)
 
 
 @lru_cache(maxsize=128)
-def _perceived(world_seed: int, noise: str, closed: bool, seed: int) -> Scene:
-    return perceive(world_for_seed(world_seed), noise, seed=seed, closed_vocabulary=closed)
+def _perceived(world_seed: int, style: str, noise: str, closed: bool, seed: int) -> Scene:
+    return perceive(world_for_seed(world_seed, style), noise, seed=seed, closed_vocabulary=closed)
 
 
 def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Scene:
     """What the robot sees in this episode: each episode looks afresh (its own detection noise), and every
-    method with the same vocabulary sees exactly the same."""
-    return _perceived(spec.world_seed, noise, closed_vocabulary, spec.seed * 100_003 + spec.index)
+    method sees exactly the same draw (closed vocabularies name fewer of the objects)."""
+    return _perceived(
+        spec.world_seed, spec.world_style, noise, closed_vocabulary, spec.seed * 100_003 + spec.index
+    )
 
 
-def _entropy_bits(p: np.ndarray) -> float:
+def entropy_bits(p: np.ndarray) -> float:
     p = p[p > 0]
     return float(-(p * np.log2(p)).sum())
+
+
+def truth_gain_bits(before: np.ndarray, after: np.ndarray, target: int | None) -> float:
+    """Drop in cross-entropy on the true target, -log2 b(t) before minus after; NaN when perception
+    missed the target (no belief can hold it)."""
+    if target is None:
+        return float("nan")
+    return float(np.log2(after[target]) - np.log2(before[target]))
 
 
 def run_episode(
@@ -109,25 +121,25 @@ def run_episode(
     user_error: float | None = None,
     max_questions: int = 5,
 ) -> EpisodeResult:
-    world = world_for_seed(spec.world_seed)
+    world = world_of(spec)
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
     user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error)
     scene = perceived_scene(spec, noise, method.closed_vocabulary)
+    target = scene.ids.index(spec.target) if spec.target in scene.ids else None
     config = method.config.model_copy(update={"max_questions": max_questions})
     agent = Agent(scene, config)
+    category = world.objects[world.index(spec.target)].category.name
     result = EpisodeResult(
         method.name,
+        spec.seed,
         spec.index,
         spec.world_seed,
         spec.profile,
         spec.kind,
         spec.target,
         instruction,
-        None,
-        False,
-        0,
-        0.0,
+        sum(o.category.name == category for o in world.objects),
         transcript=[("user", instruction)],
     )
     start = time.perf_counter()
@@ -138,11 +150,13 @@ def run_episode(
         result.reward = -10.0
         return result
     result.decision_ms.append((time.perf_counter() - start) * 1000)
+    result.first_entropy_bits = entropy_bits(agent.belief_vector)
     while action.kind != "grasp":
         result.transcript.append(("robot", action.text))
+        result.question_types.append(action.question or action.kind)
         before = agent.belief_vector
         asked = action
-        reply = user.reply(asked)
+        reply = user.reply(asked)  # the robot's whole utterance, notices included, as a person hears it
         for attempt in range(RETRIES + 1):
             start = time.perf_counter()
             try:
@@ -154,7 +168,9 @@ def run_episode(
                 reply = user.reply(asked) if attempt + 1 < RETRIES else "I'm not sure"
         result.decision_ms.append((time.perf_counter() - start) * 1000)
         result.transcript.append(("user", reply))
-        result.info_gain_bits.append(_entropy_bits(before) - _entropy_bits(agent.belief_vector))
+        after = agent.belief_vector
+        result.entropy_drop_bits.append(entropy_bits(before) - entropy_bits(after))
+        result.truth_gain_bits.append(truth_gain_bits(before, after, target))
     result.transcript.append(("robot", action.text))
     result.grasped = action.target
     result.success = action.target == spec.target

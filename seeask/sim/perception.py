@@ -3,8 +3,9 @@
 The errors are shaped like an open-vocabulary detector's and CLIP's:
 
 * category confusion towards similar categories (similarity of the names under the MiniLM embeddings:
-  a mug is taken for a cup far more often than for a banana), reported as a label distribution whose top
-  label is wrong when confused;
+  a mug is taken for a cup far more often than for a banana), reported as a two-label distribution
+  whose top label is wrong when confused; the runner-up is then the truth in TRUE_RUNNER_UP (65%) of
+  the errors and another similar wrong label otherwise, so top-2 is not a free second chance;
 * colour confusion towards similar colours (distance of the sRGB prototypes: orange for red, not blue);
 * missed detections, false positives (a spurious object somewhere on the table), box jitter, and a
   centimetre or two of error on the 3D position.
@@ -21,6 +22,7 @@ same code it runs on real perception.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -33,6 +35,8 @@ from seeask.sim.world import IMAGE_H, IMAGE_W, TABLE_X, TABLE_Y, TrueObject, Wor
 from seeask.vocabulary import COLOR_RGB, COLORS
 
 CLOSED_SET_MATCH = 0.55  # a COCO name this similar to a category stands in for it
+TRUE_RUNNER_UP = 0.65  # P(runner-up label is the true one | top label wrong), a detector's top-2 rate
+FALSE_POSITIVE_STREAM = 7919  # tags the random stream of spurious detections apart from the objects'
 
 
 @dataclass(frozen=True)
@@ -90,60 +94,71 @@ def _color_confusion() -> np.ndarray:
     return _confusion_rows(-distance, 35.0)
 
 
-def _uncertain(rng: np.random.Generator, top: str, second: str, noisy: bool) -> dict[str, float]:
-    """A detector's distribution: confident when noise is off, hedged between two otherwise."""
-    if not noisy or top == second:
-        return {top: 1.0}
+def _hedged(rng: np.random.Generator, top: str, second: str) -> dict[str, float]:
+    """A detector's distribution hedged between two labels."""
     confidence = float(rng.uniform(0.55, 0.95))
     return {top: round(confidence, 3), second: round(1 - confidence, 3)}
+
+
+def _label_distribution(
+    rng: np.random.Generator, truth: str, names: Sequence[str], confusion: np.ndarray, p_wrong: float
+) -> dict[str, float]:
+    """Top label wrong with probability ``p_wrong`` (a similar one); the runner-up is then the truth only
+    with probability TRUE_RUNNER_UP, as in a real detector's top-2, else a second similar wrong label.
+    The same number of draws happens whatever the outcome, so callers' streams stay aligned."""
+    row = confusion[names.index(truth)]
+    first = int(rng.choice(len(names), p=row))
+    rest = row.copy()
+    rest[first] = 0.0
+    second = int(rng.choice(len(names), p=rest / rest.sum()))
+    confused = rng.random() < p_wrong
+    true_runner_up = rng.random() < TRUE_RUNNER_UP
+    if not confused:
+        return _hedged(rng, truth, names[first])
+    return _hedged(rng, names[first], truth if true_runner_up else names[second])
 
 
 def perceive(
     world: World, noise: str | NoiseLevel = "paper", seed: int = 0, closed_vocabulary: bool = False
 ) -> Scene:
-    """The Scene a robot with this perception would report for ``world`` (seeded, reproducible)."""
+    """The Scene a robot with this perception would report for ``world`` (seeded, reproducible).
+
+    Open and closed vocabularies get the same noise draw for every object (each object has its own
+    random stream): they differ only in which names the detector can report."""
     level = NOISE_LEVELS[noise] if isinstance(noise, str) else noise
-    rng = np.random.default_rng([world.seed, seed, int(closed_vocabulary)])
     names, similarity = _category_similarity()
     category_confusion = _confusion_rows(similarity, 0.05)
     color_confusion = _color_confusion()
     noisy = level != NOISE_LEVELS["none"]
     objects = []
     for i, obj in enumerate(world.objects):
-        if rng.random() < level.miss:
-            continue
-        true_label = obj.category.name
-        wrong_label = names[int(rng.choice(len(names), p=category_confusion[names.index(true_label)]))]
-        confused = rng.random() < level.category_confusion
-        labels = _uncertain(
-            rng, wrong_label if confused else true_label, true_label if confused else wrong_label, noisy
+        rng = np.random.default_rng([world.seed, seed, i])
+        missed = rng.random() < level.miss
+        labels = _label_distribution(
+            rng, obj.category.name, names, category_confusion, level.category_confusion
         )
+        colors = _label_distribution(rng, obj.color, COLORS, color_confusion, level.color_confusion)
+        detection = {
+            "id": obj.id,
+            "labels": labels if noisy else {obj.category.name: 1.0},
+            "box": _jitter_box(rng, world.box(i), level.box_jitter),
+            "position": [round(float(v + rng.normal(0, level.position_jitter)), 4) for v in obj.position[:2]]
+            + [0.0],
+            "attributes": {"color": colors if noisy else {obj.color: 1.0}},
+            "score": round(float(rng.uniform(0.5, 1.0)), 3) if noisy else None,
+        }
         if closed_vocabulary:
-            labels = _to_closed_set(labels)
-            if not labels:
-                continue
-        true_color = obj.color
-        wrong_color = COLORS[int(rng.choice(len(COLORS), p=color_confusion[COLORS.index(true_color)]))]
-        color_wrong = rng.random() < level.color_confusion
-        colors = _uncertain(
-            rng, wrong_color if color_wrong else true_color, true_color if color_wrong else wrong_color, noisy
-        )
-        objects.append(
-            {
-                "id": obj.id,
-                "labels": labels,
-                "box": _jitter_box(rng, world.box(i), level.box_jitter),
-                "position": [
-                    round(float(v + rng.normal(0, level.position_jitter)), 4) for v in obj.position[:2]
-                ]
-                + [0.0],
-                "attributes": {"color": colors},
-                "score": round(float(rng.uniform(0.5, 1.0)), 3) if noisy else None,
-            }
-        )
+            detection["labels"] = _to_closed_set(detection["labels"])
+        if not missed and detection["labels"]:
+            objects.append(detection)
+    rng = np.random.default_rng([world.seed, seed, len(world.objects), FALSE_POSITIVE_STREAM])
     for k in range(int(rng.poisson(level.false_positives))):
-        objects.append(_false_positive(rng, k, world, closed_vocabulary))
-    objects = [{key: v for key, v in o.items() if v is not None} for o in objects if o is not None]
+        ghost = _false_positive(rng, k, world)
+        if closed_vocabulary:
+            ghost["labels"] = _to_closed_set(ghost["labels"])
+        if ghost["labels"]:
+            objects.append(ghost)
+    objects = [{key: v for key, v in o.items() if v is not None} for o in objects]
     if not objects:  # a detector that saw nothing still reports its best guess of the largest thing
         biggest = int(np.argmax([np.prod(o.category.size) for o in world.objects]))
         objects.append(
@@ -186,15 +201,11 @@ def _jitter_box(rng, box, jitter) -> list[float]:
     return [round(x0, 1), round(y0, 1), round(x1, 1), round(y1, 1)]
 
 
-def _false_positive(rng, k: int, world: World, closed_vocabulary: bool) -> dict | None:
+def _false_positive(rng, k: int, world: World) -> dict:
     """A spurious detection: some catalogue object the detector hallucinates somewhere on the table."""
     category = CATALOGUE[int(rng.integers(len(CATALOGUE)))]
     other = CATALOGUE[int(rng.integers(len(CATALOGUE)))]
-    labels = _uncertain(rng, category.name, other.name, noisy=True)
-    if closed_vocabulary:
-        labels = _to_closed_set(labels)
-        if not labels:
-            return None
+    labels = {category.name: 1.0} if other == category else _hedged(rng, category.name, other.name)
     ghost = TrueObject(
         f"false-positive-{k + 1}",
         category,

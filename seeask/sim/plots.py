@@ -1,4 +1,4 @@
-"""Plots of a benchmark run: success against questions per method, and the ablation bars."""
+"""Plots of a benchmark run: success against questions per method, paired differences, ablation bars."""
 
 from __future__ import annotations
 
@@ -10,24 +10,39 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from seeask.sim.metrics import MethodSummary
+from seeask.sim.metrics import Comparison, MethodSummary
 
 ABLATIONS = ("SeeAsk", "SeeAsk w/o interaction", "SeeAsk w/o pointing", "SeeAsk w/o relations")
 
 
 def plot_success_vs_questions(summaries: Sequence[MethodSummary], path: Path, meta: dict) -> Path:
+    """Each method's mean; thick bars: range across seeds; thin bars: world-clustered 95% CI."""
     fig, ax = plt.subplots(figsize=(7.5, 5))
     shown = [s for s in summaries if s.method not in ABLATIONS[1:]]
     for i, s in enumerate(sorted(shown, key=lambda s: s.questions.mean)):
         x, y = s.questions.mean, 100 * s.success.mean
+        color = "tab:red" if s.method == "SeeAsk" else "tab:blue"
         ax.errorbar(
             x,
             y,
             xerr=[[x - s.questions.low], [s.questions.high - x]],
             yerr=[[y - 100 * s.success.low], [100 * s.success.high - y]],
+            fmt="none",
+            capsize=2,
+            elinewidth=0.8,
+            alpha=0.5,
+            color=color,
+        )
+        q, r = s.spread["questions"], s.spread["success"]
+        ax.errorbar(
+            x,
+            y,
+            xerr=[[x - q.low], [q.high - x]],
+            yerr=[[y - 100 * r.low], [100 * r.high - y]],
             fmt="o",
-            capsize=3,
-            color="tab:red" if s.method == "SeeAsk" else "tab:blue",
+            capsize=0,
+            elinewidth=3,
+            color=color,
         )
         ax.annotate(s.method, (x, y), textcoords="offset points", xytext=(6, 5 if i % 2 else -13), fontsize=9)
     ax.set_xlabel("mean number of questions per episode")
@@ -35,11 +50,44 @@ def plot_success_vs_questions(summaries: Sequence[MethodSummary], path: Path, me
     ax.set_ylim(0, 105)
     ax.set_xlim(left=-0.2)
     ax.grid(alpha=0.3)
+    seeds = max((s.seeds for s in summaries), default=1)
     ax.set_title(
-        f"{meta.get('episodes', '?')} episodes, noise '{meta.get('noise')}', "
-        f"user error {meta.get('user_error_label', 'per profile')} (95% bootstrap CIs)",
+        f"protocol '{meta.get('protocol')}', {seeds} seeds x {meta.get('episodes_per_seed', '?')} episodes, "
+        f"noise '{meta.get('noise')}'\nthick: range across seeds; thin: world-clustered 95% CI",
         fontsize=10,
     )
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_paired_differences(comparisons: Sequence[Comparison], path: Path) -> Path:
+    """SeeAsk minus each method, per episode, on success and questions: where the bar misses zero."""
+    metrics = ("success", "questions")
+    fig, axes = plt.subplots(
+        1, len(metrics), figsize=(10, 0.5 + 0.45 * len(comparisons) / 3 + 2), sharey=True
+    )
+    for ax, metric in zip(axes, metrics, strict=True):
+        rows = [c for c in comparisons if c.metric == metric]
+        scale = 100.0 if metric == "success" else 1.0
+        for k, c in enumerate(rows):
+            d = c.difference
+            sure = d.low > 0 or d.high < 0
+            ax.errorbar(
+                scale * d.mean,
+                k,
+                xerr=[[scale * (d.mean - d.low)], [scale * (d.high - d.mean)]],
+                fmt="o",
+                capsize=3,
+                color="tab:red" if sure else "tab:gray",
+            )
+        ax.axvline(0, color="black", linewidth=0.8)
+        ax.set_yticks(range(len(rows)), [c.baseline for c in rows])
+        ax.set_xlabel(f"{rows[0].method} minus method: " + ("success (points)" if scale > 1 else metric))
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].invert_yaxis()
+    fig.suptitle("Paired differences, world-clustered 95% CIs (red: interval excludes zero)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -64,7 +112,7 @@ def plot_ablations(summaries: Sequence[MethodSummary], path: Path) -> Path | Non
         ax.set_ylabel(ylabel)
         ax.tick_params(axis="x", labelrotation=20)
         ax.grid(axis="y", alpha=0.3)
-    fig.suptitle("SeeAsk ablations (95% bootstrap CIs)")
+    fig.suptitle("SeeAsk ablations (world-clustered 95% CIs)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

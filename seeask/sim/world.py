@@ -1,10 +1,18 @@
-"""The simulated tabletop world: seeded scenes with severe ambiguity and exact ground truth.
+"""The simulated tabletop world: seeded scenes with ambiguity and exact ground truth.
 
-A world has 4-12 objects on a 1.0 m x 0.7 m table in front of the robot. One or two categories repeat
-2-4 times (in different colours where the category allows, sometimes the same colour, always in
-different places); the rest are distractors. Every object has its exact category, colour, 3D position
-(table frame: x right, y away from the robot, z up), image box and mask from a fixed pinhole camera
-that looks down at the table from behind the robot, and a short description.
+Two styles of world (``WORLD_STYLES``):
+
+* ``easy``: 4-12 objects; one or two categories repeat 2-4 times (in different colours where the
+  category allows, now and then the same colour); the rest are distractors.
+* ``severe``: the paper's "severe ambiguity". 8-13 objects; one category repeats 5-7 times with only
+  one or two colours among its members, standing close together (so a landmark's side fits several of
+  them); sometimes a second category repeats twice; the rest are distractors. Calibrated so that
+  ReCLIP, which never asks, succeeds about as rarely as in the paper (22%; docs/results.md measures it).
+
+Objects lie on a 1.0 m x 0.7 m table in front of the robot, always in different places. Every object
+has its exact category, colour, 3D position (table frame: x right, y away from the robot, z up), image
+box and mask from a fixed pinhole camera that looks down at the table from behind the robot, and a
+short description.
 
 ``World.scene()`` is the ground-truth Scene (what a perfect perception would report); simulated
 perception (``seeask.sim.perception``) turns the same world into the noisy Scene a robot would see.
@@ -26,6 +34,7 @@ TABLE_Y = (0.2, 0.9)
 CAMERA_POSITION = np.array([0.0, 0.0, 0.95])  # above the robot's base, looking down and forward
 CAMERA_TARGET = np.array([0.0, 0.55, 0.0])
 FOCAL = 560.0
+HUDDLE = 0.18  # half-width of the patch where a severe world's look-alikes stand together
 
 
 @dataclass(frozen=True)
@@ -132,12 +141,21 @@ class World:
         return [o.id for o in self.objects if names.count(o.category.name) > 1]
 
 
-def generate_world(seed: int, n_objects: int | None = None) -> World:
-    """A seeded world of 4-12 objects with one or two repeated categories."""
+WORLD_STYLES = ("easy", "severe")
+
+
+def generate_world(seed: int, n_objects: int | None = None, style: str = "easy") -> World:
+    """A seeded world of the given style (see the module docstring)."""
+    if style not in WORLD_STYLES:
+        raise ValueError(f"world style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
     rng = np.random.default_rng(seed)
-    n = int(n_objects if n_objects is not None else rng.integers(4, 13))
-    n_groups = 1 if n < 7 else int(rng.integers(1, 3))
-    group_sizes = [int(rng.integers(2, 5)) for _ in range(n_groups)]
+    if style == "easy":
+        n = int(n_objects if n_objects is not None else rng.integers(4, 13))
+        n_groups = 1 if n < 7 else int(rng.integers(1, 3))
+        group_sizes = [int(rng.integers(2, 5)) for _ in range(n_groups)]
+    else:
+        n = int(n_objects if n_objects is not None else rng.integers(8, 14))
+        group_sizes = [int(rng.integers(5, 8))] + ([2] if rng.random() < 0.4 else [])
     while sum(group_sizes) > n:
         group_sizes[int(np.argmax(group_sizes))] -= 1
     group_sizes = [g for g in group_sizes if g >= 2] or [min(2, n)]
@@ -147,16 +165,22 @@ def generate_world(seed: int, n_objects: int | None = None) -> World:
     for g, size in enumerate(group_sizes):
         cat = CATALOGUE[chosen[g]]
         palette = list(rng.permutation(cat.colors))
-        for k in range(size):
-            # mostly distinct colours; now and then a repeat, so colour alone cannot settle it
-            repeat = k > 0 and rng.random() < 0.2
-            colors.append(colors[-1] if repeat else palette[k % len(palette)])
-            categories.append(cat)
+        if style == "easy":
+            for k in range(size):
+                # mostly distinct colours; now and then a repeat, so colour alone cannot settle it
+                repeat = k > 0 and rng.random() < 0.2
+                colors.append(colors[-1] if repeat else palette[k % len(palette)])
+        else:  # a few colours shared among the look-alikes: colour narrows the choice, rarely settles it
+            shades = palette[: int(rng.integers(1, min(2, len(palette)) + 1))]
+            colors.extend(str(c) for c in ([*shades, *rng.choice(shades, size - len(shades))]))
+        categories.extend([cat] * size)
     for cat_index in chosen[len(group_sizes) :]:
         cat = CATALOGUE[cat_index]
         categories.append(cat)
         colors.append(str(rng.choice(cat.colors)))
-    positions = _place(rng, [c.size for c in categories])
+    # severe: the first group stands together, so a landmark's side is the same for most look-alikes
+    huddle = group_sizes[0] if style == "severe" else 0
+    positions = _place(rng, [c.size for c in categories], huddle)
     objects = []
     counts: dict[str, int] = {}
     for cat, color, (x, y), yaw in zip(
@@ -169,15 +193,26 @@ def generate_world(seed: int, n_objects: int | None = None) -> World:
     return World(seed, tuple(objects[i] for i in order))
 
 
-def _place(rng: np.random.Generator, sizes: list[tuple[float, float, float]]) -> list[tuple[float, float]]:
-    """Non-overlapping footprint centres on the table, by rejection sampling with a shrinking margin."""
+def _place(
+    rng: np.random.Generator, sizes: list[tuple[float, float, float]], huddle: int = 0
+) -> list[tuple[float, float]]:
+    """Non-overlapping footprint centres on the table, by rejection sampling with a shrinking margin;
+    the first ``huddle`` objects start within HUDDLE metres of one point."""
     placed: list[tuple[float, float, float]] = []  # x, y, radius
-    for w, d, _ in sizes:
+    if huddle:
+        centre = (rng.uniform(-0.25, 0.25), rng.uniform(TABLE_Y[0] + 0.2, TABLE_Y[1] - 0.2))
+    for k, (w, d, _) in enumerate(sizes):
         radius = 0.5 * max(w, d)
         for attempt in range(2000):
             margin = 0.03 if attempt < 1000 else 0.0
+            near = k < huddle and attempt < 1500
             x = rng.uniform(TABLE_X[0] + radius, TABLE_X[1] - radius)
             y = rng.uniform(TABLE_Y[0] + radius, TABLE_Y[1] - radius)
+            if near:  # close together: "left of the bowl" fits several of them at once
+                x, y = (
+                    float(np.clip(c + rng.uniform(-HUDDLE, HUDDLE), lo + radius, hi - radius))
+                    for c, (lo, hi) in zip(centre, (TABLE_X, TABLE_Y), strict=True)
+                )
             if all(np.hypot(x - px, y - py) >= radius + pr + margin for px, py, pr in placed):
                 break
         placed.append((x, y, radius))
