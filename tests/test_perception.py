@@ -11,8 +11,8 @@ from seeask.perception.clip_scorer import ClipModel, ClipScorer
 from seeask.perception.detector import OpenVocabularyDetector, non_max_suppression
 from seeask.perception.images import blur_outside, crop, isolated_proposals, load_image
 from seeask.perception.pipeline import Perceiver, instruction_nouns, table_positions
-from seeask.perception.scorer import Scorer
 from seeask.perception.tiny import build_tiny_models
+from seeask.vocabulary import COLORS
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +47,12 @@ def test_detections_become_a_valid_scene(perceiver, photo):
         x0, y0, x1, y1 = obj.box
         assert 0 <= x0 < x1 <= 160 and 0 <= y0 < y1 <= 120
         assert abs(sum(obj.label_distribution.values()) - 1) < 1e-3 and len(obj.label_distribution) <= 5
-        assert abs(sum(obj.attributes["color"].values()) - 1) < 0.5
-    assert isinstance(perception.scorer, Scorer)
+        kept = list(obj.attributes["color"].values())  # the scorer's top colours, most likely first
+        assert kept == sorted(kept, reverse=True) and 0 < sum(kept) <= 1 + 1e-3
+    colours = perception.scorer.attribute_distribution("color", COLORS)
+    assert colours.shape == (len(scene), len(COLORS)) and np.allclose(colours.sum(axis=1), 1)
+    top = [next(iter(o.attributes["color"])) for o in scene.objects]
+    assert top == [COLORS[c] for c in colours.argmax(axis=1)]
     assert "teapot" in perception.scorer.vocabulary  # the instruction's noun joined the queries
 
 

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from seeask.language.embeddings import default_embedder
-from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.scene import Scene
 
@@ -23,8 +22,31 @@ def fit(scorer, text):
     return dict(zip(KINDS, scorer.match([text])[0], strict=True))
 
 
-def test_it_is_a_scorer(scorer):
-    assert isinstance(scorer, Scorer)
+def test_it_keeps_the_scorer_contract(scorer):
+    fits = scorer.match(["mug", "banana", "something to eat"])
+    assert fits.shape == (3, len(KINDS)) and np.all((fits >= 0) & (fits <= 1))
+    assert KINDS[int(fits[0].argmax())] == "mug" and KINDS[int(fits[1].argmax())] == "banana"
+    coloured = SimulatedScorer(
+        Scene.from_dict(
+            {
+                "objects": [
+                    {
+                        "id": "a",
+                        "label": "mug",
+                        "box": [0, 0, 5, 5],
+                        "attributes": {"color": {"red": 0.8, "blue": 0.2}},
+                    },
+                    {"id": "b", "label": "mug", "box": [9, 0, 14, 5], "attributes": {"color": "green"}},
+                ]
+            }
+        )
+    )
+    colours = coloured.attribute_distribution("color", ["red", "blue", "green"])
+    assert colours.shape == (2, 3) and np.allclose(colours.sum(axis=1), 1)
+    assert colours[0, 0] > colours[0, 1] > colours[0, 2] and colours[1].argmax() == 2
+    yes = coloured.attribute_yes("color", ["red", "green"])
+    assert yes.shape == (2, 2) and np.all((yes > 0) & (yes < 1))
+    assert yes[0, 0] > 0.5 > yes[1, 0] and yes[1, 1] > 0.5 > yes[0, 1]
 
 
 def test_the_mug_prefers_mugs_and_cups_to_bananas(scorer):

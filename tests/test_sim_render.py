@@ -1,10 +1,12 @@
 """Headless CPU rendering: masks agree with the world's geometry and the scene JSON loads."""
 
 import numpy as np
+from PIL import Image
 
 import seeask
 from seeask.sim.render import render, write_rendering
 from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
+from seeask.vocabulary import COLOR_RGB, COLORS
 
 
 def iou(a, b):
@@ -18,16 +20,22 @@ def test_rendered_masks_sit_where_the_world_says():
     world = generate_world(4)
     frame = render(world)
     assert frame.rgb.shape == (IMAGE_H, IMAGE_W, 3) and frame.rgb.std() > 10
-    overlaps = []
+    overlaps, nearest = [], []
+    prototypes = np.array([COLOR_RGB[c] for c in COLORS], dtype=float)
     for i, obj in enumerate(world.objects):
         mask = frame.masks[obj.id]
         if mask.sum() < 50:  # hidden behind something
             continue
         ys, xs = np.nonzero(mask)
         overlaps.append(iou([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1], world.box(i)))
-        colour = frame.rgb[mask].mean(axis=0)
-        assert colour.max() - colour.min() < 255  # lit pixels, not the background
+        # the object's pixels carry its tint: its colour is among the closest prototypes (shading greys
+        # a white object towards silver), and the closest of all for most objects
+        ranked = np.argsort(np.linalg.norm(prototypes - frame.rgb[mask].mean(axis=0), axis=1))
+        rank = list(ranked).index(COLORS.index(obj.color))
+        assert rank < 4, obj
+        nearest.append(rank == 0)
     assert len(overlaps) >= len(world.objects) - 1 and np.median(overlaps) > 0.5
+    assert np.mean(nearest) >= 0.7
 
 
 def test_render_writes_an_image_masks_and_a_loadable_scene(tmp_path):
@@ -35,6 +43,9 @@ def test_render_writes_an_image_masks_and_a_loadable_scene(tmp_path):
     assert image.read_bytes()[:4] == b"\x89PNG" and masks.exists()
     scene = seeask.Scene.load(scene_json)
     assert scene.image_path == image
-    assert all(obj.model_extra["visible_pixels"] >= 0 for obj in scene.objects)
+    labels = np.asarray(Image.open(masks))
+    visible = [obj.model_extra["visible_pixels"] for obj in scene.objects]
+    assert visible == [int((labels == obj.model_extra["mask_value"]).sum()) for obj in scene.objects]
+    assert sum(v > 0 for v in visible) >= len(visible) - 1  # at most one object hidden entirely
     probs = seeask.ground(scene, f"the {scene.objects[0].name}")
     assert abs(sum(probs.values()) - 1) < 1e-9
