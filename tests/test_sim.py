@@ -218,6 +218,8 @@ def test_protocol_draws_200_episodes_from_50_worlds_disjoint_across_seeds():
         protocol_episodes("paper", profiles=["nobody"])
     with pytest.raises(SeeAskError, match="--protocol must be one of"):
         protocol_episodes("hard")
+    with pytest.raises(SeeAskError, match="instruction kind 'shouted'"):
+        protocol_episodes("paper", kinds=["self", "shouted"])
 
 
 def test_calibrated_paper_protocol_leaves_reclip_near_the_papers_22_percent():

@@ -22,6 +22,8 @@ import numpy as np
 
 from seeask.errors import SeeAskError
 from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, world_for_seed
+from seeask.sim.users import PROFILES, SimulatedUser
+from seeask.sim.world import World
 
 WORLDS_PER_SEED_LIMIT = 1000  # world seeds are seed * 1000 + w, so seeds never share a world
 TARGETS_PER_WORLD = 2
@@ -63,6 +65,7 @@ def protocol_episodes(
     total = proto.episodes if n_episodes is None else n_episodes
     if total < 1:
         raise SeeAskError(f"the number of episodes must be at least 1, got {total}")
+    _check_kinds(kinds, world_for_seed(seed * WORLDS_PER_SEED_LIMIT, proto.world_style))
     specs: list[EpisodeSpec] = []
     w = user = 0
     while len(specs) < total:
@@ -81,6 +84,16 @@ def protocol_episodes(
                 )
         w += 1
     return specs[:total]
+
+
+def _check_kinds(kinds: Sequence[str], world: World) -> None:
+    """Ask a user for each kind once, so an unknown kind fails here with its name, not in a worker."""
+    target = world.ambiguous_ids[0]
+    for kind in kinds:
+        try:
+            SimulatedUser(world, target, PROFILES[0]).instruction(kind)
+        except ValueError as exc:
+            raise SeeAskError(f"instruction kind {kind!r} is unknown to the simulated users: {exc}") from None
 
 
 def _protocol(protocol: str | Protocol) -> Protocol:
