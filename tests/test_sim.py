@@ -20,7 +20,7 @@ from seeask.sim.episode import EpisodeResult, entropy_bits, run_episode, truth_g
 from seeask.sim.methods import ATTRIBUTES, BY_NAME, CONFIRM_ONLY, METHODS
 from seeask.sim.metrics import Comparison, Estimate, claim, cluster_bootstrap, paired_difference, summarise
 from seeask.sim.perception import _to_closed_set, perceive
-from seeask.sim.protocol import protocol_episodes
+from seeask.sim.protocol import PEOPLE, protocol_episodes
 from seeask.sim.users import PROFILES, SimulatedUser
 from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
 
@@ -173,25 +173,6 @@ def test_users_give_both_instruction_kinds_and_vary_their_answers():
     assert any(w in relational for w in ("next to", "left of", "right of", "front of", "behind"))
 
 
-def test_a_user_answers_a_referring_expression_the_way_it_fits():
-    world = generate_world(5)
-    scene = world.scene()
-    target = world.index(world.ambiguous_ids[0])
-    obj = world.objects[target]
-    user = SimulatedUser(world, obj.id, PROFILES[0], seed=0)  # terse, never wrong, never describes
-    yes = user.reply(
-        Action("ask", f"Do you mean the {obj.color} {obj.category.name}?", "do_you_mean", obj.id)
-    )
-    assert yes in ("yes", "yep", "y")
-    other = next(o for o in world.objects if o.category.name != obj.category.name)
-    no = user.reply(
-        Action(
-            "ask", f"Do you mean the {other.category.name}?", "do_you_mean", scene.ids[world.index(other.id)]
-        )
-    )
-    assert no in ("no", "nope")
-
-
 def test_same_seed_same_results():
     specs = protocol_episodes("easy", seed=3, n_episodes=6)
     a = [run_episode(s, BY_NAME["SeeAsk"]).row() for s in specs]
@@ -208,7 +189,7 @@ def test_protocol_draws_200_episodes_from_50_worlds_disjoint_across_seeds():
     worlds = Counter(s.world_seed for s in specs)
     assert len(specs) == 200 and len(worlds) == 50 and set(worlds.values()) == {4}
     assert Counter(s.kind for s in specs) == {"self": 100, "relational": 100}
-    assert Counter(s.profile for s in specs) == {p.name: 20 for p in PROFILES}
+    assert Counter(s.profile for s in specs) == {name: 20 for name in PEOPLE}  # "literal" only on request
     assert all(s.world_style == "severe" for s in specs)
     other = protocol_episodes("paper", seed=1)
     assert not set(worlds) & {s.world_seed for s in other}

@@ -56,7 +56,7 @@ class EpisodeResult:
     first_entropy_bits: float = float("nan")  # entropy of the belief after the instruction alone
     entropy_drop_bits: list[float] = field(default_factory=list)  # per answer, of the agent's belief
     truth_gain_bits: list[float] = field(default_factory=list)  # per answer, on the true target
-    question_types: list[str] = field(default_factory=list)  # each action before the grasp
+    question_types: list[str] = field(default_factory=list)  # each question asked (or "point"), in order
     decision_ms: list[float] = field(default_factory=list)
     unusable_answers: int = 0
     failure: str | None = None
@@ -153,7 +153,6 @@ def run_episode(
     result.first_entropy_bits = entropy_bits(agent.belief_vector)
     while action.kind != "grasp":
         result.transcript.append(("robot", action.text))
-        result.question_types.append(action.question or action.kind)
         before = agent.belief_vector
         asked = action
         reply = user.reply(asked)  # the robot's whole utterance, notices included, as a person hears it
@@ -175,5 +174,6 @@ def run_episode(
     result.grasped = action.target
     result.success = action.target == spec.target
     result.questions = agent.questions_asked
+    result.question_types = [agent.questions[i].kind for i in agent.asked]  # a repeated question counts once
     result.reward = (10.0 if result.success else -10.0) - result.questions
     return result

@@ -25,6 +25,7 @@ from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, world_for_seed
 from seeask.sim.users import PROFILES, SimulatedUser
 from seeask.sim.world import World
 
+PEOPLE = tuple(p.name for p in PROFILES if not p.literal)  # the default users
 WORLDS_PER_SEED_LIMIT = 1000  # world seeds are seed * 1000 + w, so seeds never share a world
 TARGETS_PER_WORLD = 2
 
@@ -53,10 +54,11 @@ def protocol_episodes(
     """Worlds x targets x instruction kinds, in that order, cut to ``n_episodes``.
 
     Each world gives ``TARGETS_PER_WORLD`` distinct ambiguous targets; each target is asked for once per
-    kind by the same user; users rotate through ``profiles`` (all profiles by default)."""
+    kind by the same user; users rotate through ``profiles`` (by default the people-like ones, without
+    the "literal" profile that replays the old users' templates)."""
     proto = _protocol(protocol)
     kinds = tuple(kinds or proto.kinds)
-    names = tuple(profiles or PROFILE_BY_NAME)
+    names = tuple(profiles or PEOPLE)
     unknown = [n for n in names if n not in PROFILE_BY_NAME]
     if unknown:
         raise SeeAskError(f"unknown user profiles {unknown}; choose from {', '.join(PROFILE_BY_NAME)}")
