@@ -157,7 +157,7 @@ def test_cli_perceive_ground_and_chat_on_an_image(tiny, photo, tmp_path, monkeyp
         monkeypatch, capsys, "ground", "the red thing", "--image", str(photo), "--json", "--threshold", "0"
     )
     assert code == 0 and abs(sum(__import__("json").loads(stdout).values()) - 1) < 1e-9
-    typed = iter(["give me the thing on the left"] + ["the one on the left"] * 6)
+    typed = iter(["give me the thing on the left"] + ["the one on the left"] * 6 + ["quit"])
     monkeypatch.setattr("builtins.input", lambda prompt="": next(typed))
     code, stdout, stderr = run_main(monkeypatch, capsys, "chat", "--image", str(photo), "--threshold", "0")
     assert code == 0, stderr
