@@ -26,7 +26,7 @@ from pydantic import (
 )
 
 from seeask.errors import SceneError
-from seeask.vocabulary import COLORS, canonical_color
+from seeask.vocabulary import COLORS, canonical_color, color_weights
 
 
 class ImageInfo(BaseModel):
@@ -83,7 +83,12 @@ class SceneObject(BaseModel):
 
     @field_validator("attributes")
     @classmethod
-    def _color_is_known(cls, attributes: dict[str, Any]) -> dict[str, Any]:
+    def _color_is_a_colour_phrase(cls, attributes: dict[str, Any]) -> dict[str, Any]:
+        """Colours are kept as written, except that names of COLORS' synonyms fold onto them.
+
+        Any phrase with a letter, or a #rrggbb code, is a colour a person may write ("dark blue", "clear");
+        ``vocabulary.color_weights`` reads it onto the 13 colours when a question needs them.
+        """
         if "color" not in attributes:
             return attributes
         raw = attributes["color"]
@@ -93,12 +98,14 @@ class SceneObject(BaseModel):
             raise ValueError("color must be a colour name or a non-empty {colour: probability} mapping")
         color: dict[str, float] = {}
         for name, p in raw.items():
-            canon = canonical_color(str(name))
-            if canon is None:
-                raise ValueError(f"color {name!r} is not one of {', '.join(COLORS)} (or a synonym)")
+            phrase = " ".join(str(name).lower().split())
+            if not any(ch.isalpha() for ch in phrase) and not color_weights(phrase):
+                examples = ", ".join(COLORS[:4])
+                raise ValueError(f"color {name!r} is not a colour name (e.g. {examples}, 'dark blue')")
+            phrase = canonical_color(phrase) or phrase
             if not isinstance(p, int | float) or not np.isfinite(p) or p < 0:
                 raise ValueError(f"color probability of {name!r} must be a non-negative number")
-            color[canon] = color.get(canon, 0.0) + float(p)
+            color[phrase] = color.get(phrase, 0.0) + float(p)
         total = sum(color.values())
         if total <= 0:
             raise ValueError("color probabilities must not all be zero")

@@ -1,10 +1,16 @@
 """The closed word lists SeeAsk reasons with: colours, and the household object names.
 
 The 13 colours are the categorical space of the colour concept (paper, Section IV-A). Synonyms fold onto
-them so "grey", "navy" and "crimson" are understood. The household names are the open-vocabulary
+them so "grey", "navy" and "crimson" are understood; any other colour a person writes ("dark blue",
+"silver-grey", "clear") is kept as written and read onto the 13 by ``color_weights`` when a question
+needs one of them. The household names are the open-vocabulary
 detector's default query list and the reference SeeAsk compares an instruction against to tell "the
 stapler" (a known thing absent from this table) from "the cup" (a thing on it).
 """
+
+import re
+
+import numpy as np
 
 COLORS: tuple[str, ...] = (
     "red",
@@ -63,6 +69,69 @@ def canonical_color(word: str) -> str | None:
     if word in COLORS:
         return word
     return COLOR_SYNONYMS.get(word)
+
+
+# Appearance words that name no hue, and the colours of COLORS a person would pick for them when asked
+# "What colour is it?"; () for none in particular (a multicoloured object is every colour at once).
+APPEARANCE_COLORS: dict[str, tuple[str, ...]] = {
+    "clear": ("white", "silver"),
+    "transparent": ("white", "silver"),
+    "translucent": ("white", "silver"),
+    "see through": ("white", "silver"),
+    "frosted": ("white",),
+    "wooden": ("brown",),
+    "wood": ("brown",),
+    "bronze": ("orange", "brown"),
+    "copper": ("orange", "brown"),
+    "brass": ("yellow",),
+    "steel": ("silver",),
+    "stainless": ("silver",),
+    "aluminium": ("silver",),
+    "aluminum": ("silver",),
+    "multicolored": (),
+    "multicoloured": (),
+    "colorful": (),
+    "colourful": (),
+    "rainbow": (),
+}
+_SHADE_WORDS = frozenset(
+    ["dark", "light", "pale", "bright", "deep", "vivid", "dull", "pastel", "neon", "soft", "dusty", "hot"]
+)
+_COLOR_JOINERS = frozenset(["and", "or", "with"])
+
+
+def color_weights(name: str) -> dict[str, float]:
+    """The colours of COLORS a colour phrase names, with weights summing to 1; {} when it names none.
+
+    "dark blue" -> blue, "silver-grey" -> silver and gray, "bluish" -> blue, "#1e90ff" -> the nearest
+    prototype, "clear" -> white and silver; "multicolored" and words that are no colour give {}.
+    """
+    text = " ".join(name.lower().replace("-", " ").replace("/", " ").split())
+    if _HEX.fullmatch(text):
+        rgb = np.array([int(text[i : i + 2], 16) for i in (1, 3, 5)])
+        nearest = min(COLOR_RGB, key=lambda c: float(np.sum((np.array(COLOR_RGB[c]) - rgb) ** 2)))
+        return {nearest: 1.0}
+    if text in APPEARANCE_COLORS:
+        hues = APPEARANCE_COLORS[text]
+    else:
+        hues = tuple(
+            h for h in (_hue(w) for w in text.split() if w not in _SHADE_WORDS | _COLOR_JOINERS) if h
+        )
+        if not hues:
+            hues = tuple(c for w in text.split() for c in APPEARANCE_COLORS.get(w, ()))
+    return {h: hues.count(h) / len(hues) for h in hues}
+
+
+def _hue(word: str) -> str | None:
+    stem = word.removesuffix("ish")
+    for candidate in (word, stem, stem[:-1], stem + "e", word.removesuffix("y")):
+        color = canonical_color(candidate)
+        if color is not None:
+            return color
+    return None
+
+
+_HEX = re.compile(r"#[0-9a-f]{6}")
 
 
 HOUSEHOLD_OBJECTS: tuple[str, ...] = (

@@ -88,8 +88,8 @@ def test_image_path_resolves_against_the_scene_file(tmp_path):
             "objects[1].id: 'a' is used",
         ),
         (
-            {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3, 4], "attributes": {"color": "plaid"}}]},
-            "color 'plaid' is not one of",
+            {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3, 4], "attributes": {"color": "42"}}]},
+            "color '42' is not a colour name",
         ),
         ({"objects": [{"id": "a", "labels": {"cup": 0}, "box": [1, 2, 3, 4]}]}, "objects[0].labels"),
         (

@@ -27,10 +27,24 @@ def test_it_is_a_scorer(scorer):
     assert isinstance(scorer, Scorer)
 
 
-def test_the_mug_prefers_mugs_and_cups_to_bananas(scorer):
+def test_the_mug_prefers_the_mug_to_the_related_cup_and_both_to_bananas(scorer):
     f = fit(scorer, "mug")
-    assert f["mug"] > 0.9 and f["cup"] > 0.5
-    assert min(f["mug"], f["cup"]) > 10 * max(f["banana"], f["apple"])
+    assert f["mug"] > 0.9
+    assert f["mug"] > 10 * f["cup"]  # the very noun outranks a merely related one
+    assert f["cup"] > 10 * max(f["banana"], f["apple"])
+
+
+def fits_on(labels, text):
+    scene = Scene.from_dict(
+        {"objects": [{"id": k, "label": k, "box": [i * 10, 0, i * 10 + 5, 5]} for i, k in enumerate(labels)]}
+    )
+    return dict(zip(labels, SimulatedScorer(scene).match([text])[0], strict=True))
+
+
+def test_with_no_mug_on_the_table_the_mug_fits_the_cup():
+    f = fits_on(["cup", "banana", "apple", "bottle", "bowl"], "mug")
+    assert f["cup"] > 0.9 and f["cup"] > 5 * max(f["bowl"], f["bottle"])
+    assert max(fits_on(["banana", "apple", "bowl"], "mug").values()) < 0.1  # nothing fits a mug at all
 
 
 def test_some_fruit_prefers_the_apple_and_banana_to_tableware(scorer):

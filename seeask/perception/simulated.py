@@ -2,14 +2,20 @@
 
 It plays CLIP's role for scenes that come from annotations or the simulator: an object is known by its
 labels, its description and its attributes. Text matching is open-vocabulary on the language side: a
-query is compared with the object's names by MiniLM sentence embeddings, so "the mug" fits mugs and cups
-but not bananas, and "something to drink from" fits cups and bottles.
+query is compared with the object's names by ``NounMatcher`` (MiniLM cosines, raised by WordNet and
+spelling evidence), so "the mug" fits mugs and, when no mug is there, cups, but not bananas; "the
+tumbler" fits a glass and "the botle" a bottle.
 
-Calibration (cosines of all-MiniLM-L6-v2, measured: cup/mug 0.71, cup/bowl 0.44, cup/banana 0.35):
-a query matches a name with probability sigmoid((cos - c) / WIDTH), where c is SAME_KIND, slid down to
-just under the best match in the scene when the query is vague ("some fruit" best fits an apple at 0.44).
+Calibration (similarities on MiniLM's cosine scale, measured: cup/mug 0.71, cup/bowl 0.44, cup/banana
+0.35): a query matches a name with probability sigmoid((sim - c) / WIDTH), where c is SAME_KIND, slid down
+to just under the best match in the scene when the query is vague ("some fruit" best fits an apple at
+0.44). When some name is the query's very noun or a synonym, every other name must also clear DOMINANT:
+a merely related name ("spoon" for "the ladle", "cup" for "the mug") then drops out. Modifiers of the
+head noun ("water" of "the water bottle", "clear" of "the clear bottle") are evidence of their own:
+where some objects carry the word (in a label, description or attribute) and others do not, those
+without it score MODIFIER_MISS.
 The result is scaled by how plausible it is that the named thing is on the table at all: a query close to
-nothing (cos < NONSENSE) or naming a household object the table lacks ("the stapler" fits "stapler" at
+nothing (sim < NONSENSE) or naming a household object the table lacks ("the stapler" fits "stapler" at
 1.0 but nothing here above 0.41) scores low on every object, so grounding can say so instead of guessing.
 """
 
@@ -20,13 +26,16 @@ from functools import cached_property
 
 import numpy as np
 
-from seeask.language.embeddings import TextEmbedder, default_embedder
+from seeask.language.embeddings import TextEmbedder
+from seeask.language.nouns import EXACT, NounMatcher, default_matcher, modifiers
 from seeask.scene import Scene
-from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, color_weights
 
 SAME_KIND = 0.6  # cosine at which a query and a name are taken to denote the same kind of thing
 WIDTH = 0.04  # softness of that decision, in cosine
 PRESENCE_WIDTH = 0.015  # the is-it-here-at-all decisions are sharper
+DOMINANT = 0.9  # beside an exact or synonym name, another name must reach this similarity too
+MODIFIER_MISS = 0.1  # fit of an object lacking a modifier word that other objects have
 SLIDE = 0.12  # a vague query's best match still counts: the threshold slides to this below it
 NONSENSE = 0.37  # best cosine below which a query describes nothing in the scene (measured: "asdf" 0.33)
 NAMED = 0.8  # cosine above which a query names a known household object outright
@@ -41,9 +50,12 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
 class SimulatedScorer:
     """Scores texts against one scene's labels, descriptions and attributes."""
 
-    def __init__(self, scene: Scene, embedder: TextEmbedder | None = None):
+    def __init__(
+        self, scene: Scene, embedder: TextEmbedder | None = None, matcher: NounMatcher | None = None
+    ):
         self.scene = scene
-        self.embedder = embedder or default_embedder()
+        self.matcher = matcher or (NounMatcher(embedder) if embedder is not None else default_matcher())
+        self.embedder = self.matcher.embedder
 
     @cached_property
     def _names(self) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
@@ -70,22 +82,45 @@ class SimulatedScorer:
         if not texts:
             return np.zeros((0, len(self.scene)))
         names, owner, weight, is_label = self._names
-        cos = self.embedder.similarity(list(texts), names)  # (T, K)
-        best = cos.max(axis=1, keepdims=True)
-        threshold = np.minimum(SAME_KIND, best - SLIDE)
-        fit = _sigmoid((cos - threshold) / WIDTH)
+        sim = self.matcher.similarity(list(texts), names)  # (T, K)
+        best = sim.max(axis=1, keepdims=True)
+        fit = _sigmoid((sim - np.minimum(SAME_KIND, best - SLIDE)) / WIDTH)
+        outranked = (best >= EXACT) & (sim < EXACT)  # a merely related name beside the very noun
+        fit = np.where(outranked, fit * _sigmoid((sim - DOMINANT) / WIDTH), fit)
 
         n_objects = len(self.scene)
         label_fit = np.zeros((len(texts), n_objects))
         np.add.at(label_fit.T, owner[is_label], (fit[:, is_label] * weight[is_label]).T)
         desc_fit = np.zeros((len(texts), n_objects))
         np.maximum.at(desc_fit.T, owner[~is_label], fit[:, ~is_label].T)
-        relative = np.maximum(label_fit, desc_fit)
+        relative = np.maximum(label_fit, desc_fit) * self._modifier_fit(texts)
         return relative * self._presence(list(texts), best[:, 0])[:, None]
+
+    @cached_property
+    def _words(self) -> list[frozenset[str]]:
+        """Every word each object is known by: labels, description, colours and other attribute values."""
+        out = []
+        for obj in self.scene.objects:
+            texts = [*obj.label_distribution, obj.description or ""]
+            for value in obj.attributes.values():
+                texts += list(value) if isinstance(value, dict) else [value] if isinstance(value, str) else []
+            out.append(self.matcher.words(" ".join(texts)))
+        return out
+
+    def _modifier_fit(self, texts: Sequence[str]) -> np.ndarray:
+        """(T, N) evidence of the words before the head noun: only those some objects have and some lack."""
+        out = np.ones((len(texts), len(self.scene)))
+        for t, text in enumerate(texts):
+            for word in modifiers(text):
+                forms = self.matcher.words(word)
+                has = np.array([bool(forms & words) for words in self._words])
+                if has.any() and not has.all():
+                    out[t] *= np.where(has, 1.0, MODIFIER_MISS)
+        return out
 
     def _presence(self, texts: list[str], best_in_scene: np.ndarray) -> np.ndarray:
         """(T,) plausibility that the thing a text names is in this scene at all."""
-        best_known = self.embedder.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
+        best_known = self.matcher.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
         sensible = _sigmoid((best_in_scene - NONSENSE) / PRESENCE_WIDTH)
         named_elsewhere = best_known >= NAMED
         close_enough = _sigmoid((best_in_scene - (best_known - ABSENT_GAP)) / PRESENCE_WIDTH)
@@ -105,14 +140,19 @@ class SimulatedScorer:
         index = {v: i for i, v in enumerate(values)}
         for n, obj in enumerate(self.scene.objects):
             given = obj.attributes.get(attribute)
-            if isinstance(given, dict):
+            row = np.zeros(len(values))
+            if isinstance(given, dict) and attribute == "color":
+                for name, p in given.items():  # free colours ("dark blue", "clear") onto the 13
+                    for color, w in color_weights(name).items():
+                        if color in index:
+                            row[index[color]] += p * w
+            elif isinstance(given, dict):
                 row = np.array([float(given.get(v, 0.0)) for v in values])
             elif attribute == "color":
-                row = np.zeros(len(values))
                 for word in _words_of(obj):
-                    color = canonical_color(word)
-                    if color in index:
-                        row[index[color]] += 1.0
+                    for color, w in color_weights(word).items():
+                        if color in index:
+                            row[index[color]] += w
             else:
                 continue
             if row.sum() > 0:
