@@ -134,6 +134,18 @@ def _hue(word: str) -> str | None:
 _HEX = re.compile(r"#[0-9a-f]{6}")
 
 
+# Names people use interchangeably on a table that WordNet keeps apart (a "bin" there is a container with
+# a lid, a basket its sibling; a notepad is paper, a notebook a book); read both ways. Only pairs seen
+# in people's instructions belong here: WordNet, spelling and MiniLM cover the rest.
+_NOUN_SYNONYM_GROUPS: tuple[tuple[str, ...], ...] = (
+    ("bin", "basket", "bucket", "wastebasket"),
+    ("notepad", "notebook", "jotter"),
+)
+NOUN_SYNONYMS: dict[str, tuple[str, ...]] = {
+    word: tuple(w for w in group if w != word) for group in _NOUN_SYNONYM_GROUPS for word in group
+}
+
+
 HOUSEHOLD_OBJECTS: tuple[str, ...] = (
     # drinkware and tableware
     "cup",

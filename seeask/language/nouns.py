@@ -9,8 +9,10 @@ the same cosine scale so the scorer's one calibration applies:
 * KIND_OF (0.8): one is a kind of the other within two WordNet steps (a tumbler is a glass, a notebook a
   book), or the query is what a known household container holds ("soda" -> "soda can" -> can);
 * TYPO (0.8): a word WordNet does not know, one or two edits from a name's word ("scisors", "bananna");
-* SIBLING (0.62): both are kinds of one thing (a bin and a basket are containers): a plausible stand-in,
-  grounded with low confidence so the robot confirms instead of refusing.
+* SIBLING (0.5): both are kinds of one thing (a pineapple and a banana are fruit): not the same kind, and
+  too weak to stand in for a household object named outright, but a lead for a noun the household list
+  lacks;
+* NEAR_SYNONYM (0.8): the curated pairs of vocabulary.NOUN_SYNONYMS that WordNet lacks ("bin"/basket).
 
 The numbers that chose this combination are in docs/text-matching.md (scripts/text_matching_bench.py).
 """
@@ -26,12 +28,14 @@ from rapidfuzz.distance import OSA
 
 from seeask.language.embeddings import TextEmbedder, default_embedder
 from seeask.language.wordnet import WordNet, default_wordnet
-from seeask.vocabulary import HOUSEHOLD_OBJECTS
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_SYNONYMS
 
 EXACT = 1.0
 KIND_OF = 0.8
 TYPO = 0.8
-SIBLING = 0.62
+NEAR_SYNONYM = 0.8
+SIBLING = 0.5
+KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
 KIND_DEPTH = 2  # hypernym steps within which one noun still names a kind of the other
 
 # Words that start a post-modifier: the head of "a mug with a chipped handle" is "mug".
@@ -82,62 +86,103 @@ def tokens(text: str) -> list[str]:
 class NounMatcher:
     """Similarity in [0, 1] between queries and object names, on MiniLM's cosine scale."""
 
-    def __init__(self, embedder: TextEmbedder | None = None, wordnet: WordNet | None = None):
+    def __init__(
+        self,
+        embedder: TextEmbedder | None = None,
+        wordnet: WordNet | None = None,
+        synonyms: dict[str, tuple[str, ...]] = NOUN_SYNONYMS,
+    ):
         self.embedder = embedder or default_embedder()
         self.wordnet = wordnet or default_wordnet()
+        self.synonyms = synonyms
 
     def similarity(self, queries: Sequence[str], names: Sequence[str]) -> np.ndarray:
-        """(Q, K) max of the embedding cosine and the lexical evidence."""
+        """(Q, K) max of the embedding cosine and the lexical evidence.
+
+        Where WordNet knows both nouns and finds them different kinds, the cosine is scaled by
+        KNOWN_APART: MiniLM's wrench/screwdriver 0.64 is relatedness, not a name for the same thing; the
+        order among related kinds (cup before bottle for "mug") is kept.
+        """
         cos = self.embedder.similarity(list(queries), list(names))
-        lexical = np.array([[self.lexical(q, n) for n in names] for q in queries]).reshape(cos.shape)
+        lexical = np.zeros_like(cos)
+        for i, q in enumerate(queries):
+            for j, n in enumerate(names):
+                lexical[i, j] = self.lexical(q, n)
+                if self._both_known(q, n):
+                    cos[i, j] *= KNOWN_APART
         return np.maximum(cos, lexical)
 
     @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
-    def lexical(self, query: str, name: str) -> float:
-        """The strongest lexical relation between the query's noun and the name's (0 when none)."""
+    def _both_known(self, query: str, name: str) -> bool:
+        q, n = tokens(query), tokens(name)
+        return bool(q and n and self.wordnet.synsets(" ".join(q)) and self.wordnet.synsets(" ".join(n)))
+
+    @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
+    def lexical(self, query: str, name: str, spelling: bool = True) -> float:
+        """The strongest lexical relation between the query's noun and the name's (0 when none).
+
+        A relation through the head of a compound counts fully when the head is the other noun or a kind
+        of it ("coffee mug" is a mug, a vessel), but only as SIBLING when the other noun is a kind of
+        the head ("tennis ball" and "baseball" are both balls). ``spelling=False`` leaves typos out, to
+        measure WordNet alone.
+        """
         q, n = tokens(query), tokens(name)
         if not q or not n:
             return 0.0
-        if q == n:
-            return EXACT
+        if "".join(q) == "".join(n):
+            return EXACT  # also "tea cup" / "teacup"
         best = 0.0
-        for q_form in _forms(q):
-            for n_form in _forms(n):
-                best = max(best, self._relation(q_form, n_form))
+        for q_form, q_head in _forms(q):
+            for n_form, n_head in _forms(n):
+                score, direction = self._relation(q_form, n_form, spelling)
+                through_head = q_head or n_head
+                if q_head and n_head and score == EXACT:
+                    score = SIBLING  # "water bottle" / "wine bottle": two kinds of bottle
+                elif (q_head and direction == "general") or (n_head and direction == "specific"):
+                    score = SIBLING
+                elif through_head and direction == "sibling":
+                    score = 0.0
+                best = max(best, score)
                 if best == EXACT:
                     return best
         return best
 
-    def _relation(self, query: str, name: str) -> float:
+    def _relation(self, query: str, name: str, spelling: bool) -> tuple[float, str | None]:
+        """(score, direction): direction "general" when the name is a kind of the query, "specific"
+        when the query is a kind of the name, else "exact", "sibling", "content", "typo" or None."""
         wn = self.wordnet
         q_lemmas, n_lemmas = set(wn.base_forms(query)), set(wn.base_forms(name))
         if query == name or q_lemmas & n_lemmas:
-            return EXACT
+            return EXACT, "exact"
         q_senses, n_senses = wn.synsets(query), wn.synsets(name)
         if {s.offset for s in q_senses} & {s.offset for s in n_senses}:
-            return EXACT
-        best = 0.0
+            return EXACT, "exact"
         if any(name in CONTENTS.get(form, ()) for form in (query, *q_lemmas)):
-            best = KIND_OF
-        q_up = [wn.ancestors(s, KIND_DEPTH) for s in q_senses]
-        n_up = [wn.ancestors(s, KIND_DEPTH) for s in n_senses]
-        for qs, qa in zip(q_senses, q_up, strict=True):
-            for ns, na in zip(n_senses, n_up, strict=True):
-                if qs.offset in na or ns.offset in qa:
-                    return KIND_OF
-                if set(qs.hypernyms) & set(ns.hypernyms):
-                    best = max(best, SIBLING)
-        if not q_lemmas and " " not in query:
-            best = max(best, self._typo(query, name))
-        return best
+            return KIND_OF, "content"
+        if any(name in self.synonyms.get(form, ()) for form in (query, *q_lemmas)):
+            return NEAR_SYNONYM, "exact"
+        sibling = False
+        for qs in q_senses:
+            q_up = wn.ancestors(qs, KIND_DEPTH)
+            for ns in n_senses:
+                if qs.offset in wn.ancestors(ns, KIND_DEPTH):
+                    return KIND_OF, "general"
+                if ns.offset in q_up:
+                    return KIND_OF, "specific"
+                sibling = sibling or bool(set(qs.hypernyms) & set(ns.hypernyms))
+        if sibling:
+            return SIBLING, "sibling"
+        if spelling and not q_lemmas and " " not in query and self._typo(query, name):
+            return TYPO, "typo"
+        return 0.0, None
 
     @staticmethod
-    def _typo(word: str, name: str) -> float:
-        """TYPO when an unknown word is a slip of the name's spelling (3+ letters must agree)."""
+    def _typo(word: str, name: str) -> bool:
+        """True when an unknown word is a slip of the name's spelling (4+ letters)."""
         allowed = 0 if len(word) < 4 else 1 if len(word) < 8 else 2
         spellings = {name, name.removesuffix("s")}  # the parser may have singularised "scisors" to "scisor"
         distance = min(OSA.distance(word, s, score_cutoff=allowed + 1) for s in spellings)
-        return TYPO if distance <= allowed and min(len(word), len(name)) >= 4 else 0.0
+        return distance <= allowed and min(len(word), len(name)) >= 4
 
     def words(self, text: str) -> frozenset[str]:
         """Base forms of every word of ``text``: what an object's names say about it ("water", "clear")."""
@@ -148,10 +193,10 @@ class NounMatcher:
         return frozenset(out)
 
 
-def _forms(words: list[str]) -> list[str]:
-    """The phrase as one noun ("teddy bear") and its head alone ("bear"), most specific first."""
+def _forms(words: list[str]) -> list[tuple[str, bool]]:
+    """(form, is-the-head-alone): the phrase as one noun ("teddy bear"), then its head ("bear")."""
     whole = " ".join(words)
-    return [whole, words[-1]] if len(words) > 1 else [whole]
+    return [(whole, False), (words[-1], True)] if len(words) > 1 else [(whole, False)]
 
 
 def modifiers(query: str) -> list[str]:

@@ -24,6 +24,8 @@ DEFAULT_DIR = Path("/usr/share/wordnet")
 # food, natural objects, plants, substances. Senses elsewhere ("can" as a toilet, "bin" as a person's
 # bottom) would make strange synonyms, so they are not read.
 TABLE_LEXNAMES = frozenset({6, 10, 13, 17, 20, 27})
+MAX_SENSES = 3
+MAX_SENSES = 3
 
 # The regular plural endings of English nouns and what replaces them (WordNet's morphy rules).
 _PLURAL_RULES = (("s", ""), ("ses", "s"), ("xes", "x"), ("zes", "z"), ("ches", "ch"), ("shes", "sh"))
@@ -76,6 +78,7 @@ class WordNet:
         fields = line.split()
         return tuple(int(o) for o in fields[-int(fields[2]) :])
 
+    @lru_cache(maxsize=65536)  # noqa: B019 - one WordNet per process (see default_wordnet)
     def base_forms(self, word: str) -> tuple[str, ...]:
         """The noun lemmas ``word`` can be an inflection of ("mugs" -> mug, "knives" -> knife)."""
         key = _key(word)
@@ -92,11 +95,19 @@ class WordNet:
         """True when ``word`` (or its singular) is an English noun: not a typo."""
         return bool(self.base_forms(word))
 
+    @lru_cache(maxsize=65536)  # noqa: B019 - one WordNet per process (see default_wordnet)
     def synsets(self, word: str) -> tuple[Synset, ...]:
-        """The table-top senses of ``word`` and of its base forms."""
-        offsets = dict.fromkeys(o for form in self.base_forms(word) for o in self.offsets(form))
-        found = (self.synset(o) for o in offsets)
-        return tuple(s for s in found if s.lexname in TABLE_LEXNAMES)
+        """The MAX_SENSES commonest table-top senses of ``word`` and of each of its base forms.
+
+        WordNet lists senses commonest first; the rare ones ("bowl" as a bowling ball) make false kin.
+        """
+        found: dict[int, Synset] = {}
+        for form in self.base_forms(word):
+            senses = [self.synset(o) for o in self.offsets(form)]
+            found.update(
+                (s.offset, s) for s in [s for s in senses if s.lexname in TABLE_LEXNAMES][:MAX_SENSES]
+            )
+        return tuple(found.values())
 
     @lru_cache(maxsize=65536)  # noqa: B019 - one WordNet per process (see default_wordnet)
     def synset(self, offset: int) -> Synset:
@@ -110,6 +121,7 @@ class WordNet:
         hypernyms = tuple(int(p[1]) for p in pointers if p[0] in ("@", "@i") and p[2] == "n")
         return Synset(offset, int(fields[1]), lemmas, hypernyms)
 
+    @lru_cache(maxsize=65536)  # noqa: B019 - one WordNet per process (see default_wordnet)
     def ancestors(self, synset: Synset, depth: int) -> dict[int, int]:
         """{offset: steps} of the hypernyms of ``synset`` up to ``depth`` steps above it (itself at 0)."""
         steps = {synset.offset: 0}

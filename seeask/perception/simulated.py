@@ -14,7 +14,10 @@ a merely related name ("spoon" for "the ladle", "cup" for "the mug") then drops 
 head noun ("water" of "the water bottle", "clear" of "the clear bottle") are evidence of their own:
 where some objects carry the word (in a label, description or attribute) and others do not, those
 without it score MODIFIER_MISS.
-The result is scaled by how plausible it is that the named thing is on the table at all: a query close to
+When the query names a household object that is not here but something close is ("the book" and a
+notebook), the other objects are floored near the stand-in, so the belief stays open and the planner
+confirms ("Do you mean the notebook?"). The result is scaled by how plausible it is that the named thing
+is on the table at all: a query close to
 nothing (sim < NONSENSE) or naming a household object the table lacks ("the stapler" fits "stapler" at
 1.0 but nothing here above 0.41) scores low on every object, so grounding can say so instead of guessing.
 """
@@ -34,12 +37,14 @@ from seeask.vocabulary import HOUSEHOLD_OBJECTS, color_weights
 SAME_KIND = 0.6  # cosine at which a query and a name are taken to denote the same kind of thing
 WIDTH = 0.04  # softness of that decision, in cosine
 PRESENCE_WIDTH = 0.015  # the is-it-here-at-all decisions are sharper
-DOMINANT = 0.9  # beside an exact or synonym name, another name must reach this similarity too
+DOMINANT = 0.95  # beside an exact or synonym name, another name must reach this similarity too
 MODIFIER_MISS = 0.1  # fit of an object lacking a modifier word that other objects have
 SLIDE = 0.12  # a vague query's best match still counts: the threshold slides to this below it
 NONSENSE = 0.37  # best cosine below which a query describes nothing in the scene (measured: "asdf" 0.33)
 NAMED = 0.8  # cosine above which a query names a known household object outright
 ABSENT_GAP = 0.45  # ... and the scene's best must come within this of it, or that object is absent
+STAND_IN_FLOOR = 0.5  # a stand-in for a named absent thing ("the book", a notebook here) is held this
+# close to the other objects, at the full shortfall, so the robot confirms instead of grasping at once
 COLOR_CONFIDENCE = 0.95  # annotated colours are trusted this much; the rest spreads over all colours
 
 
@@ -94,7 +99,9 @@ class SimulatedScorer:
         desc_fit = np.zeros((len(texts), n_objects))
         np.maximum.at(desc_fit.T, owner[~is_label], fit[:, ~is_label].T)
         relative = np.maximum(label_fit, desc_fit) * self._modifier_fit(texts)
-        return relative * self._presence(list(texts), best[:, 0])[:, None]
+        presence, stand_in = self._presence(list(texts), best[:, 0])
+        floor = (STAND_IN_FLOOR * stand_in)[:, None] * relative.max(axis=1, keepdims=True)
+        return (np.maximum(relative, floor)) * presence[:, None]
 
     @cached_property
     def _words(self) -> list[frozenset[str]]:
@@ -118,13 +125,16 @@ class SimulatedScorer:
                     out[t] *= np.where(has, 1.0, MODIFIER_MISS)
         return out
 
-    def _presence(self, texts: list[str], best_in_scene: np.ndarray) -> np.ndarray:
-        """(T,) plausibility that the thing a text names is in this scene at all."""
+    def _presence(self, texts: list[str], best_in_scene: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(T,) plausibility that the thing a text names is in this scene at all, and (T,) in [0, 1] how
+        far the scene's best is from the household object the text names (0: that very thing is here)."""
         best_known = self.matcher.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
         sensible = _sigmoid((best_in_scene - NONSENSE) / PRESENCE_WIDTH)
         named_elsewhere = best_known >= NAMED
         close_enough = _sigmoid((best_in_scene - (best_known - ABSENT_GAP)) / PRESENCE_WIDTH)
-        return sensible * np.where(named_elsewhere, close_enough, 1.0)
+        presence = sensible * np.where(named_elsewhere, close_enough, 1.0)
+        shortfall = np.clip((best_known - best_in_scene) / ABSENT_GAP, 0.0, 1.0)
+        return presence, np.where(named_elsewhere, shortfall, 0.0)
 
     def attribute_distribution(self, attribute: str, values: Sequence[str]) -> np.ndarray:
         known = self._attribute_table(attribute, values)
