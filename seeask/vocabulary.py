@@ -94,6 +94,22 @@ APPEARANCE_COLORS: dict[str, tuple[str, ...]] = {
     "colourful": (),
     "rainbow": (),
 }
+# Appearance words people use for the same look, folded onto the first of each group ("see-through" and
+# "transparent" mean the "clear" of an annotation).
+_APPEARANCE_GROUPS: tuple[tuple[str, ...], ...] = (
+    ("clear", "transparent", "translucent", "see through"),
+    ("multicolored", "multicoloured", "multi colored", "multi coloured", "colorful", "colourful", "rainbow"),
+    ("wooden", "wood"),
+    ("steel", "stainless", "stainless steel"),
+)
+_APPEARANCE_OF = {"".join(w.split()): group[0] for group in _APPEARANCE_GROUPS for w in group}
+
+
+def appearance(phrase: str) -> str | None:
+    """The appearance a word or two name ("see-through" -> "clear"), or None."""
+    return _APPEARANCE_OF.get("".join(phrase.lower().replace("-", " ").split()))
+
+
 _SHADE_WORDS = frozenset(
     ["dark", "light", "pale", "bright", "deep", "vivid", "dull", "pastel", "neon", "soft", "dusty", "hot"]
 )
@@ -332,6 +348,12 @@ HOUSEHOLD_OBJECTS: tuple[str, ...] = (
     "clock",
     "alarm clock",
     "lamp",
+    "toaster",
+    "microwave",
+    "blender",
+    "coffee maker",
+    "hair dryer",
+    "radio",
     "flashlight",
     "light bulb",
     "game controller",

@@ -148,9 +148,16 @@ def test_the_description_field_is_evidence_in_the_example_scene():
 
 def test_free_colour_words_ground_the_object_that_has_them():
     bottles = scene_of(["bottle", "bottle", "bottle"], colors=["clear", "dark blue", "silver-grey"])
-    for text, expected in [("the clear bottle", 0), ("the transparent bottle", None), ("the blue bottle", 1)]:
+    cases = [
+        ("the clear bottle", 0),
+        ("the transparent bottle", 0),  # the same look in other words
+        ("the see-through one", 0),
+        ("the blue bottle", 1),  # "dark blue" is blue
+        ("the plastic bottle", None),
+    ]
+    for text, expected in cases:
         probs = seeask.ground(bottles, text)
-        if expected is None:  # no object was annotated "transparent": nothing to tell them apart by
+        if expected is None:  # no object is known to be plastic: nothing to tell them apart by
             assert max(probs.values()) - min(probs.values()) < 0.05
         else:
             assert max(probs, key=probs.get) == f"bottle-{expected}" and probs[f"bottle-{expected}"] > 0.8

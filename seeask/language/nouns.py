@@ -28,7 +28,7 @@ from rapidfuzz.distance import OSA
 
 from seeask.language.embeddings import TextEmbedder, default_embedder
 from seeask.language.wordnet import WordNet, default_wordnet
-from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_SYNONYMS
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_SYNONYMS, appearance
 
 EXACT = 1.0
 KIND_OF = 0.8
@@ -64,6 +64,7 @@ _DETERMINERS = frozenset(
     ["a", "an", "the", "some", "this", "that", "these", "those", "one", "any", "my", "your", "its", "their"]
 )
 _TOKEN = re.compile(r"[a-z0-9']+")
+_FUNCTION_WORDS = _POST_MODIFIERS | _DETERMINERS | {"to", "at", "is", "it", "thing", "stuff"}
 
 # Containers named by what they hold: "soda can" -> {"soda": ("can",)}, from the household names.
 CONTENTS: dict[str, tuple[str, ...]] = {}
@@ -172,24 +173,30 @@ class NounMatcher:
                 sibling = sibling or bool(set(qs.hypernyms) & set(ns.hypernyms))
         if sibling:
             return SIBLING, "sibling"
-        if spelling and not q_lemmas and " " not in query and self._typo(query, name):
+        if spelling and not q_senses and " " not in query and self._typo(query, name):
             return TYPO, "typo"
         return 0.0, None
 
     @staticmethod
     def _typo(word: str, name: str) -> bool:
-        """True when an unknown word is a slip of the name's spelling (4+ letters)."""
-        allowed = 0 if len(word) < 4 else 1 if len(word) < 8 else 2
+        """True when a word with no table-top sense is a slip of a name's spelling ("bok", "lemmon")."""
+        allowed = 0 if len(word) < 3 else 1 if len(word) < 8 else 2
         spellings = {name, name.removesuffix("s")}  # the parser may have singularised "scisors" to "scisor"
         distance = min(OSA.distance(word, s, score_cutoff=allowed + 1) for s in spellings)
-        return distance <= allowed and min(len(word), len(name)) >= 4
+        return distance <= allowed and len(name) >= 4
 
     def words(self, text: str) -> frozenset[str]:
-        """Base forms of every word of ``text``: what an object's names say about it ("water", "clear")."""
+        """Base forms of every word of ``text``, and the appearances its word pairs name: what an
+        object's names say about it ("water", "honey", "clear")."""
+        tokens_ = _TOKEN.findall(text.lower().replace("-", " "))
         out = set()
-        for w in _TOKEN.findall(text.lower().replace("-", " ")):
+        for i, w in enumerate(tokens_):
             out.add(w)
             out.update(self.wordnet.base_forms(w))
+            for phrase in (w, " ".join(tokens_[i : i + 2])):
+                look = appearance(phrase)
+                if look:
+                    out.add(look)
         return frozenset(out)
 
 
@@ -199,9 +206,36 @@ def _forms(words: list[str]) -> list[tuple[str, bool]]:
     return [(whole, False), (words[-1], True)] if len(words) > 1 else [(whole, False)]
 
 
+def head(query: str) -> str | None:
+    """The head noun of a phrase ("mug" of "the mug with the lid"), None when it has no word."""
+    words = tokens(query)
+    return words[-1] if words else None
+
+
 def modifiers(query: str) -> list[str]:
-    """The words before the head noun ("water" of "water bottle", "clear" of "the clear bottle")."""
-    return tokens(query)[:-1]
+    """The content words beside the head noun, appearance pairs joined: "water" of "the water bottle",
+    "lid" of "the mug with the lid", "see through" of "the see-through bottle"."""
+    words = [w for w in _TOKEN.findall(query.lower().replace("-", " ")) if w not in _FUNCTION_WORDS]
+    h = head(query)
+    if h in words:
+        words.remove(h)
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        pair = " ".join(words[i : i + 2])
+        if i + 1 < len(words) and appearance(pair):
+            out.append(pair)
+            i += 2
+        else:
+            out.append(words[i])
+            i += 1
+    return out
+
+
+def describes_only_appearance(query: str) -> bool:
+    """True for "multi-coloured" or "see-through" alone: a look, with no noun to match a label."""
+    words = [w for w in _TOKEN.findall(query.lower().replace("-", " ")) if w not in _FUNCTION_WORDS]
+    return bool(words) and appearance(" ".join(words)) is not None
 
 
 @lru_cache(maxsize=1)

@@ -30,7 +30,14 @@ from functools import cached_property
 import numpy as np
 
 from seeask.language.embeddings import TextEmbedder
-from seeask.language.nouns import EXACT, NounMatcher, default_matcher, modifiers
+from seeask.language.nouns import (
+    EXACT,
+    NounMatcher,
+    default_matcher,
+    describes_only_appearance,
+    head,
+    modifiers,
+)
 from seeask.scene import Scene
 from seeask.vocabulary import HOUSEHOLD_OBJECTS, color_weights
 
@@ -38,7 +45,7 @@ SAME_KIND = 0.6  # cosine at which a query and a name are taken to denote the sa
 WIDTH = 0.04  # softness of that decision, in cosine
 PRESENCE_WIDTH = 0.015  # the is-it-here-at-all decisions are sharper
 DOMINANT = 0.95  # beside an exact or synonym name, another name must reach this similarity too
-MODIFIER_MISS = 0.1  # fit of an object lacking a modifier word that other objects have
+MODIFIER_MISS = 0.1  # fit of an object lacking a word of the query that other objects have
 SLIDE = 0.12  # a vague query's best match still counts: the threshold slides to this below it
 NONSENSE = 0.37  # best cosine below which a query describes nothing in the scene (measured: "asdf" 0.33)
 NAMED = 0.8  # cosine above which a query names a known household object outright
@@ -98,8 +105,12 @@ class SimulatedScorer:
         np.add.at(label_fit.T, owner[is_label], (fit[:, is_label] * weight[is_label]).T)
         desc_fit = np.zeros((len(texts), n_objects))
         np.maximum.at(desc_fit.T, owner[~is_label], fit[:, ~is_label].T)
-        relative = np.maximum(label_fit, desc_fit) * self._modifier_fit(texts)
+        relative = np.maximum(label_fit, desc_fit)
         presence, stand_in = self._presence(list(texts), best[:, 0])
+        looks = np.array([describes_only_appearance(t) for t in texts])
+        relative[looks] = 1.0  # "the multi-coloured one": the look alone tells the objects apart
+        presence[looks] = 1.0
+        relative = relative * self._word_fit(texts, sim, is_label)
         floor = (STAND_IN_FLOOR * stand_in)[:, None] * relative.max(axis=1, keepdims=True)
         return (np.maximum(relative, floor)) * presence[:, None]
 
@@ -114,13 +125,28 @@ class SimulatedScorer:
             out.append(self.matcher.words(" ".join(texts)))
         return out
 
-    def _modifier_fit(self, texts: Sequence[str]) -> np.ndarray:
-        """(T, N) evidence of the words before the head noun: only those some objects have and some lack."""
+    def _word_fit(self, texts: Sequence[str], sim: np.ndarray, is_label: np.ndarray) -> np.ndarray:
+        """(T, N) evidence of the query's words that some objects carry and some lack: the modifiers
+        ("water", "lid", "clear"), and the head itself when it names no label but a description may
+        ("the honey" for "a jar of honey")."""
         out = np.ones((len(texts), len(self.scene)))
+        labels = {label for obj in self.scene.objects for label in obj.label_distribution}
         for t, text in enumerate(texts):
-            for word in modifiers(text):
+            if describes_only_appearance(text):
+                words = [text]
+            else:
+                # a word naming a label is a landmark ("the fork on the tray"), not a feature of the target
+                words = [
+                    w
+                    for w in modifiers(text)
+                    if not any(self.matcher.lexical(w, lb) >= EXACT for lb in labels)
+                ]
+                h = head(text)
+                if h is not None and not (sim[t, is_label] >= EXACT).any():
+                    words.append(h)
+            for word in words:
                 forms = self.matcher.words(word)
-                has = np.array([bool(forms & words) for words in self._words])
+                has = np.array([bool(forms & carried) for carried in self._words])
                 if has.any() and not has.all():
                     out[t] *= np.where(has, 1.0, MODIFIER_MISS)
         return out
