@@ -152,3 +152,59 @@ def test_any_valid_scene_round_trips(objs):
     scene = Scene.from_dict(data)
     assert Scene.from_dict(scene.to_dict()).to_dict() == scene.to_dict()
     assert np.allclose(scene.boxes, np.array([b for _, b in objs]))
+
+
+FREE_COLOURS = ["clear", "transparent", "multicolored", "dark blue", "navy", "silver-grey"]
+
+
+def test_a_scene_with_free_colour_words_loads_and_keeps_them():
+    scene = Scene.from_dict(
+        {
+            "objects": [
+                {
+                    "id": f"o{i}",
+                    "label": "bottle",
+                    "box": [i * 10, 0, i * 10 + 5, 5],
+                    "attributes": {"color": c},
+                }
+                for i, c in enumerate(FREE_COLOURS)
+            ]
+        }
+    )
+    colours = [next(iter(obj.attributes["color"])) for obj in scene.objects]
+    assert colours == ["clear", "transparent", "multicolored", "dark blue", "blue", "silver-grey"]
+    assert Scene.from_dict(scene.to_dict()).to_dict() == scene.to_dict()
+
+
+def test_free_colours_map_to_the_nearest_of_the_13_for_the_colour_question():
+    from seeask.perception.simulated import SimulatedScorer
+    from seeask.vocabulary import COLORS
+
+    scene = Scene.from_dict(
+        {
+            "objects": [
+                {
+                    "id": f"o{i}",
+                    "label": "bottle",
+                    "box": [i * 10, 0, i * 10 + 5, 5],
+                    "attributes": {"color": c},
+                }
+                for i, c in enumerate(FREE_COLOURS)
+            ]
+        }
+    )
+    dist = SimulatedScorer(scene).attribute_distribution("color", COLORS)
+    top = [COLORS[i] for i in dist.argmax(axis=1)]
+    assert top[0] in ("white", "silver") and top[1] in ("white", "silver")
+    assert np.allclose(dist[2], 1 / len(COLORS))  # multicoloured: no one colour is likelier
+    assert top[3] == "blue" and top[4] == "blue"
+    assert dist[5, COLORS.index("silver")] > 0.4 and dist[5, COLORS.index("gray")] > 0.4
+
+
+@given(st.text(min_size=1, max_size=30))
+def test_colour_weights_are_a_distribution_over_the_13_or_nothing(text):
+    from seeask.vocabulary import COLORS, color_weights
+
+    weights = color_weights(text)
+    assert set(weights) <= set(COLORS)
+    assert not weights or abs(sum(weights.values()) - 1) < 1e-9
