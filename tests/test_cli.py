@@ -109,11 +109,96 @@ def test_chat_as_a_new_user_types_it():
     assert "Traceback" not in proc.stderr
 
 
-def test_chat_recovers_from_bad_lines_and_reports_early_end():
+def test_chat_recovers_from_bad_lines_and_ends_politely_when_input_ends():
     typed = "\nhello\ngive me the cup\nasdf qwerty\n"
     proc = chat_process(typed)
-    assert proc.returncode == 2
+    assert proc.returncode == 0
     assert "the instruction is empty" in proc.stderr and "does not describe an object" in proc.stderr
     assert "could not use 'asdf qwerty'" in proc.stderr
-    assert proc.stderr.strip().splitlines()[-1] == "error: input ended before the robot grasped anything"
+    assert proc.stdout.strip().endswith("Goodbye.")
     assert "Traceback" not in proc.stderr
+
+
+def test_chat_commands_help_new_and_quit():
+    typed = "help\ngive me the cup\nnew\ngive me the cup left of the bowl\nquit\n"
+    proc = chat_process(typed)
+    assert proc.returncode == 0, proc.stderr
+    assert "Commands:" in proc.stdout
+    _, second = proc.stdout.split("Starting over on the same scene.")
+    assert "Robot:" in second and proc.stdout.strip().endswith("Goodbye.")
+
+
+def test_chat_on_a_pseudo_terminal_as_a_person_types_it():
+    pexpect = pytest.importorskip("pexpect")
+    child = pexpect.spawn(
+        sys.executable,
+        ["-m", "seeask.app.cli", "chat", THREE_CUPS, "--max-questions", "0"],
+        encoding="utf-8",
+        timeout=120,
+    )
+    child.expect_exact("You (instruction): ")
+    child.sendline("help")
+    child.expect_exact("Commands:")
+    child.expect_exact("You (instruction): ")
+    child.sendline("give me the green cup")
+    child.expect_exact("grasped cup-green")
+    child.expect_exact("You (instruction): ")
+    child.sendeof()  # Ctrl-D
+    child.expect_exact("Goodbye.")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert "Traceback" not in child.before
+
+
+def run_process(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        stdin=subprocess.DEVNULL,
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "names"),
+    [
+        ((), "Usage:"),
+        (("ground",), "give a scene file and the instruction"),
+        (("ground", THREE_CUPS), "give a scene file and the instruction"),
+        (("chat", THREE_CUPS, "--show-beliefs"), "No such option: --show-beliefs"),
+        (("demo", "--port", "abc"), "Invalid value for '--port'"),
+        (("chat", THREE_CUPS, "--max-questions", "-1"), "Invalid value for '--max-questions'"),
+        (("bench", "nonsense"), "No such command 'nonsense'"),
+    ],
+)
+def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):
+    done = run_process(*args)
+    output = done.stdout + done.stderr
+    assert done.returncode == 2, output
+    assert "Traceback" not in output, output
+    assert names in output, output
+    assert "Usage:" in output, output
+
+
+def test_an_unquoted_instruction_is_joined(monkeypatch, capsys):
+    code, out, _ = run_main(
+        monkeypatch, capsys, "ground", THREE_CUPS, "the", "cup", "left", "of", "the", "bowl"
+    )
+    assert code == 0
+    rows = [line for line in out.splitlines() if "│" in line]
+    assert rows[0].split()[0] == "cup-red"  # the most likely object heads the table
+
+
+def test_help_shows_no_type_placeholders_for_flags():
+    done = run_process("chat", "--help")
+    assert done.returncode == 0
+    assert "<bool>" not in done.stdout and "--show-belief" in done.stdout
+
+
+def test_error_messages_keep_their_brackets(tmp_path):
+    bad = {"objects": [{"id": "a", "label": "cup", "box": [1, 2, 3]}]}
+    done = run_process("ground", write(tmp_path, json.dumps(bad)), "the cup")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "[x0, y0, x1, y1]" in done.stderr, done.stderr
