@@ -156,6 +156,7 @@ _HEX = re.compile(r"#[0-9a-f]{6}")
 _NOUN_SYNONYM_GROUPS: tuple[tuple[str, ...], ...] = (
     ("bin", "basket", "bucket", "wastebasket"),
     ("notepad", "notebook", "jotter"),
+    ("soda", "coke", "cola", "pop"),
 )
 NOUN_SYNONYMS: dict[str, tuple[str, ...]] = {
     word: tuple(w for w in group if w != word) for group in _NOUN_SYNONYM_GROUPS for word in group

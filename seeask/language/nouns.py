@@ -6,7 +6,7 @@ the same cosine scale so the scorer's one calibration applies:
 
 * EXACT (1.0): the same noun after plurals are folded ("the mugs"), a WordNet synonym ("remote" and
   "remote control"), or the head of a compound ("coffee mug" is a mug; its modifier is judged apart);
-* KIND_OF (0.8): one is a kind of the other within two WordNet steps (a tumbler is a glass, a notebook a
+* KIND_OF (0.8): one is a kind of the other within three WordNet steps (a tumbler is a glass, a notebook a
   book), or the query is what a known household container holds ("soda" -> "soda can" -> can);
 * TYPO (0.8): a word WordNet does not know, one or two edits from a name's word ("scisors", "bananna");
 * SIBLING (0.5): both are kinds of one thing (a pineapple and a banana are fruit): not the same kind, and
@@ -36,7 +36,9 @@ TYPO = 0.8
 NEAR_SYNONYM = 0.8
 SIBLING = 0.5
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
-KIND_DEPTH = 2  # hypernym steps within which one noun still names a kind of the other
+KIND_DEPTH = (
+    3  # WordNet steps within which a noun still names a kind of another: orange, citrus, edible fruit, fruit
+)
 
 # Words that start a post-modifier: the head of "a mug with a chipped handle" is "mug".
 _POST_MODIFIERS = frozenset(
@@ -158,12 +160,14 @@ class NounMatcher:
         q_senses, n_senses = wn.synsets(query), wn.synsets(name)
         if {s.offset for s in q_senses} & {s.offset for s in n_senses}:
             return EXACT, "exact"
-        if any(name in CONTENTS.get(form, ()) for form in (query, *q_lemmas)):
+        if self._holds(query, q_lemmas, name):
             return KIND_OF, "content"
         if any(name in self.synonyms.get(form, ()) for form in (query, *q_lemmas)):
             return NEAR_SYNONYM, "exact"
         sibling = False
         for qs in q_senses:
+            if any("_" in lemma and lemma.rsplit("_", 1)[1] in n_lemmas for lemma in qs.lemmas):
+                return KIND_OF, "specific"  # a felt-tip pen is also called a "magic marker": a marker
             q_up = wn.ancestors(qs, KIND_DEPTH)
             for ns in n_senses:
                 if qs.offset in wn.ancestors(ns, KIND_DEPTH):
@@ -176,6 +180,13 @@ class NounMatcher:
         if spelling and not q_senses and " " not in query and self._typo(query, name):
             return TYPO, "typo"
         return 0.0, None
+
+    def _holds(self, query: str, q_lemmas: set[str], name: str) -> bool:
+        """True when ``name`` is a container of the query's stuff: "soda" -> can (a household "soda
+        can"), and so "coke", a curated synonym of soda."""
+        stuff = {query, *q_lemmas}
+        stuff.update(w for form in list(stuff) for w in self.synonyms.get(form, ()))
+        return any(name in CONTENTS.get(k, ()) for k in stuff)
 
     @staticmethod
     def _typo(word: str, name: str) -> bool:

@@ -82,7 +82,8 @@ class WordNet:
     def base_forms(self, word: str) -> tuple[str, ...]:
         """The noun lemmas ``word`` can be an inflection of ("mugs" -> mug, "knives" -> knife)."""
         key = _key(word)
-        forms = [key] if self.offsets(key) else []
+        spellings = (key, key.replace("_", "-", 1))  # "felt tip pen" is WordNet's "felt-tip_pen"
+        forms = [k for k in dict.fromkeys(spellings) if self.offsets(k)]
         forms += [f for f in self._exceptions.get(key, ()) if self.offsets(f)]
         for ending, replacement in _PLURAL_RULES:
             if key.endswith(ending) and len(key) > len(ending) + 1:
