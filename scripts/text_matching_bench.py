@@ -5,7 +5,7 @@ screwdriver: no, a near kind; "stapler" / cup: no). A matcher calls a pair the s
 similarity reaches the scorer's SAME_KIND (0.6, on MiniLM's cosine scale). The table it prints is
 docs/text-matching.md's; run it as
 
-    PYTHONPATH=$PWD python3 scripts/text_matching_bench.py
+    PYTHONPATH=$PWD python3 scripts/text_matching_bench.py [--errors]
 
 The pairs were written for this bench, not taken from the tests or the issue's held-out photos.
 """
