@@ -25,6 +25,7 @@ from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
 from seeask.language.expression import drop_landmarks, parse_expression
+from seeask.language.rephrase import rephrase
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
@@ -34,6 +35,8 @@ from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.scene import Scene
 from seeask.vocabulary import REGIONS
+
+RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,7 @@ class Agent:
         self._belief: np.ndarray | None = None
         self._asked: list[int] = []
         self._pending: Question | None = None
+        self._repeats = 0  # times the pending question was said again on request
         self._grasped: int | None = None
         self.notices: list[str] = []  # what the robot could not find in the last instruction
         self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
@@ -126,8 +130,16 @@ class Agent:
         return action
 
     def answer(self, text: str) -> Action:
-        """Reply to the pending question; returns the next action."""
-        self.observe(text)
+        """Reply to the pending question; returns the next action.
+
+        A request to hear the question again ("what?", "sorry?") gets the same question, said more
+        explicitly, with the belief untouched and no question counted; asked for a second repeat, the
+        robot moves on to another question instead of looping.
+        """
+        parsed = self.observe(text)
+        if parsed.clarify and self._repeats == 0:
+            self._repeats += 1
+            return self._repeat()
         return self._act()
 
     # -- the same steps without the planner, for external policies (the Gymnasium environment) --------
@@ -155,8 +167,11 @@ class Agent:
         self._grasped = None
         self._confirmed = None
 
-    def observe(self, text: str) -> None:
-        """Update the belief from an answer to the pending question; no action is chosen."""
+    def observe(self, text: str) -> Answer:
+        """Update the belief from an answer to the pending question; no action is chosen.
+
+        Returns the parsed answer; one that is unsure or asks for the question again changes nothing.
+        """
         if self._belief is None:
             raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
         if self._grasped is not None:
@@ -169,15 +184,16 @@ class Agent:
         question = self._pending
         options = None if question.outcomes == YES_NO else question.outcomes
         parsed = parse_answer(text, options)
-        if parsed.unsure:
+        if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
-            return
+            return parsed
         likelihoods = self._evidence(parsed, question)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
         self._hear(question, parsed)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
+        return parsed
 
     def ask(self, index: int) -> Action:
         """Ask ``questions[index]`` (chosen by an outside policy)."""
@@ -188,6 +204,7 @@ class Agent:
         question = self.questions[index]
         self._asked.append(index)
         self._pending = question
+        self._repeats = 0
         action = _action_for(question, self.scene)
         self.history.append(Turn("robot", action.text))
         return action
@@ -216,11 +233,12 @@ class Agent:
             out.append(description_likelihood(self.grounder.concepts.regions[:, region], eps))
         problem = None
         if parsed.description is not None:
-            antecedent = question.target if question.target is not None else question.reference
+            antecedent = self._antecedent(question)
             try:
                 entity = parse_expression(parsed.description, allow_anaphora=True)
                 fit = self.grounder.likelihood(entity, antecedent, context=self._belief)
-                out.append(description_likelihood(fit, eps))
+                if not (out and _restates(fit, question, eps)):
+                    out.append(description_likelihood(fit, eps))
             except NothingMatchesError as exc:
                 problem = str(exc)
             except InstructionError:
@@ -243,8 +261,24 @@ class Agent:
             entity = parse_expression(parsed.description, allow_anaphora=True)
         except InstructionError:
             return
-        antecedent = question.target if question.target is not None else question.reference
+        antecedent = self._antecedent(question)
         self._said.hear(entity, lambda landmark: self.grounder.posterior(landmark, antecedent))
+
+    def _antecedent(self, question: Question) -> int | None:
+        """The object "it" and "the other one" refer to: the one this question names, else the last named."""
+        for q in (question, *(self.questions[i] for i in reversed(self._asked))):
+            named = q.target if q.target is not None else q.reference
+            if named is not None:
+                return named
+        return None
+
+    def _repeat(self) -> Action:
+        """The pending question again, said more explicitly (seeask.language.rephrase)."""
+        question = self._pending
+        text = rephrase(question, self.scene, self.grounder.concepts, self.referring, self._belief)
+        action = replace(_action_for(question, self.scene), text=text)
+        self.history.append(Turn("robot", action.text))
+        return action
 
     def _act(self) -> Action:
         remaining = self.config.max_questions - len(self._asked)
@@ -268,6 +302,17 @@ class Agent:
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+
+def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:
+    """True when a description only says the yes or no again ("no, it's not blue" to "Is it blue?").
+
+    Counting it as well would square one observation, and a wrong "no" could then hardly be taken back.
+    """
+    if question.outcomes != YES_NO:
+        return False
+    asked = (question.likelihood[0] - eps) / (1 - 2 * eps)  # P(yes | x) before the user-error mix
+    return min(np.abs(fit - asked).max(), np.abs(fit - (1 - asked)).max()) < RESTATEMENT_TOLERANCE
 
 
 def _with_article(phrase: str) -> str:

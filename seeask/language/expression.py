@@ -32,6 +32,7 @@ from seeask.language.lexicon import (
     DIRECTION_MEASURE,
     DIRECTION_WORDS,
     DISJUNCTIONS,
+    EXCEPTIVE_QUANTIFIERS,
     EXTREME_WORDS,
     FILLER_WORDS,
     GENERIC_NOUNS,
@@ -264,7 +265,8 @@ class _Scanner:
             self.negate_next = True
             self.i += 2
             return True
-        if self.word() in NEGATIONS:
+        exceptive = self.word() == "but" and any(t.text in EXCEPTIVE_QUANTIFIERS for t in self.t[: self.i])
+        if self.word() in NEGATIONS or exceptive:  # "any marker but the blue one"
             self.negate_next = True
             self.i += 1
             return True
@@ -494,7 +496,10 @@ class _Scanner:
             if self.word(1) in ("is", "'s", "was") and self.current is self.root and w0 == "it":
                 self.i += 2  # "it's the red one": the subject of the answer, not a landmark
                 return True
-            self.current.anaphor = True
+            if self._take_negation():  # "not that one": any object but the one under discussion
+                self.current.other = True
+            else:
+                self.current.anaphor = True
             self.i += 2 if self.word(1) == "one" else 1
             return True
         return False
