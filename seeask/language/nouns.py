@@ -1,0 +1,255 @@
+"""How well a person's noun names an object's label: embeddings, WordNet and spelling, combined by max.
+
+Sentence embeddings (MiniLM) know relatedness but blur kinds: wrench/screwdriver 0.64 but book/notebook
+0.42, and a typo ("botle"/bottle 0.30) breaks them. Lexical evidence fixes each of those, and is put on
+the same cosine scale so the scorer's one calibration applies:
+
+* EXACT (1.0): the same noun after plurals are folded ("the mugs"), a WordNet synonym ("remote" and
+  "remote control"), or the head of a compound ("coffee mug" is a mug; its modifier is judged apart);
+* KIND_OF (0.8): one is a kind of the other within three WordNet steps (a tumbler is a glass, a notebook a
+  book), or the query is what a known household container holds ("soda" -> "soda can" -> can);
+* TYPO (0.8): a word WordNet does not know, one or two edits from a name's word ("scisors", "bananna");
+* SIBLING (0.5): both are kinds of one thing (a pineapple and a banana are fruit): not the same kind, and
+  too weak to stand in for a household object named outright, but a lead for a noun the household list
+  lacks;
+* NEAR_SYNONYM (0.8): the curated pairs of vocabulary.NOUN_SYNONYMS that WordNet lacks ("bin"/basket).
+
+The numbers that chose this combination are in docs/text-matching.md (scripts/text_matching_bench.py).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from functools import lru_cache
+
+import numpy as np
+from rapidfuzz.distance import OSA
+
+from seeask.language.embeddings import TextEmbedder, default_embedder
+from seeask.language.wordnet import WordNet, default_wordnet
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_SYNONYMS, appearance
+
+EXACT = 1.0
+KIND_OF = 0.8
+TYPO = 0.8
+NEAR_SYNONYM = 0.8
+SIBLING = 0.5
+KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
+KIND_DEPTH = (
+    3  # WordNet steps within which a noun still names a kind of another: orange, citrus, edible fruit, fruit
+)
+
+# Words that start a post-modifier: the head of "a mug with a chipped handle" is "mug".
+_POST_MODIFIERS = frozenset(
+    [
+        "with",
+        "of",
+        "on",
+        "in",
+        "for",
+        "from",
+        "that",
+        "which",
+        "near",
+        "beside",
+        "by",
+        "under",
+        "behind",
+        "next",
+        "and",
+        "or",
+        "without",
+    ]
+)
+_DETERMINERS = frozenset(
+    ["a", "an", "the", "some", "this", "that", "these", "those", "one", "any", "my", "your", "its", "their"]
+)
+_TOKEN = re.compile(r"[a-z0-9']+")
+_FUNCTION_WORDS = _POST_MODIFIERS | _DETERMINERS | {"to", "at", "is", "it", "thing", "stuff"}
+
+# Containers named by what they hold: "soda can" -> {"soda": ("can",)}, from the household names.
+CONTENTS: dict[str, tuple[str, ...]] = {}
+for _name in HOUSEHOLD_OBJECTS:
+    _words = _name.split()
+    if len(_words) == 2:
+        CONTENTS[_words[0]] = (*CONTENTS.get(_words[0], ()), _words[1])
+
+
+def tokens(text: str) -> list[str]:
+    """Lower-case words of a phrase without determiners or what follows a post-modifier."""
+    words = _TOKEN.findall(text.lower().replace("-", " "))
+    for i, w in enumerate(words):
+        if w in _POST_MODIFIERS and i > 0:
+            words = words[:i]
+            break
+    return [w for w in words if w not in _DETERMINERS]
+
+
+class NounMatcher:
+    """Similarity in [0, 1] between queries and object names, on MiniLM's cosine scale."""
+
+    def __init__(
+        self,
+        embedder: TextEmbedder | None = None,
+        wordnet: WordNet | None = None,
+        synonyms: dict[str, tuple[str, ...]] = NOUN_SYNONYMS,
+    ):
+        self.embedder = embedder or default_embedder()
+        self.wordnet = wordnet or default_wordnet()
+        self.synonyms = synonyms
+
+    def similarity(self, queries: Sequence[str], names: Sequence[str]) -> np.ndarray:
+        """(Q, K) max of the embedding cosine and the lexical evidence.
+
+        Where WordNet knows both nouns and finds them different kinds, the cosine is scaled by
+        KNOWN_APART: MiniLM's wrench/screwdriver 0.64 is relatedness, not a name for the same thing; the
+        order among related kinds (cup before bottle for "mug") is kept.
+        """
+        cos = self.embedder.similarity(list(queries), list(names))
+        lexical = np.zeros_like(cos)
+        for i, q in enumerate(queries):
+            for j, n in enumerate(names):
+                lexical[i, j] = self.lexical(q, n)
+                if self._both_known(q, n):
+                    cos[i, j] *= KNOWN_APART
+        return np.maximum(cos, lexical)
+
+    @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
+    def _both_known(self, query: str, name: str) -> bool:
+        q, n = tokens(query), tokens(name)
+        return bool(q and n and self.wordnet.synsets(" ".join(q)) and self.wordnet.synsets(" ".join(n)))
+
+    @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
+    def lexical(self, query: str, name: str, spelling: bool = True) -> float:
+        """The strongest lexical relation between the query's noun and the name's (0 when none).
+
+        A relation through the head of a compound counts fully when the head is the other noun or a kind
+        of it ("coffee mug" is a mug, a vessel), but only as SIBLING when the other noun is a kind of
+        the head ("tennis ball" and "baseball" are both balls). ``spelling=False`` leaves typos out, to
+        measure WordNet alone.
+        """
+        q, n = tokens(query), tokens(name)
+        if not q or not n:
+            return 0.0
+        if "".join(q) == "".join(n):
+            return EXACT  # also "tea cup" / "teacup"
+        best = 0.0
+        for q_form, q_head in _forms(q):
+            for n_form, n_head in _forms(n):
+                score, direction = self._relation(q_form, n_form, spelling)
+                through_head = q_head or n_head
+                if q_head and n_head and score == EXACT:
+                    score = SIBLING  # "water bottle" / "wine bottle": two kinds of bottle
+                elif (q_head and direction == "general") or (n_head and direction == "specific"):
+                    score = SIBLING
+                elif through_head and direction == "sibling":
+                    score = 0.0
+                best = max(best, score)
+                if best == EXACT:
+                    return best
+        return best
+
+    def _relation(self, query: str, name: str, spelling: bool) -> tuple[float, str | None]:
+        """(score, direction): direction "general" when the name is a kind of the query, "specific"
+        when the query is a kind of the name, else "exact", "sibling", "content", "typo" or None."""
+        wn = self.wordnet
+        q_lemmas, n_lemmas = set(wn.base_forms(query)), set(wn.base_forms(name))
+        if query == name or q_lemmas & n_lemmas:
+            return EXACT, "exact"
+        q_senses, n_senses = wn.synsets(query), wn.synsets(name)
+        if {s.offset for s in q_senses} & {s.offset for s in n_senses}:
+            return EXACT, "exact"
+        if self._holds(query, q_lemmas, name):
+            return KIND_OF, "content"
+        if any(name in self.synonyms.get(form, ()) for form in (query, *q_lemmas)):
+            return NEAR_SYNONYM, "exact"
+        sibling = False
+        for qs in q_senses:
+            if any("_" in lemma and lemma.rsplit("_", 1)[1] in n_lemmas for lemma in qs.lemmas):
+                return KIND_OF, "specific"  # a felt-tip pen is also called a "magic marker": a marker
+            q_up = wn.ancestors(qs, KIND_DEPTH)
+            for ns in n_senses:
+                if qs.offset in wn.ancestors(ns, KIND_DEPTH):
+                    return KIND_OF, "general"
+                if ns.offset in q_up:
+                    return KIND_OF, "specific"
+                sibling = sibling or bool(set(qs.hypernyms) & set(ns.hypernyms))
+        if sibling:
+            return SIBLING, "sibling"
+        if spelling and not q_senses and " " not in query and self._typo(query, name):
+            return TYPO, "typo"
+        return 0.0, None
+
+    def _holds(self, query: str, q_lemmas: set[str], name: str) -> bool:
+        """True when ``name`` is a container of the query's stuff: "soda" -> can (a household "soda
+        can"), and so "coke", a curated synonym of soda."""
+        stuff = {query, *q_lemmas}
+        stuff.update(w for form in list(stuff) for w in self.synonyms.get(form, ()))
+        return any(name in CONTENTS.get(k, ()) for k in stuff)
+
+    @staticmethod
+    def _typo(word: str, name: str) -> bool:
+        """True when a word with no table-top sense is a slip of a name's spelling ("bok", "lemmon")."""
+        allowed = 0 if len(word) < 3 else 1 if len(word) < 8 else 2
+        spellings = {name, name.removesuffix("s")}  # the parser may have singularised "scisors" to "scisor"
+        distance = min(OSA.distance(word, s, score_cutoff=allowed + 1) for s in spellings)
+        return distance <= allowed and len(name) >= 4
+
+    def words(self, text: str) -> frozenset[str]:
+        """Base forms of every word of ``text``, and the appearances its word pairs name: what an
+        object's names say about it ("water", "honey", "clear")."""
+        tokens_ = _TOKEN.findall(text.lower().replace("-", " "))
+        out = set()
+        for i, w in enumerate(tokens_):
+            out.add(w)
+            out.update(self.wordnet.base_forms(w))
+            for phrase in (w, " ".join(tokens_[i : i + 2])):
+                look = appearance(phrase)
+                if look:
+                    out.add(look)
+        return frozenset(out)
+
+
+def _forms(words: list[str]) -> list[tuple[str, bool]]:
+    """(form, is-the-head-alone): the phrase as one noun ("teddy bear"), then its head ("bear")."""
+    whole = " ".join(words)
+    return [(whole, False), (words[-1], True)] if len(words) > 1 else [(whole, False)]
+
+
+def head(query: str) -> str | None:
+    """The head noun of a phrase ("mug" of "the mug with the lid"), None when it has no word."""
+    words = tokens(query)
+    return words[-1] if words else None
+
+
+def modifiers(query: str) -> list[str]:
+    """The content words beside the head noun, appearance pairs joined: "water" of "the water bottle",
+    "lid" of "the mug with the lid", "see through" of "the see-through bottle"."""
+    words = [w for w in _TOKEN.findall(query.lower().replace("-", " ")) if w not in _FUNCTION_WORDS]
+    h = head(query)
+    if h in words:
+        words.remove(h)
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        pair = " ".join(words[i : i + 2])
+        if i + 1 < len(words) and appearance(pair):
+            out.append(pair)
+            i += 2
+        else:
+            out.append(words[i])
+            i += 1
+    return out
+
+
+def describes_only_appearance(query: str) -> bool:
+    """True for "multi-coloured" or "see-through" alone: a look, with no noun to match a label."""
+    words = [w for w in _TOKEN.findall(query.lower().replace("-", " ")) if w not in _FUNCTION_WORDS]
+    return bool(words) and appearance(" ".join(words)) is not None
+
+
+@lru_cache(maxsize=1)
+def default_matcher() -> NounMatcher:
+    """The process-wide matcher, sharing the default embedder and WordNet."""
+    return NounMatcher()
