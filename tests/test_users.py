@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ast
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -273,15 +274,13 @@ def test_a_notice_before_the_question_never_changes_the_answer():
                 ]
                 plain = SimulatedUser(world, target_id, profile, seed=k)
                 noticed = SimulatedUser(world, target_id, profile, seed=k)
+                helped = SimulatedUser(world, target_id, profile, seed=k)
                 for action in actions:
-                    with_notice = Action(
-                        action.kind,
-                        f"I can't see a vase. {action.text}",
-                        action.question,
-                        action.target,
-                        action.args,
-                    )
-                    assert plain.reply(action) == noticed.reply(with_notice), action.text
+                    with_notice = replace(action, text=f"I can't see a vase. {action.text}")
+                    with_help = replace(action, text=f"{action.text} Yes or no?")  # a repeated question
+                    answer = plain.reply(action)
+                    assert answer == noticed.reply(with_notice), action.text
+                    assert answer == helped.reply(with_help), action.text
                     compared += 1
     assert compared > 500
 

@@ -316,7 +316,10 @@ def bench(
         str | None, typer.Option(help="Comma-separated instruction kinds (default: self,relational).")
     ] = None,
     users: Annotated[
-        str | None, typer.Option(help="Comma-separated user profiles (default: all), e.g. 'literal'.")
+        str | None,
+        typer.Option(
+            help="Comma-separated user profiles (default: the 10 people-like ones); 'literal' replays the old users."
+        ),
     ] = None,
     noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
     user_error: Annotated[

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from seeask.errors import InstructionError
+from seeask.language.correction import corrected
 from seeask.language.expression import parse_expression
 from seeask.language.lexicon import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS
 from seeask.vocabulary import REGIONS, canonical_color
@@ -139,7 +140,7 @@ class Answer:
 def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
     """Split ``text`` into response and description; ``options`` are the question's answer options."""
     raw = text if isinstance(text, str) else ""
-    cleaned = _normalise(raw)
+    cleaned = corrected(_normalise(raw), describes=lambda before: bool(_yes_no(before)[1].strip(" ,.;:!?-")))
     if not cleaned:
         return Answer(raw, None, None)
     if CLARIFY.match(cleaned) or CLARIFY.match(LEAD_FILLER.sub("", cleaned)):

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from seeask.errors import InstructionError
+from seeask.language.correction import corrected
 from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
     CLOSEST_WORDS,
@@ -44,11 +45,13 @@ from seeask.language.lexicon import (
     NEGATION_PHRASES,
     NEGATIONS,
     NOUN_COLORS,
+    OPPOSITE_STACKING_PHRASES,
     ORDINALS,
     OTHER_WORDS,
     PLACE_NOUNS,
     POSSESSIVES,
     RELATION_PHRASES,
+    REQUEST_TAILS,
     REQUEST_WORDS,
     ROW_WORDS,
     SPEAKER_WORDS,
@@ -315,6 +318,8 @@ class _Scanner:
         if found is None:
             return False
         kind, length, anaphoric = found
+        if tuple(self.word(j) for j in range(length)) in OPPOSITE_STACKING_PHRASES:
+            self.negate_next = not self.negate_next  # "off the tray": not on it
         self.i += length
         landmark = Entity(anaphor=anaphoric)
         self._attach_relation(kind, landmark)
@@ -750,20 +755,25 @@ def tokens_of(text: str) -> list[_Token]:
 
 
 def strip_request(tokens: list[_Token]) -> list[_Token]:
-    """Drop the leading request ("could you please give me ...") so the object phrase remains."""
+    """Drop the request around the object phrase: "could you please give me ..." and "... for me"."""
     i = 0
     while i < len(tokens) and (tokens[i].text in REQUEST_WORDS or tokens[i].pos in ("AUX", "INTJ", "SCONJ")):
         if tokens[i].text == "it" or (tokens[i].text in ("that", "this") and i + 1 < len(tokens)):
             break
         i += 1
-    return tokens[i:]
+    end = len(tokens)
+    for tail in sorted(REQUEST_TAILS, key=len, reverse=True):
+        if end - i > len(tail) and tuple(t.text for t in tokens[end - len(tail) : end]) == tail:
+            end -= len(tail)
+            break
+    return tokens[i:end]
 
 
 def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
     """Decompose ``text`` into an Entity; InstructionError when it describes no object at all."""
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty: say which object you mean, e.g. 'give me the cup'")
-    tokens = strip_request(tokens_of(text))
+    tokens = strip_request(tokens_of(corrected(text)))
     entity = _Scanner(tokens).parse()
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(

@@ -58,7 +58,7 @@ POSSESSIVES = frozenset(["my", "your", "our"])
 PLACE_NOUNS = frozenset(["side", "end", "edge", "half", "part"])
 
 OTHER_WORDS = frozenset(["other", "another", "different", "else"])
-NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "without", "except"])
+NEGATIONS = frozenset(["not", "n't", "never", "no", "nor", "neither", "non", "without", "except"])
 # "but" excludes after one of these ("anything but the blue one", "any marker but the red one")
 EXCEPTIVE_QUANTIFIERS = frozenset(["any", "anything", "everything", "all", "anyone", "whatever", "whichever"])
 NEGATION_PHRASES = frozenset(
@@ -275,6 +275,14 @@ STACKING_PHRASES = {
     ("carrying",): "under",
     **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
+# relations said by their opposite: "the fork off the tray" is the fork that is not on the tray
+OPPOSITE_STACKING_PHRASES = {
+    ("off",): "on",
+    ("off", "of"): "on",
+    ("outside",): "on",
+    ("outside", "of"): "on",
+    ("not", "on"): "on",
+}
 # "the book with the cup on top": the relation word comes first and the tail closes the landmark
 WITH_PHRASES = {("with",): "under", ("that", "has"): "under", ("which", "has"): "under", ("having",): "under"}
 # "the tray with no mug on it", "the book with nothing on top": the relation negated
@@ -294,6 +302,7 @@ RELATION_PHRASES: dict[tuple[str, ...], str] = {
     **DIRECTION_PHRASES,
     **PROXIMITY_PHRASES,
     **STACKING_PHRASES,
+    **OPPOSITE_STACKING_PHRASES,
 }
 # relation phrases that refer to the object under discussion without naming it: "to its left"
 ANAPHORIC_RELATIONS: dict[tuple[str, ...], str] = {
@@ -304,6 +313,16 @@ ANAPHORIC_RELATIONS: dict[tuple[str, ...], str] = {
 NEEDS_LANDMARK = frozenset(["on", "in", "by", "around", "near", "before", "below", "above", "within"])
 
 # the leading request before the object phrase ("could you please hand me ...")
+# the end of a request, after the object ("grab the cup for me", "bring the mug over here")
+REQUEST_TAILS = (
+    ("for", "me"),
+    ("for", "us"),
+    ("over", "here"),
+    ("for", "me", "please"),
+    ("right", "now"),
+    ("if", "you", "can"),
+    ("if", "you", "could"),
+)
 REQUEST_WORDS = frozenset(
     [
         "give",

@@ -84,12 +84,14 @@ class Reading:
 
 
 def question_of(text: str) -> str:
-    """The question sentence of what the robot said, without any notice before it.
+    """The question sentence of what the robot said, without a notice before it or help after it.
 
-    "I can't see a vase. Do you mean the red cup?" -> "Do you mean the red cup?"
+    "I can't see a vase. Do you mean the red cup?" -> "Do you mean the red cup?"; a repeated question's
+    "Do you mean the red cup? Yes or no?" -> "Do you mean the red cup?": a person hears the first
+    question as the question and what follows as help for answering it.
     """
     questions = _QUESTION.findall(text)
-    return questions[-1].strip() if questions else text.strip()
+    return questions[0].strip() if questions else text.strip()
 
 
 def parse_phrase(text: str) -> Phrase:

@@ -1,0 +1,114 @@
+"""What a newcomer typed and the first tests missed: self-corrections, "non-", "neither", "off", "for me".
+
+Each case was typed by a fresh tester against the merged code and went wrong there; each test names the
+object a person would expect.
+"""
+
+import pytest
+
+import seeask
+from seeask.language.correction import corrected
+
+STACK = {
+    "image": {"width": 640, "height": 480},
+    "objects": [
+        {"id": "tray", "label": "tray", "box": [100, 200, 400, 400]},
+        {"id": "fork-on", "label": "fork", "box": [150, 250, 180, 350]},
+        {"id": "fork-off", "label": "fork", "box": [480, 250, 510, 350]},
+        {"id": "cup", "label": "cup", "box": [300, 100, 360, 180]},
+    ],
+}
+
+
+@pytest.fixture(scope="module")
+def desk():
+    return seeask.Scene.load("examples/office_desk.json")
+
+
+@pytest.fixture(scope="module")
+def cups():
+    return seeask.Scene.load("examples/three_cups.json")
+
+
+def top(probs: dict[str, float]) -> str:
+    return max(probs, key=probs.get)
+
+
+@pytest.mark.parametrize(
+    ("said", "meant"),
+    [
+        ("the blue one - no, the red one", "the red one"),
+        ("blue, sorry I mean red", "red"),
+        ("the black, I mean the red marker", "the red marker"),
+        ("blue, actually no, red", "red"),
+        ("the blue marker, no sorry, the red marker", "the red marker"),
+    ],
+)
+def test_a_self_correction_keeps_what_follows_it(said, meant):
+    assert corrected(said) == meant
+
+
+@pytest.mark.parametrize(
+    "said", ["the cup with no lid", "not blue, red", "the red cup, not the blue one", "yes"]
+)
+def test_no_correction_where_there_is_none(said):
+    assert corrected(said) == said
+
+
+@pytest.mark.parametrize(
+    "said", ["no, sorry, the red one", "uh, no, the red one", "so, no, the red one", "mm, no, the red one"]
+)
+def test_a_no_before_a_pause_stays_the_answer(said):
+    answer = seeask.parse_answer(said)
+    assert (answer.response, answer.description) == ("no", "the red one")
+
+
+@pytest.mark.parametrize(
+    "instruction",
+    [
+        "the blue marker, no sorry, the red marker",
+        "the black, I mean the red marker",
+        "blue, no, the red marker",
+    ],
+)
+def test_a_corrected_instruction_grounds_the_correction(desk, instruction):
+    assert top(seeask.ground(desk, instruction)) == "marker-red"
+
+
+@pytest.mark.parametrize(
+    "reply", ["the blue one - no, the red one", "blue, sorry I mean red", "blue... actually no, red"]
+)
+def test_a_corrected_answer_moves_the_belief_to_the_correction(cups, reply):
+    agent = seeask.Agent(cups)
+    action = agent.instruct("give me the cup")
+    assert action.question == "what_color"
+    agent.answer(reply)
+    belief = agent.belief
+    assert top(belief) == "cup-red" and belief["cup-red"] > 10 * belief["cup-blue"]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "ruled_out"),
+    [
+        ("the non-blue marker", {"marker-blue"}),
+        ("the marker that is neither red nor black", {"marker-red", "marker-black"}),
+    ],
+)
+def test_non_and_neither_rule_out_what_they_name(desk, instruction, ruled_out):
+    probs = seeask.ground(desk, instruction)
+    assert top(probs) not in ruled_out
+    assert all(probs[x] < 0.1 for x in ruled_out)
+
+
+@pytest.mark.parametrize("instruction", ["give me the fork off the tray", "the fork outside the tray"])
+def test_off_and_outside_are_not_on(instruction):
+    scene = seeask.Scene.from_dict(STACK)
+    assert top(seeask.ground(scene, instruction)) == "fork-off"
+    assert top(seeask.ground(scene, "the fork on the tray")) == "fork-on"
+
+
+@pytest.mark.parametrize(
+    "instruction", ["grab the red cup for me", "bring the red cup over here", "the red cup to me"]
+)
+def test_a_request_that_ends_after_the_object(cups, instruction):
+    assert top(seeask.ground(cups, instruction)) == "cup-red"
