@@ -318,7 +318,7 @@ def bench(
     users: Annotated[
         str | None,
         typer.Option(
-            help="Comma-separated user profiles (default: the 10 people-like ones); 'literal' replays the old users."
+            help="Comma-separated user profiles (default: the 10 people-like ones); 'literal': old users."
         ),
     ] = None,
     noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
