@@ -110,17 +110,17 @@ class Grounder:
         if entity.excluded is not None:
             evidence *= 1.0 - self.scorer.match([entity.excluded])[0]
         if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
-            candidates = np.asarray(context, dtype=float) / max(float(np.max(context)), 1e-12)
+            pool = np.asarray(context, dtype=float) / max(float(np.max(context)), 1e-12)
         else:
-            candidates = kind
-        candidates = np.clip(candidates * evidence, 0.0, 1.0)
+            pool = kind  # locations and ranks are among the objects of the kind named, or under discussion
+        candidates = np.clip(pool * evidence, 0.0, 1.0)
         for term in entity.locations if self.use_location else ():
             evidence *= _maybe_not(self._location_fit(term, candidates), term.negated)
         for rel in entity.relations:
             evidence *= _maybe_not(self._relation_fit(rel, antecedent), rel.negated)
         for sup in entity.superlatives:
             evidence *= _maybe_not(
-                self._rank_fit(sup, np.clip(kind * evidence, 0, 1), antecedent), sup.negated
+                self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent), sup.negated
             )
         return kind, evidence
 

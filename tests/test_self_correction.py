@@ -112,3 +112,32 @@ def test_off_and_outside_are_not_on(instruction):
 )
 def test_a_request_that_ends_after_the_object(cups, instruction):
     assert top(seeask.ground(cups, instruction)) == "cup-red"
+
+
+ROW_OF_CUPS = {
+    "image": {"width": 640, "height": 480},
+    "objects": [
+        {"id": "bowl", "label": "bowl", "box": [20, 300, 120, 380]},
+        {"id": "cup-1", "label": "cup", "box": [200, 300, 250, 380]},
+        {"id": "cup-2", "label": "cup", "box": [330, 300, 380, 380]},
+        {"id": "cup-3", "label": "cup", "box": [460, 300, 510, 380]},
+    ],
+}
+
+
+@pytest.mark.parametrize(
+    ("reply", "meant"),
+    [
+        ("second from the left", "cup-2"),
+        ("the second one", "cup-2"),
+        ("the leftmost", "cup-1"),
+        ("the third one", "cup-3"),
+        ("the second from the right", "cup-2"),
+    ],
+)
+def test_ordinals_in_answers_count_among_the_objects_under_discussion(reply, meant):
+    """After "give me the cup", "second from the left" is the second cup, not the second object (a bowl)."""
+    agent = seeask.Agent(seeask.Scene.from_dict(ROW_OF_CUPS))
+    agent.instruct("give me the cup")
+    agent.answer(reply)
+    assert top(agent.belief) == meant and agent.belief[meant] > 0.5
