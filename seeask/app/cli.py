@@ -380,6 +380,7 @@ def bench_planner(
 
     report = run_planner_benchmark(_int_list(sizes), decisions, _int_list(exact_sizes), seed, console)
     if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(report, encoding="utf-8")
         console.print(f"wrote {out}")
 
