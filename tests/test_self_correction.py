@@ -141,3 +141,10 @@ def test_ordinals_in_answers_count_among_the_objects_under_discussion(reply, mea
     agent.instruct("give me the cup")
     agent.answer(reply)
     assert top(agent.belief) == meant and agent.belief[meant] > 0.5
+
+
+@pytest.mark.parametrize("reply", ["right", "uh, right", "right, I think", "the right one"])
+def test_a_bare_right_to_a_relative_question_is_the_side_not_a_yes(reply):
+    options = ["left", "right", "front", "behind", "itself"]
+    assert seeask.parse_answer(reply, options).response == "right"
+    assert seeask.parse_answer("right").response == "yes"  # to a yes/no question it still agrees
