@@ -24,7 +24,7 @@ from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
-from seeask.language.expression import drop_landmarks, parse_expression
+from seeask.language.expression import Entity, drop_landmarks, parse_expression
 from seeask.language.rephrase import rephrase
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
@@ -187,10 +187,11 @@ class Agent:
         if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
             return parsed
-        likelihoods = self._evidence(parsed, question)
+        described = _described(parsed)
+        likelihoods = self._evidence(parsed, question, described)
         self.history.append(Turn("user", text))
         self._belief = update(self._belief, *likelihoods)
-        self._hear(question, parsed)
+        self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
         return parsed
@@ -222,8 +223,9 @@ class Agent:
 
     # -- internals ------------------------------------------------------------------------------------
 
-    def _evidence(self, parsed: Answer, question: Question) -> list[np.ndarray]:
-        """Likelihood vectors of the response and the description; AnswerError when neither is usable."""
+    def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
+        """Likelihood vectors of the response and the description (``described``, parsed); AnswerError
+        when neither is usable."""
         eps = self.config.user_error
         out: list[np.ndarray] = []
         if parsed.response in question.outcomes:
@@ -232,11 +234,10 @@ class Agent:
             region = list(REGIONS).index(parsed.response)
             out.append(description_likelihood(self.grounder.concepts.regions[:, region], eps))
         problem = None
-        if parsed.description is not None:
+        if described is not None:
             antecedent = self._antecedent(question)
             try:
-                entity = parse_expression(parsed.description, allow_anaphora=True)
-                fit = self.grounder.likelihood(entity, antecedent, context=self._belief)
+                fit = self.grounder.likelihood(described, antecedent, context=self._belief)
                 if not (out and _restates(fit, question, eps)):
                     out.append(description_likelihood(fit, eps))
             except NothingMatchesError as exc:
@@ -252,17 +253,13 @@ class Agent:
             )
         return out
 
-    def _hear(self, question: Question, parsed: Answer) -> None:
+    def _hear(self, question: Question, parsed: Answer, described: Entity | None) -> None:
         """Keep what an answer said of the target, so no later question asks it again."""
         self._said.hear_response(question, parsed.response, len(self.scene))
-        if parsed.description is None:
-            return
-        try:
-            entity = parse_expression(parsed.description, allow_anaphora=True)
-        except InstructionError:
+        if described is None:
             return
         antecedent = self._antecedent(question)
-        self._said.hear(entity, lambda landmark: self.grounder.posterior(landmark, antecedent))
+        self._said.hear(described, lambda landmark: self.grounder.posterior(landmark, antecedent))
 
     def _antecedent(self, question: Question) -> int | None:
         """The object "it" and "the other one" refer to: the one this question names, else the last named."""
@@ -302,6 +299,17 @@ class Agent:
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+
+def _described(parsed: Answer) -> Entity | None:
+    """The answer's description, parsed once for both the belief update and what was said; None when
+    there is none or it describes nothing."""
+    if parsed.description is None:
+        return None
+    try:
+        return parse_expression(parsed.description, allow_anaphora=True)
+    except InstructionError:
+        return None
 
 
 def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:

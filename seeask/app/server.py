@@ -351,7 +351,7 @@ def _page(example: str) -> str:
         "source": f"example {example}",
         "image": {"width": scene.image.width, "height": scene.image.height} if scene.image else None,
         "objects": [o.model_dump() for o in _objects_out(scene)],
-        "belief": dict(zip(scene.ids, (scene.prior / scene.prior.sum()).tolist(), strict=True)),
+        "belief": Agent(scene).belief,  # what a new session starts from
     }
     inline = json.dumps(initial).replace("</", "<\\/")  # never closes the script element early
     return (STATIC / "index.html").read_text(encoding="utf-8").replace("/*INITIAL*/null", inline)

@@ -64,7 +64,7 @@ class Said:
         A disjunction ("the black or the red one") says only what all its readings say: a colour
         question still has something to settle there.
         """
-        alternatives = getattr(entity, "alternatives", None) or []
+        alternatives = entity.alternatives
         if not alternatives:
             self._hear_one(entity, landmark)
             return
@@ -88,7 +88,7 @@ class Said:
                 self.located = True
         self.located |= any(s.measure in LOCATED_BY and not s.negated for s in entity.superlatives)
         for rel in entity.relations:
-            for spoken in (rel.landmark, getattr(rel, "second", None)):  # "between the X and the Y"
+            for spoken in (rel.landmark, rel.second):  # "between the X and the Y"
                 if spoken is None:
                     continue
                 try:
