@@ -60,9 +60,6 @@ _NO = (
     rf"not (?:that|this|the same)(?: one)?{_END}|not (?:it|the one){_END}|that'?s wrong|wrong one|neither|"
     r"i (?:don'?t|do not) think so|i (?:guess|think|suppose) not|probably not|nothing like it"
 )
-RIGHT_ALONE = re.compile(
-    rf"^(?:{_FILLER}[\s,]*)*(?:on the |to the |the )?right(?: side| one)?(?:[\s,]+{_HEDGE})?$"
-)
 YES_AT_START = re.compile(rf"^(?:{_YES})\b[\s,.!;:-]*")
 NO_AT_START = re.compile(rf"^(?:{_NO})\b[\s,.!;:-]*")
 CORE_AT_START = {"yes": re.compile(rf"^(?:{_YES_CORE})\b"), "no": re.compile(rf"^(?:{_NO_CORE})\b")}
@@ -154,9 +151,12 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
     ):
         return Answer(raw, None, None, unsure=True)
 
-    if options and "right" in options and RIGHT_ALONE.match(cleaned):
-        return Answer(raw, "right", None)  # to "where relative to X?", a bare "right" is the side, not a yes
     response, rest = _yes_no(cleaned)
+    if options and response == "yes" and _description(rest) is None:
+        # a word that is both a yes and an option ("right" to "where relative to X?") is the option
+        option, option_rest = _option(cleaned, options)
+        if option is not None and _description(option_rest) is None:
+            return Answer(raw, option, None)
     if options:
         # to a question with options, "no, behind it" answers "behind", and "right side" is a place
         option, option_rest = _option(rest, options)
