@@ -215,13 +215,27 @@ class Agent:
         self._grasped = target
         self._pending = None
         expression = self.referring.describe(target).text
+        confidence = float(self.belief_vector[target])
         action = Action(
-            "grasp", f"Grasping {expression}.", target=self.scene.ids[target], args={"expression": expression}
+            "grasp",
+            self._grasp_text(expression, confidence),
+            target=self.scene.ids[target],
+            args={"expression": expression, "confidence": confidence},
         )
         self.history.append(Turn("robot", action.text))
         return action
 
     # -- internals ------------------------------------------------------------------------------------
+
+    def _grasp_text(self, expression: str, confidence: float) -> str:
+        """A sure grasp says so plainly; an unsure one says it is a try and how likely it is right, so a
+        grasp forced by the spent question budget never sounds as confident as one the belief supports."""
+        if confidence >= self.config.sure_belief:
+            return f"Grasping {expression}."
+        spent = self.config.interaction and 0 < self.config.max_questions <= len(self._asked)
+        why = "I've used up my questions and " if spent else ""
+        # the percentage is floored, so an unsure grasp never rounds up to look sure
+        return f"{why}I'm not sure; I'll try {expression} ({int(confidence * 100)}%)."
 
     def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
         """Likelihood vectors of the response and the description (``described``, parsed); AnswerError

@@ -34,6 +34,8 @@ class AgentConfig(BaseModel):
     relations: bool = True  # relational questions and relational referring expressions
     interaction: bool = True  # False: ground the instruction and grasp without asking
     max_questions: int = Field(5, ge=0)
+    # the robot calls a grasp sure at this belief; below it (budget spent, or no asking) it says it is unsure
+    sure_belief: float = Field(0.9, gt=0.0, le=1.0)
     depth: int = Field(3, ge=1, le=5)
     reward_correct: float = 10.0
     reward_wrong: float = -10.0

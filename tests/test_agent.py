@@ -171,3 +171,27 @@ def test_dialogues_ask_nothing_odd(example_scenes, scene_name, target):
         said_place |= action.question == "where"
         action = agent.answer(user.reply(action))
     assert action.target == target
+
+
+def test_a_grasp_forced_by_the_spent_budget_says_it_is_unsure(three_cups):
+    agent = seeask.Agent(three_cups, AgentConfig(max_questions=1))
+    action = agent.instruct("give me the cup")
+    assert action.kind in ("ask", "point")
+    action = agent.answer("I don't know")  # no help: three cups stay equally likely
+    assert action.kind == "grasp"
+    p = agent.belief[action.target]
+    assert p < 0.5
+    assert not action.text.startswith("Grasping")
+    assert "not sure" in action.text and f"({int(p * 100)}%)" in action.text
+    assert "used up my questions" in action.text
+    assert action.args["confidence"] == pytest.approx(p)
+
+
+def test_a_sure_grasp_sounds_sure_and_no_asking_admits_doubt(three_cups):
+    agent = seeask.Agent(three_cups)
+    action = agent.instruct("give me the blue cup")
+    while action.kind != "grasp":
+        action = agent.answer("yes" if action.target in (None, "cup-blue") else "no")
+    assert action.text.startswith("Grasping") and "not sure" not in action.text
+    reclip = seeask.Agent(three_cups, AgentConfig(interaction=False)).instruct("the cup")
+    assert reclip.text.startswith("I'm not sure; I'll try")  # doubt, but no budget to blame
