@@ -13,6 +13,7 @@ from seeask.errors import (
     InstructionError,
     ModelNotFoundError,
     SceneError,
+    SceneWarning,
     SeeAskError,
 )
 from seeask.grounding import Grounder, ground
@@ -34,6 +35,7 @@ __all__ = [
     "Scene",
     "SceneError",
     "SceneObject",
+    "SceneWarning",
     "SeeAskError",
     "ground",
     "parse_answer",

@@ -32,3 +32,7 @@ class ModelNotFoundError(SeeAskError, FileNotFoundError):
 
 class ImageError(SeeAskError, ValueError):
     """An image (photo or depth map) cannot be read, or its size does not fit what it is used with."""
+
+
+class SceneWarning(UserWarning):
+    """A scene file holds a key SeeAsk does not know: it is kept and written back, but nothing uses it."""

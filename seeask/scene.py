@@ -4,12 +4,16 @@ A scene is what the robot sees: an image size and a list of objects, each with a
 label (or a distribution over labels). Everything else (3D position, colour attributes, a description)
 is optional, so an annotated photo with ids, labels and boxes alone works end to end. Validation is
 pydantic's; every error is re-raised as a ``SceneError`` whose message names the bad field, e.g.
-``objects[1].box: x1 (300) must be greater than x0 (412)``. Unknown fields are kept and written back.
+``objects[1].box: x1 (300) must be greater than x0 (412)``. Unknown fields are kept and written back,
+with a ``SceneWarning`` naming them, so a misspelt key is never silently ignored. Files are read as people
+write them: a UTF-8 byte-order mark is fine, and the British "colour" is "color".
 """
 
 from __future__ import annotations
 
 import json
+import warnings
+from difflib import get_close_matches
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -25,7 +29,7 @@ from pydantic import (
     model_validator,
 )
 
-from seeask.errors import SceneError
+from seeask.errors import SceneError, SceneWarning
 from seeask.vocabulary import COLORS, canonical_color, color_weights
 
 
@@ -43,6 +47,31 @@ class SceneObject(BaseModel):
     """One detected or annotated object on the table."""
 
     model_config = ConfigDict(extra="allow")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _as_people_write_it(cls, data: Any) -> Any:
+        """A "bbox" is a mistake worth naming; "colour", and a colour given beside the label rather than
+        in ``attributes``, mean ``attributes.color``."""
+        if not isinstance(data, dict):
+            return data
+        if "bbox" in data and "box" not in data:
+            raise ValueError("use 'box' for the pixel box [x0, y0, x1, y1], not 'bbox'")
+        attributes = data.get("attributes", {})
+        if not isinstance(attributes, dict):
+            return data
+        data, attributes = dict(data), dict(attributes)
+        places = [(attributes, "attributes.", "color"), (attributes, "attributes.", "colour")]
+        places += [(data, "", "color"), (data, "", "colour")]
+        given = [(where, key) for where, _, key in places if key in where]
+        if len(given) > 1:
+            names = ", ".join(f"{prefix}{key}" for where, prefix, key in places if key in where)
+            raise ValueError(f"give the colour once, as attributes.color (found {names})")
+        if given:
+            where, key = given[0]
+            attributes["color"] = where.pop(key)
+            data["attributes"] = attributes
+        return data
 
     id: str = Field(min_length=1)
     box: tuple[float, float, float, float]
@@ -172,16 +201,20 @@ class Scene(BaseModel):
         if not isinstance(data, dict):
             raise SceneError(f"{source}: a scene must be a JSON object, got {type(data).__name__}")
         try:
-            return cls.model_validate(data)
+            scene = cls.model_validate(data)
         except ValidationError as exc:
             raise SceneError(f"{source}: {_describe_validation_error(exc)}") from None
+        unknown = _unknown_keys(data)
+        if unknown:
+            warnings.warn(f"{source}: kept but not used: {', '.join(unknown)}", SceneWarning, stacklevel=2)
+        return scene
 
     @classmethod
     def load(cls, path: str | Path) -> Scene:
         """Read and validate a scene JSON file."""
         path = Path(path)
         try:
-            text = path.read_text(encoding="utf-8")
+            text = path.read_text(encoding="utf-8-sig")  # a BOM (Windows editors) is fine
         except FileNotFoundError:
             raise SceneError(f"{path}: no such scene file") from None
         except (OSError, UnicodeDecodeError) as exc:
@@ -250,6 +283,32 @@ class Scene(BaseModel):
         return np.array([obj.score if obj.score is not None else 1.0 for obj in self.objects])
 
 
+# The keys of the scene format, and those SeeAsk's own tools add (simulator, renderer, perception): known,
+# so only a key nothing knows gets a SceneWarning.
+SCENE_KEYS = frozenset({"image", "objects", "world_seed", "noise", "detector", "scorer", "masks"})
+IMAGE_KEYS = frozenset({"width", "height", "path"})
+OBJECT_KEYS = frozenset(
+    {"id", "box", "label", "labels", "position", "attributes", "description", "score", "color", "colour"}
+    | {"mask_value", "visible_pixels"}
+)
+
+
+def _unknown_keys(data: dict[str, Any]) -> list[str]:
+    """Where a scene dict has keys no part of SeeAsk reads, e.g. ``objects[0].lable (did you mean
+    'label'?)``."""
+    found = [(key, "", SCENE_KEYS) for key in data]
+    if isinstance(data.get("image"), dict):
+        found += [(key, "image.", IMAGE_KEYS) for key in data["image"]]
+    for i, obj in enumerate(data.get("objects") or []):
+        found += [(key, f"objects[{i}].", OBJECT_KEYS) for key in obj]
+    out = []
+    for key, where, known in found:
+        if key not in known:
+            close = get_close_matches(str(key), sorted(known), n=1, cutoff=0.7)
+            out.append(f"{where}{key}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+    return out
+
+
 def _describe_validation_error(exc: ValidationError) -> str:
     """First pydantic error as 'objects[1].box: message', the way a person would point at it."""
     err = exc.errors()[0]
@@ -263,9 +322,9 @@ def _describe_validation_error(exc: ValidationError) -> str:
             where += f".{part}" if where else part
     message = err["msg"].removeprefix("Value error, ")
     box_field = ".box" in where or where.startswith("box")
-    if box_field and err["type"] != "value_error":
+    if err["type"] == "missing" and isinstance(err["loc"][-1], str):  # a field, not a tuple's 4th number
+        message = "this required field is missing"
+    elif box_field and err["type"] != "value_error":
         where = where.split(".box")[0] + ".box"
         message = f"must be four numbers [x0, y0, x1, y1] in pixels, got {err['input']!r}"
-    elif err["type"] == "missing":
-        message = "this required field is missing"
     return f"{where}: {message}" if where else message

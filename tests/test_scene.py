@@ -30,10 +30,12 @@ def test_round_trip_keeps_unknown_fields(tmp_path):
         ],
         "frame": "table",
     }
-    scene = Scene.from_dict(data)
+    with pytest.warns(seeask.SceneWarning, match="frame, image.camera, objects.0..grasp_pose"):
+        scene = Scene.from_dict(data)
     path = tmp_path / "s.json"
     scene.save(path)
-    again = Scene.load(path)
+    with pytest.warns(seeask.SceneWarning):
+        again = Scene.load(path)
     out = again.to_dict()
     assert out["frame"] == "table"
     assert out["image"]["camera"] == "realsense"
@@ -208,3 +210,88 @@ def test_colour_weights_are_a_distribution_over_the_13_or_nothing(text):
     weights = color_weights(text)
     assert set(weights) <= set(COLORS)
     assert not weights or abs(sum(weights.values()) - 1) < 1e-9
+
+
+OBJECTS_AS_PEOPLE_WRITE_THEM = [
+    {"id": "c1", "label": "cup", "box": [10, 10, 50, 50], "attributes": {"colour": "red"}},
+    {"id": "c2", "label": "cup", "box": [60, 10, 100, 50], "colour": "blue"},
+    {"id": "c3", "label": "cup", "box": [110, 10, 150, 50], "color": "green"},
+]
+
+
+def test_colour_is_color_wherever_it_is_written():
+    scene = Scene.from_dict({"objects": OBJECTS_AS_PEOPLE_WRITE_THEM})
+    colors = [obj.attributes["color"] for obj in scene.objects]
+    assert colors == [{"red": 1.0}, {"blue": 1.0}, {"green": 1.0}]
+    probs = seeask.ground(scene, "the blue cup")
+    assert max(probs, key=probs.get) == "c2"
+
+
+def test_a_colour_given_twice_names_both_places():
+    obj = {"id": "a", "label": "cup", "box": [1, 2, 30, 40], "colour": "red", "attributes": {"color": "blue"}}
+    found = r"objects\[0\]: give the colour once.*attributes.color, colour"
+    with pytest.raises(seeask.SceneError, match=found):
+        Scene.from_dict({"objects": [obj]})
+
+
+def test_bbox_is_told_to_be_box_without_a_dump_of_the_object():
+    obj = {"id": "a", "label": "cup", "bbox": [1, 2, 30, 40], "description": "a long description"}
+    with pytest.raises(seeask.SceneError) as info:
+        Scene.from_dict({"objects": [obj]})
+    message = str(info.value)
+    assert "objects[0]: use 'box'" in message and "not 'bbox'" in message
+    assert "long description" not in message
+
+
+def test_a_missing_box_says_missing_not_the_whole_object():
+    with pytest.raises(seeask.SceneError) as info:
+        Scene.from_dict({"objects": [{"id": "a", "label": "cup", "note": "xyz"}]})
+    assert str(info.value) == "scene: objects[0].box: this required field is missing"
+
+
+def test_unknown_keys_are_kept_and_named_in_a_warning():
+    data = {
+        "objects": [{"id": "a", "lable": "mug", "label": "cup", "box": [1, 2, 30, 40], "grasp_pose": [0, 1]}],
+        "frame": "table",
+    }
+    with pytest.warns(seeask.SceneWarning) as record:
+        scene = Scene.from_dict(data, source="s.json")
+    assert len(record) == 1
+    message = str(record[0].message)
+    assert message.startswith("s.json: kept but not used:")
+    assert "objects[0].lable (did you mean 'label'?)" in message
+    assert "objects[0].grasp_pose" in message and "frame" in message
+    assert scene.to_dict()["objects"][0]["grasp_pose"] == [0, 1]
+
+
+def test_the_formats_own_keys_and_the_tools_metadata_give_no_warning(tmp_path, recwarn):
+    from seeask.sim.render import write_rendering
+    from seeask.sim.world import generate_world
+
+    world = generate_world(3)
+    Scene.from_dict(world.scene().to_dict())
+    pytest.importorskip("pybullet")
+    _, _, json_path = write_rendering(world, tmp_path)
+    Scene.load(json_path)
+    assert not [w for w in recwarn if issubclass(w.category, seeask.SceneWarning)]
+
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.json"
+    path.write_bytes(b"\xef\xbb\xbf" + json.dumps(MINIMAL).encode("utf-8"))
+    assert Scene.load(path).ids == ["a", "b"]
+
+
+def test_a_compound_labels_head_noun_finds_it():
+    data = {
+        "objects": [
+            {"id": "coke", "label": "Coke can", "box": [10, 10, 40, 60]},
+            {"id": "mug", "label": "mug", "box": [60, 10, 100, 50]},
+            {"id": "bowl", "label": "bowl", "box": [120, 10, 180, 50]},
+        ]
+    }
+    scene = Scene.from_dict(data)
+    probs = seeask.ground(scene, "the can")
+    assert probs["coke"] > 0.9
+    action = seeask.Agent(scene).instruct("give me the can")
+    assert action.kind == "grasp" and action.target == "coke"

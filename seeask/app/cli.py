@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -395,10 +396,24 @@ def _int_list(text: str) -> list[int]:
     return values
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """SeeAsk's own warnings (a scene key nothing reads) as one ``warning:`` line, not a source location."""
+    from seeask.errors import SceneWarning
+
+    if issubclass(category, SceneWarning):
+        err_console.print(f"warning: {message}", highlight=False, soft_wrap=True, markup=False)
+    else:
+        _default_show_warning(message, category, filename, lineno, file, line)
+
+
+_default_show_warning = warnings.showwarning
+
+
 def main() -> None:
     """Entry point: click's own usage errors (a usage line, one error line, exit 2); SeeAsk errors as one
     ``error:`` line with exit status 2; never a traceback for a mistake a user can make."""
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
+    warnings.showwarning = _show_warning
     try:
         app()
     except SeeAskError as exc:
