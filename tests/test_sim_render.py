@@ -49,3 +49,49 @@ def test_render_writes_an_image_masks_and_a_loadable_scene(tmp_path):
     assert sum(v > 0 for v in visible) >= len(visible) - 1  # at most one object hidden entirely
     probs = seeask.ground(scene, f"the {scene.objects[0].name}")
     assert abs(sum(probs.values()) - 1) < 1e-9
+
+
+def cielab(rgb: np.ndarray) -> np.ndarray:
+    """sRGB (0-255) to CIELAB (D65), written out here so the check shares nothing with the renderer."""
+    c = np.asarray(rgb, dtype=float) / 255.0
+    linear = np.where(c > 0.04045, ((c + 0.055) / 1.055) ** 2.4, c / 12.92)
+    xyz = linear @ np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722], [0.0193, 0.1192, 0.9505]]).T
+    xyz /= np.array([0.95047, 1.0, 1.08883])
+    f = np.where(xyz > 0.008856, np.cbrt(xyz), 7.787 * xyz + 16 / 116)
+    return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]), 200 * (f[..., 1] - f[..., 2])], -1)
+
+
+# worlds holding every category drawn without a YCB mesh: wine glass, carrot, donut, vase, clock, teddy
+# bear, computer mouse, toy car
+SHAPED_WORLDS = (2, 5, 8, 15)
+
+
+def test_every_rendered_object_wears_its_declared_colour():
+    prototypes = cielab(np.array([COLOR_RGB[c] for c in COLORS]))
+    checked, nearest = 0, []
+    for seed in SHAPED_WORLDS:
+        world = generate_world(seed)
+        frame = render(world)
+        for obj in world.objects:
+            mask = frame.masks[obj.id]
+            if mask.sum() < 100:  # mostly hidden
+                continue
+            lab = cielab(frame.rgb[mask])
+            lit = np.median(lab[lab[:, 0] >= np.percentile(lab[:, 0], 75)], axis=0)  # its lit side
+            distance = np.linalg.norm(prototypes - lit, axis=1)
+            assert distance[COLORS.index(obj.color)] < 15, (seed, obj.id, obj.color, lit.round())
+            nearest.append(COLORS[int(np.argmin(distance))] == obj.color)
+            checked += 1
+    assert checked >= 30
+    assert np.mean(nearest) >= 0.9  # white may read as silver on its shaded side
+
+
+def test_a_carrot_is_drawn_long_and_thin_not_as_a_disc():
+    world = generate_world(8)
+    frame = render(world)
+    carrots = [o for o in world.objects if o.category.name == "carrot"]
+    assert carrots
+    for obj in carrots:
+        ys, xs = np.nonzero(frame.masks[obj.id])
+        spread = np.linalg.eigvalsh(np.cov(np.stack([xs, ys]).astype(float)))
+        assert np.sqrt(spread[1] / spread[0]) > 4, obj.id  # a disc or a ball is about 1
