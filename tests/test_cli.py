@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 
 import pytest
 from tests_helpers import EXAMPLES
@@ -202,3 +203,102 @@ def test_error_messages_keep_their_brackets(tmp_path):
     done = run_process("ground", write(tmp_path, json.dumps(bad)), "the cup")
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert "[x0, y0, x1, y1]" in done.stderr, done.stderr
+
+
+def test_ctrl_c_in_a_benchmark_is_one_line_and_exit_130(tmp_path):
+    """Ctrl-C typed on a terminal while the worker pool runs: one line, status 130, no worker tracebacks
+    and no "leaked semaphore" warnings from a pool that was not shut down."""
+    pexpect = pytest.importorskip("pexpect")
+    child = pexpect.spawn(
+        sys.executable,
+        ["-m", "seeask.app.cli", "bench", "--episodes", "200", "--methods", "SeeAsk", "--out", str(tmp_path)],
+        encoding="utf-8",
+        codec_errors="replace",
+        timeout=240,
+        dimensions=(40, 200),
+    )
+    child.expect_exact("episode runs, roughly")  # the estimate comes before the long run
+    child.expect_exact("episodes/s")  # the progress bar: the pool is starting
+    time.sleep(3)
+    child.sendintr()
+    child.expect(pexpect.EOF)
+    child.close()
+    output = child.before
+    assert child.exitstatus == 130, output[-2000:]
+    assert "interrupted" in output
+    assert "leaked" not in output and "Traceback" not in output and "Aborted" not in output
+    assert not (tmp_path / "summary.json").exists()
+
+
+def test_bench_robustness_says_how_long_before_it_starts(monkeypatch, capsys, tmp_path):
+    import seeask.app.bench_sim as bench_sim
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(bench_sim, "run_benchmark", interrupted)
+    args = ("bench", "robustness", "--episodes", "4", "--rates", "0,0.1,0.2", "--out", str(tmp_path))
+    code, out, err = run_main(monkeypatch, capsys, *args)
+    assert "3 error rates x 4 episodes x 3 methods: 36 episode runs, roughly" in out
+    assert code == 130 and err.strip() == "interrupted: no results written"
+    assert not (tmp_path / "robustness.md").exists()
+
+
+def test_bench_planner_defaults_are_the_docs_table(monkeypatch, capsys, tmp_path):
+    import re
+    from pathlib import Path
+
+    import seeask.app.bench_planner as bench_planner
+
+    header = (Path(__file__).parent.parent / "docs" / "planner-table.md").read_text().splitlines()[0]
+    documented = re.search(r"--sizes (\S+) --decisions (\d+) --exact-sizes (\S+)", header).groups()
+    seen = {}
+
+    def fake(sizes, decisions, exact_sizes, seed, console):
+        seen.update(sizes=sizes, decisions=decisions, exact_sizes=exact_sizes)
+        return "report\n"
+
+    monkeypatch.setattr(bench_planner, "run_planner_benchmark", fake)
+    monkeypatch.chdir(tmp_path)
+    code, _, _ = run_main(monkeypatch, capsys, "bench", "planner")
+    assert code == 0
+    assert ",".join(map(str, seen["sizes"])) == documented[0] and str(seen["decisions"]) == documented[1]
+    assert ",".join(map(str, seen["exact_sizes"])) == documented[2]
+    assert (tmp_path / "bench-out" / "planner.md").read_text() == "report\n"  # not over a tracked doc
+
+
+def test_show_belief_is_a_compact_bar_chart_of_the_likeliest():
+    typed = "give me the cup\nthe blue one\nquit\n"
+    proc = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "chat", THREE_CUPS, "--show-belief"],
+        input=typed,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = [line.split(": ", 1)[-1] for line in proc.stdout.splitlines()]  # without the input prompts
+    charts = [line for line in lines if "█" in line or "░" in line]
+    first, after = charts[:3], charts[3:]
+    assert sorted(line.split()[0] for line in first) == ["cup-blue", "cup-green", "cup-red"]
+    assert all(line.rstrip().endswith("33%") for line in first)  # three cups, a third each
+    assert after[0].split()[0] == "cup-blue" and after[0].rstrip().endswith("%")
+    assert int(after[0].rstrip()[-3:-1]) > 80  # "the blue one" moved the belief onto the blue cup
+    assert "3 more" in proc.stdout and "{" not in proc.stdout  # a summary line, never a dict
+
+
+def test_the_chart_of_a_big_scene_stays_a_few_lines():
+    from rich.console import Console
+
+    from seeask.app.show import CHART_TOP, belief_chart
+    from seeask.sim.random_scenes import random_scene
+
+    scene = random_scene(30, 1)
+    probs = dict.fromkeys(scene.ids, 0.5 / 29)
+    probs[scene.ids[7]] = 0.5
+    console = Console(width=100, record=True)
+    console.print(belief_chart(scene, probs))
+    lines = console.export_text().strip().splitlines()
+    assert len(lines) == CHART_TOP + 1
+    assert lines[0].split()[0] == scene.ids[7] and lines[0].endswith("50%")
+    assert lines[-1].split()[:2] == ["25", "more"]

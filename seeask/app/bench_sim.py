@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -17,6 +18,20 @@ from seeask.sim.methods import BY_NAME, METHODS, Method
 from seeask.sim.metrics import summarise
 from seeask.sim.perception import NOISE_LEVELS
 from seeask.sim.protocol import protocol_episodes
+
+# One episode of one method on one idle core, from docs/results/summary.json (1000 episodes x 10 methods in
+# 316 s on 2 workers); starting the workers (torch, spaCy, MiniLM) adds about this much per pool
+SECONDS_PER_EPISODE_RUN = 0.065
+POOL_START_SECONDS = 20.0
+
+
+def estimate(runs: int, workers: int, pools: int = 1) -> str:
+    """A rough duration of ``runs`` episode runs, said before a long benchmark starts."""
+    cores = max(1, min(workers, os.cpu_count() or 1))
+    seconds = runs * SECONDS_PER_EPISODE_RUN / cores + pools * POOL_START_SECONDS
+    rough = f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
+    busy = "longer on a busy machine; Ctrl-C stops it"
+    return f"{runs} episode runs, roughly {rough} on {cores} idle cores ({busy})"
 
 
 def parse_methods(text: str | None) -> list[Method]:
@@ -72,6 +87,8 @@ def run_paper(
 ) -> None:
     chosen = parse_methods(methods)
     specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
+    runs = len(specs) * len(chosen)
+    console.print(f"{len(specs)} episodes x {len(chosen)} methods: {estimate(runs, workers)}")
     start = time.perf_counter()
     results = run_benchmark(
         specs, chosen, check_noise(noise), user_error, workers=workers, console=console, label=protocol
@@ -118,6 +135,11 @@ def run_robustness(
 ) -> None:
     chosen = parse_methods(methods or "Greedy Asking,Open Attr-POMDP,SeeAsk")
     specs = protocol_episodes(protocol, seed, episodes)
+    runs = len(rates) * len(specs) * len(chosen)
+    console.print(
+        f"{len(rates)} error rates x {len(specs)} episodes x {len(chosen)} methods: "
+        f"{estimate(runs, workers, pools=len(rates))}"
+    )
     rows: dict[str, dict[float, dict]] = {m.name: {} for m in chosen}
     for rate in rates:
         results = run_benchmark(

@@ -10,6 +10,7 @@ import json
 import os
 import sys
 import warnings
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -148,7 +149,9 @@ def chat(
     viewpoint: ViewpointOpt = "robot",
     max_questions: Annotated[int, typer.Option(min=0, help="Most questions before grasping.")] = 5,
     pointing: Annotated[bool, typer.Option(help="Allow pointing at an object.")] = True,
-    show_belief: Annotated[bool, typer.Option(help="Print the belief after every turn.")] = False,
+    show_belief: Annotated[
+        bool, typer.Option(help="Show the belief after every turn as a bar chart of the likeliest objects.")
+    ] = False,
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
@@ -210,7 +213,7 @@ class _ChatSession:
 
     def dialogue(self) -> None:
         """One instruction, the questions and answers, and the grasp."""
-        from seeask.app.show import belief_table
+        from seeask.app.show import belief_chart
 
         action = None
         while action is None:
@@ -227,7 +230,7 @@ class _ChatSession:
                 err_console.print(str(exc), style="yellow", soft_wrap=True, markup=False)
         while True:
             if self.show_belief:
-                console.print(belief_table(self.scene, self.agent.belief))
+                console.print(belief_chart(self.scene, self.agent.belief))
             if action.kind == "grasp":
                 console.print(f"[bold green]Robot:[/] {action.text}  [dim](grasped {action.target})[/]")
                 console.print("[dim]Say another instruction, or quit.[/]")
@@ -338,9 +341,10 @@ def bench(
         raise SeeAskError("--episodes must be at least 1")
     from seeask.app.bench_sim import run_paper
 
-    run_paper(
-        protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users
-    )
+    with _stopped_by_ctrl_c():
+        run_paper(
+            protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users
+        )
 
 
 @bench_app.command("robustness")
@@ -363,7 +367,8 @@ def bench_robustness(
         raise SeeAskError(f"--rates must be comma-separated numbers, got {rates!r}") from None
     if not values or any(not 0 <= r < 0.5 for r in values):
         raise SeeAskError("--rates must lie in [0, 0.5)")
-    run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
+    with _stopped_by_ctrl_c():
+        run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
 
 
 @bench_app.command("planner")
@@ -372,18 +377,30 @@ def bench_planner(
     decisions: Annotated[int, typer.Option(help="Timed decisions per size (median reported).")] = 20,
     exact_sizes: Annotated[
         str, typer.Option(help="Sizes at which beam search is compared to exact.")
-    ] = "4,5,6",
+    ] = "4,6,8,10",
     seed: int = 0,
-    out: Annotated[Path | None, typer.Option(help="Write the Markdown report here.")] = None,
+    out: Annotated[Path, typer.Option(help="Write the Markdown report here.")] = Path("bench-out/planner.md"),
 ) -> None:
-    """Median decision time of the depth-3 planner, and beam search against exact search."""
+    """Median decision time of the depth-3 planner, and beam search against exact search (the defaults
+    are the sizes of docs/planner-table.md)."""
     from seeask.app.bench_planner import run_planner_benchmark
 
-    report = run_planner_benchmark(_int_list(sizes), decisions, _int_list(exact_sizes), seed, console)
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(report, encoding="utf-8")
-        console.print(f"wrote {out}")
+    with _stopped_by_ctrl_c():
+        report = run_planner_benchmark(_int_list(sizes), decisions, _int_list(exact_sizes), seed, console)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(report, encoding="utf-8")
+    console.print(f"wrote {out}")
+
+
+@contextmanager
+def _stopped_by_ctrl_c():
+    """Ctrl-C ends a benchmark with one line and exit status 130 (the shell's code for SIGINT), not
+    click's "Aborted!"; the worker pool has been shut down by then (seeask.sim.benchmark)."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        err_console.print("interrupted: no results written", highlight=False, markup=False)
+        raise typer.Exit(130) from None
 
 
 def _int_list(text: str) -> list[int]:

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from collections import Counter
 
+from rich.markup import escape
 from rich.table import Table
 
 from seeask.scene import Scene
 
 BAR_WIDTH = 24
+CHART_TOP = 5  # the chat's belief chart shows the most likely few; the rest are summed in one line
+CHART_FLOOR = 0.01  # objects less likely than this are left to the summary line even among the top few
 
 
 def scene_summary(scene: Scene) -> str:
@@ -31,3 +34,27 @@ def belief_table(scene: Scene, probs: dict[str, float], title: str = "belief") -
         bar = "█" * round(p * BAR_WIDTH)
         table.add_row(obj.id, obj.name, color_text, f"{p:.3f}", f"[green]{bar}[/]")
     return table
+
+
+def belief_chart(scene: Scene, probs: dict[str, float], top: int = CHART_TOP) -> Table:
+    """The belief as a compact bar chart, most likely first: id, what it is, a bar, a percentage. Only
+    the first ``top`` objects at CHART_FLOOR or above get a bar; the rest are one summary line, so a
+    30-object scene stays a few lines."""
+    chart = Table.grid(padding=(0, 1))
+    for _ in range(3):
+        chart.add_column()
+    chart.add_column(justify="right")
+    ranked = sorted(scene.objects, key=lambda obj: -probs[obj.id])
+    shown = [obj for k, obj in enumerate(ranked[:top]) if k == 0 or probs[obj.id] >= CHART_FLOOR]
+    for obj in shown:
+        p = probs[obj.id]
+        filled = round(p * BAR_WIDTH)
+        color = obj.attributes.get("color")
+        what = f"{max(color, key=color.get)} {obj.name}" if isinstance(color, dict) else obj.name
+        bar = f"[green]{'█' * filled}[/][dim]{'░' * (BAR_WIDTH - filled)}[/]"
+        chart.add_row(escape(obj.id), escape(what), bar, f"{p:.0%}")
+    rest = ranked[len(shown) :]
+    if rest:
+        others = sum(probs[obj.id] for obj in rest)
+        chart.add_row("", f"[dim]{len(rest)} more[/]", "", f"[dim]{others:.0%}[/]")
+    return chart

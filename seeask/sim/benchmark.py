@@ -13,10 +13,11 @@ import csv
 import json
 import os
 import platform
+import signal
 import time
 from collections import Counter, defaultdict
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -48,6 +49,9 @@ AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's fir
 
 
 def _worker_init() -> None:
+    # Ctrl-C reaches the whole process group; the parent alone handles it and stops the workers, so no
+    # worker prints a traceback or dies holding the pool's locks ("leaked semaphore" at exit)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ.setdefault("OMP_NUM_THREADS", "1")  # two workers on two cores: no thread oversubscription
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     import torch
@@ -99,12 +103,13 @@ def run_benchmark(
             for spec in specs:
                 done(_run_spec(spec, names, noise, user_error, max_questions))
         else:
-            with ProcessPoolExecutor(
-                workers, mp_context=get_context("spawn"), initializer=_worker_init
-            ) as pool:
-                futures = [pool.submit(_run_spec, s, names, noise, user_error, max_questions) for s in specs]
-                for future in as_completed(futures):
-                    done(future.result())
+            run = partial(
+                _run_spec, method_names=names, noise=noise, user_error=user_error, max_questions=max_questions
+            )
+            # leaving the block (finished, failed or interrupted) terminates and joins the workers
+            with get_context("spawn").Pool(workers, initializer=_worker_init) as pool:
+                for rs in pool.imap_unordered(run, specs):
+                    done(rs)
     for rs in results.values():
         rs.sort(key=lambda r: (r.seed, r.index))
     return dict(results)
