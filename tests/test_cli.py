@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import time
@@ -302,3 +303,56 @@ def test_the_chart_of_a_big_scene_stays_a_few_lines():
     assert len(lines) == CHART_TOP + 1
     assert lines[0].split()[0] == scene.ids[7] and lines[0].endswith("50%")
     assert lines[-1].split()[:2] == ["25", "more"]
+
+
+ANSI = re.compile(r"\x1b\[[0-9;?]*[A-Za-z]")
+
+
+def robot_says(child) -> str:
+    """The robot's next line on the terminal, without Rich's colour codes."""
+    child.expect(r"Robot:(?:\x1b\[[0-9;]*m)* (.+?)\r\n")
+    return ANSI.sub("", child.match.group(1)).strip()
+
+
+def test_chat_on_a_pty_repeats_on_which_one_and_admits_a_forced_guess():
+    """As a person types it: "which one?" gets the question again (the belief stays at a third per cup,
+    nothing else is pointed at); with the one question spent on an unhelpful answer, the grasp says it
+    is a guess, with its odds, never "Grasping ..."."""
+    pexpect = pytest.importorskip("pexpect")
+    child = pexpect.spawn(
+        sys.executable,
+        ["-m", "seeask.app.cli", "chat", THREE_CUPS, "--max-questions", "1", "--show-belief"],
+        encoding="utf-8",
+        timeout=180,
+        dimensions=(40, 160),
+    )
+    child.expect_exact("You (instruction): ")
+    child.sendline("give me the cup")
+    question = robot_says(child)
+    child.expect_exact("You: ")
+    child.sendline("which one?")
+    again = robot_says(child)
+    chart = child.before
+    child.expect_exact("You: ")
+    child.sendline("I have no idea")
+    grasp = robot_says(child)
+    child.expect_exact("You (instruction): ")
+    child.sendline("quit")
+    child.expect_exact("Goodbye.")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert question.endswith("?") and again.endswith("?") and "pointing" not in question + again
+    assert question.split(":")[0].rstrip("?") in again  # the same question, said more explicitly
+    assert chart.count("33%") == 3  # "which one?" moved nothing
+    assert "I've used up my questions and I'm not sure; I'll try the" in grasp and "(33%)" in grasp
+    assert "Grasping" not in grasp and "Traceback" not in child.before
+
+
+def test_an_unknown_scene_key_is_one_warning_line(tmp_path):
+    obj = {"id": "a", "label": "cup", "box": [1, 2, 30, 40], "colr": "red"}
+    done = run_process("ground", write(tmp_path, json.dumps({"objects": [obj]})), "the cup", "--json")
+    assert done.returncode == 0 and json.loads(done.stdout) == {"a": 1.0}
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1, done.stderr
+    assert lines[0].startswith("warning: ") and "objects[0].colr (did you mean 'color'?)" in lines[0]

@@ -16,6 +16,7 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from seeask.errors import SeeAskError
 
@@ -232,11 +233,13 @@ class _ChatSession:
             if self.show_belief:
                 console.print(belief_chart(self.scene, self.agent.belief))
             if action.kind == "grasp":
-                console.print(f"[bold green]Robot:[/] {action.text}  [dim](grasped {action.target})[/]")
+                sure = action.args["confidence"] >= self.config.sure_belief  # else a try, shown in yellow
+                speaker = "[bold green]Robot:[/]" if sure else "[bold yellow]Robot:[/]"
+                console.print(f"{speaker} {escape(action.text)}  [dim](grasped {action.target})[/]")
                 console.print("[dim]Say another instruction, or quit.[/]")
                 return
             pointed = f"  [dim](pointing at {action.target})[/]" if action.kind == "point" else ""
-            console.print(f"[bold cyan]Robot:[/] {action.text}{pointed}")
+            console.print(f"[bold cyan]Robot:[/] {escape(action.text)}{pointed}")
             while True:
                 reply = _read("You: ")
                 try:
