@@ -10,6 +10,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
+import numpy as np
 import pytest
 from live_server import live_server
 from truthful_user import TruthfulUser
@@ -313,3 +314,61 @@ def test_the_page_draws_the_table_before_any_request(server):
         )
         browser.close()
     assert pixel[2] > 200 and pixel[0] < 60, pixel
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
+def test_the_page_draws_each_kind_of_object_as_it_looks(server):
+    """Without a photo the page draws objects itself: a carrot tapers to a tip, a wine glass stands on a
+    thin stem, an apple is round, a donut has a hole, a book fills its box; each in its own colour."""
+    from playwright.sync_api import sync_playwright
+
+    objects = [
+        {"id": "carrot", "label": "carrot", "box": [40, 40, 240, 80], "color": "orange"},
+        {"id": "glass", "label": "wine glass", "box": [300, 40, 380, 200], "color": "red"},
+        {"id": "apple", "label": "apple", "box": [440, 40, 540, 140], "color": "green"},
+        {"id": "donut", "label": "donut", "box": [40, 260, 160, 380], "color": "pink"},
+        {"id": "book", "label": "book", "box": [240, 260, 360, 400], "color": "blue"},
+        {"id": "coke", "label": "Coke can", "box": [440, 260, 500, 400], "color": "red"},
+    ]
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox", "--disable-gpu"]
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.route("**/api/**", lambda route: None)  # only the page's own drawing
+        page.goto(f"{server}/?scene=three_cups", wait_until="domcontentloaded")
+        pixels = page.evaluate(
+            """(objects) => {
+                session = {image: null, objects: objects}; draw();
+                const c = document.getElementById('canvas').getContext('2d');
+                const out = {};
+                for (const o of objects) {
+                    const [x0, y0, x1, y1] = o.box;
+                    out[o.id] = Array.from(c.getImageData(x0, y0, x1 - x0, y1 - y0).data);
+                }
+                return out;
+            }""",
+            objects,
+        )
+        browser.close()
+    css = {"orange": (255, 165, 0), "red": (255, 0, 0), "green": (0, 128, 0), "pink": (255, 192, 203)}
+    css["blue"] = (0, 0, 255)
+    for obj in objects:
+        x0, y0, x1, y1 = obj["box"]
+        rgba = np.array(pixels[obj["id"]], dtype=float).reshape(y1 - y0, x1 - x0, 4)[:, :, :3]
+        own = np.linalg.norm(rgba - np.array(css[obj["color"]]), axis=2)
+        table = np.linalg.norm(rgba - np.array((0xD8, 0xCB, 0xB3)), axis=2)  # the page's table colour
+        painted = (own < 60) & (own < table)  # its own colour, not the table's
+        obj["painted"] = painted
+        assert painted.mean() > 0.15, obj["id"]
+    carrot = objects[0]["painted"]
+    assert carrot[:, 20].mean() > 0.7 and carrot[:, -15].mean() < 0.35  # thick top, thin tip
+    glass = objects[1]["painted"]
+    assert glass[30].mean() > 0.6 and glass[120].mean() < 0.25  # a wide bowl on a narrow stem
+    apple = objects[2]["painted"]
+    assert apple[50, 50] and not apple[4, 4] and not apple[-5, -5]  # round: its box's corners are table
+    donut = objects[3]["painted"]
+    assert not donut[60, 60] and donut[60, 10]  # a hole in the middle of a ring
+    assert objects[4]["painted"].mean() > 0.8  # a book is a slab
+    coke = objects[5]["painted"]  # a can by its head noun: straight sides, not a round fruit
+    assert coke[70, 3] and coke[70, -4]
