@@ -8,7 +8,8 @@
 ``instruct`` grounds the instruction into a belief over objects and plans; ``answer`` parses the reply to
 the pending question, updates the belief from its response and its description, and plans again. Every
 Action carries structured fields (question type, target, args) so a program can answer without reading
-the text, and the belief is always available as {object_id: probability}.
+the text, and the belief is always available as {object_id: probability}. A grasp below
+``AgentConfig.sure_belief`` says it is a guess, with its odds ("I'm not sure; I'll try the red cup (33%).").
 """
 
 from __future__ import annotations

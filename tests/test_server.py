@@ -56,6 +56,19 @@ def test_a_dialogue_over_http(client):
     assert client.get(f"/api/sessions/{sid}").status_code == 404
 
 
+def test_a_grasp_after_unhelpful_answers_admits_it_is_a_guess_over_http(client):
+    sid = new_session(client, example="three_cups")["session_id"]
+    step = client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"}).json()
+    asked = 0
+    while not step["finished"]:
+        asked += 1
+        step = client.post(f"/api/sessions/{sid}/answer", json={"text": "I don't know"}).json()
+    action = step["action"]
+    assert asked == 5 and action["kind"] == "grasp"
+    assert action["text"].startswith("I've used up my questions and I'm not sure; I'll try the")
+    assert action["text"].endswith("(33%).") and action["args"]["confidence"] < 0.34
+
+
 def test_a_scene_json_and_a_generated_world(client):
     scene = json.loads((EXAMPLES / "mugs_and_bowls.json").read_text())
     scene["image"] = {"width": 640, "height": 480, "path": "/etc/passwd"}
