@@ -64,6 +64,7 @@ class Agent:
         self._confirmed: int | None = None  # object the user said yes to when asked or pointed at
         self._said = Said()  # what the user said of the target: questions it answers are not asked
         self.last_plan: Plan | None = None
+        self.last_answer: Answer | None = None  # the last answer as parsed, for dialogue logs
 
     # -- the scene's decision model, built once ---------------------------------------------------------
 
@@ -184,6 +185,7 @@ class Agent:
         question = self._pending
         options = None if question.outcomes == YES_NO else question.outcomes
         parsed = parse_answer(text, options)
+        self.last_answer = parsed
         if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
             return parsed

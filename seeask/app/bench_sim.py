@@ -69,12 +69,20 @@ def run_paper(
     console: Console,
     kinds: str | None = None,
     users: str | None = None,
+    log: Path | None = None,
 ) -> None:
     chosen = parse_methods(methods)
     specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
     start = time.perf_counter()
     results = run_benchmark(
-        specs, chosen, check_noise(noise), user_error, workers=workers, console=console, label=protocol
+        specs,
+        chosen,
+        check_noise(noise),
+        user_error,
+        workers=workers,
+        console=console,
+        label=protocol,
+        log=log is not None,
     )
     elapsed = time.perf_counter() - start
     summaries = [summarise(m.name, results[m.name]) for m in chosen]
@@ -103,6 +111,11 @@ def run_paper(
     console.print(f"{len(specs)} episodes x {len(chosen)} methods in {elapsed:.0f} s ({rate:.2f} episodes/s)")
     for path in write_outputs(out, results, summaries, command_line(), meta):
         console.print(f"wrote {path}")
+    if log is not None:
+        lines = [r.dialogue for rs in results.values() for r in rs if r.dialogue is not None]
+        log.parent.mkdir(parents=True, exist_ok=True)
+        log.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
+        console.print(f"wrote {len(lines)} dialogues to {log}")
 
 
 def run_robustness(

@@ -30,6 +30,8 @@ bench_app = typer.Typer(
 app.add_typer(bench_app, name="bench")
 sim_app = typer.Typer(no_args_is_help=True, help="The simulated tabletop world.")
 app.add_typer(sim_app, name="sim")
+sessions_app = typer.Typer(no_args_is_help=True, help="The HTTP API's stored sessions.")
+app.add_typer(sessions_app, name="sessions")
 
 console = Console(width=max(Console().width, 130))  # benchmark tables stay readable in logs and CI
 err_console = Console(stderr=True)
@@ -49,6 +51,12 @@ DetectorOpt = Annotated[
 ClipOpt = Annotated[str | None, typer.Option(help="CLIP id or folder (default $SEEASK_CLIP or ViT-B/32).")]
 DeviceOpt = Annotated[str, typer.Option(help="cpu, cuda or auto.")]
 ThresholdOpt = Annotated[float, typer.Option(help="Detection score threshold.")]
+StoreOpt = Annotated[
+    str, typer.Option(help="Session store: sqlite (a file in --data-dir), memory, redis://...")
+]
+DataDirOpt = Annotated[
+    Path | None, typer.Option(help="Folder of the SQLite session store (default: the per-user data folder).")
+]
 
 
 def _perceive(
@@ -247,14 +255,46 @@ class _ChatSession:
 def demo(
     host: Annotated[str, typer.Option(help="Address to listen on (loopback by default).")] = "127.0.0.1",
     port: Annotated[int, typer.Option(help="Port.")] = 8000,
+    workers: Annotated[int, typer.Option(help="Worker processes, all serving the same sessions.")] = 1,
+    store: StoreOpt = "sqlite",
+    data_dir: DataDirOpt = None,
 ) -> None:
     """Start the web demo and the HTTP API on http://127.0.0.1:8000 (Ctrl-C stops it)."""
-    import uvicorn
-
-    from seeask.app.server import create_app
+    from seeask.app.workers import serve
 
     console.print(f"SeeAsk demo on http://{host}:{port}/  (API: http://{host}:{port}/openapi.json)")
-    uvicorn.run(create_app(), host=host, port=port, log_level="warning")
+    serve(host, port, workers, store, data_dir)
+
+
+@sessions_app.command("export")
+def sessions_export(
+    out: Annotated[Path, typer.Option(help="The JSONL file to write (one dialogue a line).")],
+    store: StoreOpt = "sqlite",
+    data_dir: DataDirOpt = None,
+) -> None:
+    """Write every live session's dialogues as JSONL (schema seeask.dialogue/1, docs/sessions.md)."""
+    from seeask.app.sessions import open_store
+    from seeask.dialogue_log import write_jsonl
+
+    sessions = open_store(store, data_dir).all()
+    n = write_jsonl(out, (d for s in sessions for d in s.dialogues()))
+    console.print(f"wrote {n} dialogues of {len(sessions)} sessions to {out}")
+
+
+@app.command()
+def replay(
+    log: Annotated[Path, typer.Argument(help="A JSONL dialogue log (sessions export, bench --log).")],
+    config: Annotated[
+        str | None, typer.Option(help="AgentConfig fields to change, as JSON or a JSON file.")
+    ] = None,
+    method: Annotated[str | None, typer.Option(help="Replay as this benchmark method instead.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+) -> None:
+    """Re-run logged dialogues' user words under another config; report where the decisions differ."""
+    from seeask.app.replay import config_changes, print_report, replay_log
+
+    total, found = replay_log(log, config_changes(config, method))
+    print_report(total, found, console, as_json)
 
 
 @sim_app.command("render")
@@ -329,6 +369,9 @@ def bench(
     workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
     seed: int = 0,
     out: Annotated[Path, typer.Option(help="Folder for CSV, JSON, Markdown and plots.")] = Path("bench-out"),
+    log: Annotated[
+        Path | None, typer.Option(help="Also write every dialogue here as JSONL (docs/sessions.md).")
+    ] = None,
 ) -> None:
     """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
     if ctx.invoked_subcommand is not None:
@@ -338,7 +381,7 @@ def bench(
     from seeask.app.bench_sim import run_paper
 
     run_paper(
-        protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users
+        protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users, log
     )
 
 

@@ -6,6 +6,7 @@
     POST /api/sessions/{id}/answer     {"text": "no, the one behind it"}    -> {"action": ..., "belief": ...}
     GET  /api/sessions/{id}            the scene, belief, last action and dialogue
     GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
+    GET  /api/sessions/{id}/transcript the session as data: scene, config, turns (seeask.dialogue_log)
     DELETE /api/sessions/{id}
 
 Actions have the shape of the Python ``Action`` (kind, text, question, target, args); objects come both
@@ -13,7 +14,10 @@ as SeeAsk boxes and as ROS 2 ``vision_msgs/Detection2D`` (centre and size in pix
 body of at most 20 MB (the image), texts of at most 2 kB, scenes of at most 60 objects; no file-system
 path is ever taken from a request (a scene's ``image.path`` is dropped, examples are chosen by name).
 Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such session), 413 (too large),
-429 (too many sessions) or 503 (perception weights missing). OpenAPI at /openapi.json.
+409 (a turn lost too many races), 422 (an Idempotency-Key reused for another request), 429 (too many
+sessions) or 503 (perception weights missing). Instruct and answer take an optional ``Idempotency-Key``
+header: a retried request with the same key is applied once and gets the first reply. OpenAPI at
+/openapi.json.
 """
 
 from __future__ import annotations
@@ -24,13 +28,21 @@ import threading
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from fastapi import FastAPI, File, Request, UploadFile
+from fastapi import FastAPI, File, Header, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
 
 from seeask.agent import Action, Agent
-from seeask.app.sessions import Session, SessionNotFound, SessionStore, TooManySessions
+from seeask.app.sessions import (
+    IdempotencyConflict,
+    Session,
+    SessionBusy,
+    SessionNotFound,
+    SessionStore,
+    Step,
+    TooManySessions,
+)
 from seeask.errors import ModelNotFoundError, SeeAskError
 from seeask.scene import Scene
 
@@ -126,8 +138,23 @@ class StepOut(BaseModel):
     finished: bool
 
 
+class TranscriptOut(BaseModel):
+    session_id: str
+    source: str
+    scene: dict[str, Any]
+    config: dict[str, Any]
+    turns: list[dict[str, Any]]
+    dialogues: list[dict[str, Any]]  # the turns split per instruction, in the JSONL schema
+
+
 class ExamplesOut(BaseModel):
     examples: list[str]
+
+
+IdempotencyKey = Annotated[
+    str | None,
+    Header(max_length=200, description="a client's id for this turn: a retry with it is applied once"),
+]
 
 
 # -- the app ----------------------------------------------------------------------------------------
@@ -162,6 +189,14 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
     async def _no_session(_, exc: SessionNotFound):
         return _error(404, "no such session (it may have expired); create one with POST /api/sessions")
 
+    @app.exception_handler(IdempotencyConflict)
+    async def _key_reused(_, exc: IdempotencyConflict):
+        return _error(422, str(exc))
+
+    @app.exception_handler(SessionBusy)
+    async def _busy(_, exc: SessionBusy):
+        return _error(409, str(exc))
+
     @app.exception_handler(TooManySessions)
     async def _too_many(_, exc: TooManySessions):
         return _error(429, str(exc))
@@ -195,7 +230,7 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
             scene, image, source = _generated(body.seed)
         if len(scene) > MAX_OBJECTS:
             raise SeeAskError(f"a scene may have at most {MAX_OBJECTS} objects, this one has {len(scene)}")
-        session = app.state.store.create(Agent(scene), image, source)
+        session = app.state.store.create(scene, image, source)
         return _session_out(session)
 
     @app.post("/api/sessions/photo", response_model=SessionOut, status_code=201)
@@ -215,8 +250,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
             perception = app.state.perceiver.perceive(picture)
         buffer = io.BytesIO()
         picture.save(buffer, format="PNG")
-        agent = Agent(perception.scene, scorer=perception.scorer)
-        return _session_out(app.state.store.create(agent, buffer.getvalue(), "photo"))
+        # the stored scene is the perception result (labels, scores, CLIP colours): any worker rebuilds it
+        return _session_out(app.state.store.create(perception.scene, buffer.getvalue(), "photo"))
 
     @app.get("/api/sessions/{session_id}", response_model=SessionOut)
     def get_session(session_id: str) -> SessionOut:
@@ -224,10 +259,22 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
 
     @app.get("/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}})
     def get_image(session_id: str):
-        session = app.state.store.get(session_id)
-        if session.image_png is None:
+        image = app.state.store.image(session_id)
+        if image is None:
             return _error(404, "this session's scene has no image")
-        return Response(session.image_png, media_type="image/png")
+        return Response(image, media_type="image/png")
+
+    @app.get("/api/sessions/{session_id}/transcript", response_model=TranscriptOut)
+    def get_transcript(session_id: str) -> TranscriptOut:
+        data = app.state.store.transcript(session_id)
+        return TranscriptOut(
+            session_id=data.id,
+            source=data.source,
+            scene=data.scene,
+            config=data.config,
+            turns=[t.model_dump(mode="json") for t in data.turns],
+            dialogues=[d.model_dump(mode="json", by_alias=True) for d in data.dialogues()],
+        )
 
     @app.delete("/api/sessions/{session_id}", status_code=204)
     def delete_session(session_id: str) -> Response:
@@ -235,18 +282,12 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return Response(status_code=204)
 
     @app.post("/api/sessions/{session_id}/instruct", response_model=StepOut)
-    def instruct(session_id: str, body: TextIn) -> StepOut:
-        session = app.state.store.get(session_id)
-        with session.lock:
-            session.last_action = session.agent.instruct(body.text)
-            return _step_out(session)
+    def instruct(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
+        return _step_out(app.state.store.step(session_id, "instruct", body.text, idempotency_key))
 
     @app.post("/api/sessions/{session_id}/answer", response_model=StepOut)
-    def answer(session_id: str, body: TextIn) -> StepOut:
-        session = app.state.store.get(session_id)
-        with session.lock:
-            session.last_action = session.agent.answer(body.text)
-            return _step_out(session)
+    def answer(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
+        return _step_out(app.state.store.step(session_id, "answer", body.text, idempotency_key))
 
     return app
 
@@ -322,10 +363,8 @@ def _action_out(action: Action) -> ActionOut:
     return ActionOut(**action.to_dict())
 
 
-def _step_out(session: Session) -> StepOut:
-    return StepOut(
-        action=_action_out(session.last_action), belief=session.agent.belief, finished=session.agent.finished
-    )
+def _step_out(step: Step) -> StepOut:
+    return StepOut(action=_action_out(step.action), belief=step.belief, finished=step.finished)
 
 
 def _objects_out(scene: Scene) -> list[ObjectOut]:
@@ -381,7 +420,7 @@ def _session_out(session: Session) -> SessionOut:
         image = {
             "width": scene.image.width,
             "height": scene.image.height,
-            "url": f"/api/sessions/{session.id}/image" if session.image_png else None,
+            "url": f"/api/sessions/{session.id}/image" if session.has_image else None,
         }
     return SessionOut(
         session_id=session.id,

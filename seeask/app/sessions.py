@@ -1,8 +1,16 @@
-"""Dialogue sessions of the HTTP API: isolated, unguessable, bounded in number, expiring when idle.
+"""Dialogue sessions of the HTTP API: stored as data, unguessable, bounded in number, expiring when idle.
 
-Each session owns one Agent (its scene, belief and dialogue) and a lock, so concurrent requests to the
-same session are served one at a time while different sessions run in parallel. Ids are 192-bit random
-tokens from ``secrets``; an id is the only way to reach a session.
+A session is its scene (for a photo, the perception result), its AgentConfig and its transcript of
+turns (seeask.dialogue_log). The agent is never stored: it is rebuilt by replaying the transcript, which
+is deterministic, so any worker or a restarted server can go on with any session. Each process keeps
+the agents it has built, with the version they belong to, and replays only when another worker moved
+the session on.
+
+Every turn is written through to a backend (memory, SQLite, Redis) in one compare-and-set on the
+session's version: two answers sent at once to one session, through one worker or two, are applied
+one after the other, the loser of the race rebuilding from the winner's state and trying again. A turn
+sent with an idempotency key is applied once; a retry with the same key gets the first reply back.
+Ids are 192-bit random tokens from ``secrets``; an id is the only way to reach a session.
 """
 
 from __future__ import annotations
@@ -10,12 +18,24 @@ from __future__ import annotations
 import secrets
 import threading
 import time
-from dataclasses import dataclass, field
+from collections import OrderedDict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Protocol
 
-from seeask.agent import Action, Agent
+from pydantic import BaseModel, ConfigDict
+
+from seeask.action import Action
+from seeask.agent import Agent
+from seeask.config import AgentConfig
+from seeask.dialogue_log import Dialogue, DialogueRecord, TurnRecord, dialogues
+from seeask.errors import SeeAskError
+from seeask.scene import Scene
 
 DEFAULT_TTL_S = 30 * 60
 DEFAULT_MAX_SESSIONS = 200
+MAX_TRIES = 50  # compare-and-set attempts of one turn before the server gives up (409)
+MAX_IDEMPOTENCY_KEY = 200
 
 
 class SessionNotFound(KeyError):
@@ -26,55 +46,291 @@ class TooManySessions(RuntimeError):
     """The server holds as many live sessions as it allows."""
 
 
+class SessionBusy(RuntimeError):
+    """Other requests kept changing the session while this turn was being applied."""
+
+
+class IdempotencyConflict(SeeAskError):
+    """An idempotency key came back with a different request than the one it was first used for."""
+
+
+class KeyUse(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    kind: Literal["instruct", "answer"]
+    text: str
+    turn: int  # index of the turn it produced
+
+
+class SessionData(BaseModel):
+    """What a backend stores of a session (its image aside), as JSON."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    id: str
+    source: str
+    scene: dict[str, Any]
+    config: dict[str, Any]
+    has_image: bool = False
+    turns: list[TurnRecord] = []
+    keys: dict[str, KeyUse] = {}
+
+    def dialogues(self) -> list[DialogueRecord]:
+        return dialogues(self.id, self.source, self.scene, self.config, self.turns)
+
+
+class SessionBackend(Protocol):
+    """Where sessions live. Versions start at 1; every method is atomic on its own."""
+
+    def insert(self, sid: str, data: str, image: bytes | None, now: float, ttl_s: float, cap: int) -> None:
+        """Store a new session after dropping the expired ones; TooManySessions when ``cap`` are live."""
+
+    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
+        """(version, data) of a live session, marking it used; SessionNotFound otherwise."""
+
+    def swap(self, sid: str, version: int, data: str, now: float) -> bool:
+        """Replace the data and bump the version if it is still ``version``; False if it moved on."""
+
+    def image(self, sid: str) -> bytes | None: ...
+
+    def remove(self, sid: str) -> None:
+        """Delete a session; SessionNotFound when there is none."""
+
+    def live_ids(self, now: float, ttl_s: float) -> list[str]:
+        """Ids of the sessions not expired, after dropping the expired ones."""
+
+
+class MemoryBackend:
+    """Sessions in this process's memory: fast, gone with the process, unseen by other workers."""
+
+    def __init__(self) -> None:
+        self._rows: dict[str, list] = {}  # sid -> [version, data, image, last_used]
+        self._lock = threading.Lock()
+
+    def insert(self, sid: str, data: str, image: bytes | None, now: float, ttl_s: float, cap: int) -> None:
+        with self._lock:
+            self._expire(now, ttl_s)
+            if len(self._rows) >= cap:
+                raise TooManySessions(f"the server already holds {cap} sessions; try again later")
+            self._rows[sid] = [1, data, image, now]
+
+    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
+        with self._lock:
+            row = self._rows.get(sid)
+            if row is None or now - row[3] > ttl_s:
+                raise SessionNotFound(sid)
+            row[3] = now
+            return row[0], row[1]
+
+    def swap(self, sid: str, version: int, data: str, now: float) -> bool:
+        with self._lock:
+            row = self._rows.get(sid)
+            if row is None or row[0] != version:
+                return False
+            row[:2], row[3] = [version + 1, data], now
+            return True
+
+    def image(self, sid: str) -> bytes | None:
+        with self._lock:
+            row = self._rows.get(sid)
+            return None if row is None else row[2]
+
+    def remove(self, sid: str) -> None:
+        with self._lock:
+            if self._rows.pop(sid, None) is None:
+                raise SessionNotFound(sid)
+
+    def live_ids(self, now: float, ttl_s: float) -> list[str]:
+        with self._lock:
+            self._expire(now, ttl_s)
+            return list(self._rows)
+
+    def _expire(self, now: float, ttl_s: float) -> None:
+        for sid in [sid for sid, row in self._rows.items() if now - row[3] > ttl_s]:
+            del self._rows[sid]
+
+
 @dataclass
 class Session:
+    """A session as a request sees it: the rebuilt agent and what the store says of it."""
+
     id: str
+    source: str
     agent: Agent
-    image_png: bytes | None = None  # the scene's image, served back to the page
-    source: str = "example"
-    last_action: Action | None = None
-    lock: threading.Lock = field(default_factory=threading.Lock)
-    last_used: float = field(default_factory=time.monotonic)
+    last_action: Action | None
+    has_image: bool
+    version: int
+
+
+@dataclass(frozen=True)
+class Step:
+    """The reply to one turn; ``repeated`` when it is the stored reply to a retried idempotency key."""
+
+    action: Action
+    belief: dict[str, float]
+    finished: bool
+    repeated: bool = False
 
 
 class SessionStore:
-    def __init__(self, ttl_s: float = DEFAULT_TTL_S, max_sessions: int = DEFAULT_MAX_SESSIONS):
+    """Sessions over a backend: creation with the cap, turns by compare-and-set, agents rebuilt on demand."""
+
+    def __init__(
+        self,
+        backend: SessionBackend | None = None,
+        ttl_s: float = DEFAULT_TTL_S,
+        max_sessions: int = DEFAULT_MAX_SESSIONS,
+    ):
+        self.backend = backend if backend is not None else MemoryBackend()
         self.ttl_s = ttl_s
         self.max_sessions = max_sessions
-        self._sessions: dict[str, Session] = {}
+        self._agents: OrderedDict[str, tuple[int, Dialogue]] = OrderedDict()  # sid -> (version, dialogue)
+        self._locks: dict[str, threading.Lock] = {}
         self._lock = threading.Lock()
+        self.replays = 0  # agents rebuilt from a transcript (another worker's turn, or a restart)
 
-    def create(self, agent: Agent, image_png: bytes | None, source: str) -> Session:
-        with self._lock:
-            self._expire()
-            if len(self._sessions) >= self.max_sessions:
-                raise TooManySessions(
-                    f"the server already holds {self.max_sessions} sessions; try again later"
-                )
-            session = Session(secrets.token_urlsafe(24), agent, image_png, source)
-            self._sessions[session.id] = session
-            return session
+    def create(
+        self, scene: Scene, image_png: bytes | None, source: str, config: AgentConfig | None = None
+    ) -> Session:
+        config = config or AgentConfig()
+        data = SessionData(
+            id=secrets.token_urlsafe(24),
+            source=source,
+            scene=scene.to_dict(),
+            config=config.model_dump(mode="json"),
+            has_image=image_png is not None,
+        )
+        self.backend.insert(
+            data.id, data.model_dump_json(), image_png, time.time(), self.ttl_s, self.max_sessions
+        )
+        dialogue = Dialogue(scene, config)
+        self._keep(data.id, 1, dialogue)
+        return self._session(data, 1, dialogue)
 
     def get(self, session_id: str) -> Session:
-        with self._lock:
-            self._expire()
-            session = self._sessions.get(session_id)
-            if session is None:
-                raise SessionNotFound(session_id)
-            session.last_used = time.monotonic()
-            return session
+        with self._session_lock(session_id):
+            version, data = self._fetch(session_id)
+            return self._session(data, version, self._dialogue(data, version))
+
+    def step(
+        self, session_id: str, kind: Literal["instruct", "answer"], text: str, key: str | None = None
+    ) -> Step:
+        """Apply one instruction or answer and store it; the stored reply when ``key`` was seen."""
+        if key is not None and not 0 < len(key) <= MAX_IDEMPOTENCY_KEY:
+            raise SeeAskError(f"an Idempotency-Key must have 1 to {MAX_IDEMPOTENCY_KEY} characters")
+        with self._session_lock(session_id):
+            for _ in range(MAX_TRIES):
+                version, data = self._fetch(session_id)
+                if key is not None and key in data.keys:
+                    return self._stored_reply(data, key, kind, text)
+                dialogue = self._dialogue(data, version, take=True)  # kept again only once stored
+                action = dialogue.say(kind, text)  # a SeeAskError leaves nothing stored
+                data.turns.append(dialogue.turns[-1])
+                if key is not None:
+                    data.keys[key] = KeyUse(kind=kind, text=text, turn=len(data.turns) - 1)
+                if self.backend.swap(session_id, version, data.model_dump_json(), time.time()):
+                    self._keep(session_id, version + 1, dialogue)
+                    return Step(action, dialogue.agent.belief, dialogue.agent.finished)
+                time.sleep(secrets.randbelow(20) / 1000)  # another worker won: rebuild from its state
+        raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; send the turn again")
+
+    def transcript(self, session_id: str) -> SessionData:
+        return self._fetch(session_id)[1]
+
+    def image(self, session_id: str) -> bytes | None:
+        self._fetch(session_id)
+        return self.backend.image(session_id)
 
     def delete(self, session_id: str) -> None:
-        with self._lock:
-            if self._sessions.pop(session_id, None) is None:
-                raise SessionNotFound(session_id)
+        self.backend.remove(session_id)
+        self._forget(session_id)
+
+    def all(self) -> list[SessionData]:
+        """Every live session's data (for export); sessions deleted meanwhile are left out."""
+        out = []
+        for sid in self.backend.live_ids(time.time(), self.ttl_s):
+            try:
+                out.append(self._fetch(sid)[1])
+            except SessionNotFound:
+                continue
+        return out
 
     def __len__(self) -> int:
-        with self._lock:
-            self._expire()
-            return len(self._sessions)
+        return len(self.backend.live_ids(time.time(), self.ttl_s))
 
-    def _expire(self) -> None:
-        now = time.monotonic()
-        for sid in [sid for sid, s in self._sessions.items() if now - s.last_used > self.ttl_s]:
-            del self._sessions[sid]
+    # -- internals ------------------------------------------------------------------------------------
+
+    def _fetch(self, session_id: str) -> tuple[int, SessionData]:
+        version, data = self.backend.fetch(session_id, time.time(), self.ttl_s)
+        return version, SessionData.model_validate_json(data)
+
+    def _dialogue(self, data: SessionData, version: int, take: bool = False) -> Dialogue:
+        """This process's agent for the session at ``version``, replayed from the transcript if stale.
+
+        ``take`` removes it from the cache, so an agent about to change is never shared by two threads.
+        """
+        with self._lock:
+            kept = self._agents.pop(data.id, None) if take else self._agents.get(data.id)
+        if kept is not None and kept[0] == version:
+            return kept[1]
+        scene = Scene.from_dict(data.scene, source=f"session {data.id}")
+        dialogue = Dialogue.replay(scene, AgentConfig.model_validate(data.config), data.turns)
+        self.replays += 1
+        if not take:
+            self._keep(data.id, version, dialogue)
+        return dialogue
+
+    def _keep(self, sid: str, version: int, dialogue: Dialogue) -> None:
+        with self._lock:
+            self._agents[sid] = (version, dialogue)
+            self._agents.move_to_end(sid)
+            while len(self._agents) > self.max_sessions:
+                self._agents.popitem(last=False)
+
+    def _forget(self, sid: str) -> None:
+        with self._lock:
+            self._agents.pop(sid, None)
+
+    def _session_lock(self, sid: str) -> threading.Lock:
+        """One turn at a time per session within this process (across processes the version decides)."""
+        with self._lock:
+            if len(self._locks) > 4 * self.max_sessions:
+                self._locks = {k: v for k, v in self._locks.items() if v.locked()}
+            return self._locks.setdefault(sid, threading.Lock())
+
+    def _session(self, data: SessionData, version: int, dialogue: Dialogue) -> Session:
+        last = dialogue.last_action
+        return Session(data.id, data.source, dialogue.agent, last, data.has_image, version)
+
+    def _stored_reply(self, data: SessionData, key: str, kind: str, text: str) -> Step:
+        use = data.keys[key]
+        if (use.kind, use.text) != (kind, text):
+            raise IdempotencyConflict(
+                f"Idempotency-Key {key!r} was first used for another request ({use.kind} {use.text!r})"
+            )
+        turn = data.turns[use.turn]
+        action = Action(**turn.action)
+        return Step(action, turn.belief, action.kind == "grasp", repeated=True)
+
+
+def open_store(
+    store: str = "sqlite",
+    data_dir: Path | None = None,
+    ttl_s: float = DEFAULT_TTL_S,
+    max_sessions: int = DEFAULT_MAX_SESSIONS,
+) -> SessionStore:
+    """The store named on the command line: ``sqlite`` (one file under ``data_dir``), ``memory``, or a
+    ``redis://`` URL."""
+    if store == "memory":
+        backend: SessionBackend = MemoryBackend()
+    elif store == "sqlite":
+        from seeask.app.session_sqlite import SqliteBackend, default_data_dir
+
+        backend = SqliteBackend(data_dir if data_dir is not None else default_data_dir())
+    elif store.startswith(("redis://", "rediss://", "unix://")):
+        from seeask.app.session_redis import RedisBackend
+
+        backend = RedisBackend(store)
+    else:
+        raise SeeAskError(f"unknown session store {store!r}: use sqlite, memory or a redis:// URL")
+    return SessionStore(backend, ttl_s, max_sessions)

@@ -56,9 +56,14 @@ def _worker_init() -> None:
 
 
 def _run_spec(
-    spec: EpisodeSpec, method_names: tuple[str, ...], noise: str, user_error: float | None, max_questions: int
+    spec: EpisodeSpec,
+    method_names: tuple[str, ...],
+    noise: str,
+    user_error: float | None,
+    max_questions: int,
+    log: bool = False,
 ) -> list[EpisodeResult]:
-    return [run_episode(spec, BY_NAME[name], noise, user_error, max_questions) for name in method_names]
+    return [run_episode(spec, BY_NAME[name], noise, user_error, max_questions, log) for name in method_names]
 
 
 def run_benchmark(
@@ -70,8 +75,10 @@ def run_benchmark(
     workers: int = 2,
     console: Console | None = None,
     label: str = "episodes",
+    log: bool = False,
 ) -> dict[str, list[EpisodeResult]]:
-    """Run every method on every episode; results per method, in episode order."""
+    """Run every method on every episode; results per method, in episode order (with ``log``, each
+    carries its dialogue as a JSONL line)."""
     names = tuple(m.name for m in methods)
     results: dict[str, list[EpisodeResult]] = defaultdict(list)
     columns = (
@@ -97,12 +104,14 @@ def run_benchmark(
 
         if workers <= 1:
             for spec in specs:
-                done(_run_spec(spec, names, noise, user_error, max_questions))
+                done(_run_spec(spec, names, noise, user_error, max_questions, log))
         else:
             with ProcessPoolExecutor(
                 workers, mp_context=get_context("spawn"), initializer=_worker_init
             ) as pool:
-                futures = [pool.submit(_run_spec, s, names, noise, user_error, max_questions) for s in specs]
+                futures = [
+                    pool.submit(_run_spec, s, names, noise, user_error, max_questions, log) for s in specs
+                ]
                 for future in as_completed(futures):
                     done(future.result())
     for rs in results.values():

@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from seeask.agent import Agent
+from seeask.dialogue_log import Dialogue, dialogues
 from seeask.errors import AnswerError, InstructionError
 from seeask.scene import Scene
 from seeask.sim.methods import Method
@@ -61,10 +61,12 @@ class EpisodeResult:
     unusable_answers: int = 0
     failure: str | None = None
     transcript: list[tuple[str, str]] = field(default_factory=list)
+    dialogue: str | None = None  # the dialogue as a seeask.dialogue/1 JSON line, when logged
 
     def row(self) -> dict:
         """A flat CSV row (per-answer lists become their episode mean)."""
         d = asdict(self)
+        del d["dialogue"]
         for key in ("entropy_drop_bits", "truth_gain_bits"):
             d[key] = _mean(getattr(self, key))
         d["decision_ms"] = float(np.median(self.decision_ms)) if self.decision_ms else float("nan")
@@ -120,7 +122,9 @@ def run_episode(
     noise: str = "paper",
     user_error: float | None = None,
     max_questions: int = 5,
+    log: bool = False,
 ) -> EpisodeResult:
+    """One method on one episode; with ``log`` the result carries the dialogue as a JSONL line."""
     world = world_of(spec)
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
@@ -128,7 +132,8 @@ def run_episode(
     scene = perceived_scene(spec, noise, method.closed_vocabulary)
     target = scene.ids.index(spec.target) if spec.target in scene.ids else None
     config = method.config.model_copy(update={"max_questions": max_questions})
-    agent = Agent(scene, config)
+    dialogue = Dialogue(scene, config)
+    agent = dialogue.agent
     category = world.objects[world.index(spec.target)].category.name
     result = EpisodeResult(
         method.name,
@@ -144,7 +149,7 @@ def run_episode(
     )
     start = time.perf_counter()
     try:
-        action = agent.instruct(instruction)
+        action = dialogue.say("instruct", instruction)
     except InstructionError as exc:  # e.g. a closed-set detector reported nothing of the kind named
         result.failure = f"instruction not grounded: {exc}"
         result.reward = -10.0
@@ -159,7 +164,7 @@ def run_episode(
         for attempt in range(RETRIES + 1):
             start = time.perf_counter()
             try:
-                action = agent.answer(reply)
+                action = dialogue.say("answer", reply)
                 break
             except AnswerError:  # the robot says it did not understand; the user says it again
                 result.unusable_answers += 1
@@ -176,4 +181,15 @@ def run_episode(
     result.questions = agent.questions_asked
     result.question_types = [agent.questions[i].kind for i in agent.asked]  # a repeated question counts once
     result.reward = (10.0 if result.success else -10.0) - result.questions
+    if log:
+        source = f"bench {method.name} seed {spec.seed} episode {spec.index} ({spec.profile}, {spec.kind})"
+        record = dialogues(
+            f"{method.name}/{spec.seed}/{spec.index}",
+            source,
+            scene.to_dict(),
+            config.model_dump(mode="json"),
+            dialogue.turns,
+            target=spec.target,
+        )[0]
+        result.dialogue = record.to_json()
     return result

@@ -1,0 +1,57 @@
+"""`seeask demo --workers N`: the app built in each uvicorn worker process from one shared session store.
+
+uvicorn starts every worker by importing ``app_from_environment``; the store to open travels in
+environment variables, since a worker process receives no arguments. Responses name the worker's
+process id in ``X-SeeAsk-Worker``, so an operator (and the tests) can see which worker served a request.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from fastapi import FastAPI, Request
+
+from seeask.app.server import create_app
+from seeask.app.sessions import open_store
+from seeask.errors import SeeAskError
+
+STORE_ENV = "SEEASK_STORE"
+DATA_DIR_ENV = "SEEASK_DATA_DIR"
+WORKER_HEADER = "X-SeeAsk-Worker"
+
+
+def app_from_environment() -> FastAPI:
+    data_dir = os.environ.get(DATA_DIR_ENV)
+    app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), Path(data_dir) if data_dir else None))
+    pid = str(os.getpid())
+
+    @app.middleware("http")
+    async def name_the_worker(request: Request, call_next):
+        response = await call_next(request)
+        response.headers[WORKER_HEADER] = pid
+        return response
+
+    return app
+
+
+def serve(host: str, port: int, workers: int, store: str, data_dir: Path | None) -> None:
+    """Run the app on ``workers`` processes sharing ``store`` (checked here first, for a clear error)."""
+    import uvicorn
+
+    if workers < 1:
+        raise SeeAskError(f"--workers must be at least 1, got {workers}")
+    if workers > 1 and store == "memory":
+        raise SeeAskError("several workers cannot share the memory store: use --store sqlite or redis://...")
+    open_store(store, data_dir)
+    os.environ[STORE_ENV] = store
+    if data_dir is not None:
+        os.environ[DATA_DIR_ENV] = str(Path(data_dir).resolve())
+    uvicorn.run(
+        "seeask.app.workers:app_from_environment",
+        factory=True,
+        host=host,
+        port=port,
+        workers=workers,
+        log_level="warning",
+    )
