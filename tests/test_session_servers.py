@@ -1,0 +1,213 @@
+"""Real `seeask demo` processes on one data directory: several workers, concurrent answers, SIGKILL.
+
+Each test starts its servers as child processes on free loopback ports (in their own process group,
+killed by that group's id at the end) and talks to them over HTTP only.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import httpx
+from live_server import free_port
+
+import seeask
+from seeask.sim.episode import perceived_scene, run_episode, world_of
+from seeask.sim.methods import BY_NAME
+from seeask.sim.protocol import protocol_episodes
+from seeask.sim.users import PROFILES, SimulatedUser
+
+ROOT = Path(__file__).resolve().parent.parent
+FRESH = httpx.Limits(max_keepalive_connections=0)  # a new connection per request: any worker may take it
+
+
+@contextmanager
+def demo_server(data_dir: Path, workers: int = 1):
+    """`seeask demo` on a free port with its sessions in ``data_dir``; yields (url, process)."""
+    port = free_port()
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    command = [
+        sys.executable,
+        "-m",
+        "seeask.app.cli",
+        "demo",
+        "--port",
+        str(port),
+        "--data-dir",
+        str(data_dir),
+    ]
+    process = subprocess.Popen(
+        [*command, "--workers", str(workers)],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,  # its own process group: the workers die with it
+    )
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 180
+        while True:
+            if process.poll() is not None:
+                raise RuntimeError(f"seeask demo exited: {process.stderr.read().decode()[-2000:]}")
+            try:
+                if httpx.get(f"{url}/api/examples", timeout=5).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                pass
+            if time.monotonic() > deadline:
+                raise RuntimeError("seeask demo did not start within 180 s")
+            time.sleep(0.2)
+        yield url, process
+    finally:
+        kill(process)
+
+
+def kill(process: subprocess.Popen, sig: int = signal.SIGTERM) -> None:
+    if process.poll() is None:
+        os.killpg(process.pid, sig)  # the group this test started, by its id
+    process.wait(timeout=30)
+
+
+def answers(client: httpx.Client, sid: str, text: str) -> dict:
+    response = client.post(f"/api/sessions/{sid}/answer", json={"text": text})
+    assert response.status_code == 200, response.text
+    return response.json()
+
+
+def started(client: httpx.Client) -> str:
+    sid = client.post("/api/sessions", json={"example": "three_cups"}).json()["session_id"]
+    step = client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"}).json()
+    assert step["action"]["text"] == "What colour is it?"
+    return sid
+
+
+def test_two_servers_on_one_store_share_sessions_and_serialise_answers(tmp_path):
+    with demo_server(tmp_path) as (url_a, _), demo_server(tmp_path) as (url_b, _):
+        a, b = httpx.Client(base_url=url_a, timeout=120), httpx.Client(base_url=url_b, timeout=120)
+        sid = started(a)  # created on one worker...
+        point = answers(b, sid, "the one on the left")  # ...answered on the other
+        assert point["action"]["kind"] == "point" and point["action"]["target"] == "cup-red"
+        assert a.get(f"/api/sessions/{sid}").json()["action"] == point["action"]
+        assert answers(a, sid, "yes")["action"]["target"] == "cup-red"
+
+        for _ in range(3):  # two answers at once, one through each server, to a fresh session each time
+            sid = started(a)
+            barrier, replies = threading.Barrier(2), {}
+
+            def send(client, text, sid=sid, barrier=barrier, replies=replies):
+                barrier.wait()
+                replies[text] = answers(client, sid, text)
+
+            threads = [
+                threading.Thread(target=send, args=(a, "I'm not sure")),
+                threading.Thread(target=send, args=(b, "I don't know")),
+            ]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            turns = a.get(f"/api/sessions/{sid}/transcript").json()["turns"]
+            assert [t["kind"] for t in turns] == ["instruct", "answer", "answer"]  # both applied
+            first, second = turns[1], turns[2]
+            assert {first["user"], second["user"]} == {"I'm not sure", "I don't know"}
+            # in turn: the second answer met the question the first one led to, never the colour question
+            assert first["robot"] == "Where is it on the table?" and second["robot"] == "Is it this one?"
+            for turn in (first, second):
+                assert replies[turn["user"]]["action"] == turn["action"]
+
+
+def test_demo_with_two_workers_serves_one_session_from_either(tmp_path):
+    with (
+        demo_server(tmp_path, workers=2) as (url, _),
+        httpx.Client(base_url=url, limits=FRESH, timeout=120) as c,
+    ):
+        crossed = None
+        for _ in range(30):
+            created = c.post("/api/sessions", json={"example": "three_cups"})
+            sid = created.json()["session_id"]
+            c.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"})
+            answered = c.post(f"/api/sessions/{sid}/answer", json={"text": "the one on the left"})
+            assert answered.status_code == 200 and answered.json()["action"]["kind"] == "point"
+            if answered.headers["x-seeask-worker"] != created.headers["x-seeask-worker"]:
+                crossed = sid
+                break
+        assert crossed is not None, "thirty sessions were all created and answered by one worker"
+        done = c.post(f"/api/sessions/{crossed}/answer", json={"text": "yes"}).json()
+        assert done["finished"] and done["action"]["target"] == "cup-red"
+
+
+def _dialogues_worth_interrupting(count: int) -> list:
+    """Paper-protocol episodes where SeeAsk asks at least twice and every answer is usable, with the
+    uninterrupted run of each (in-process, the reference)."""
+    chosen = []
+    for spec in protocol_episodes("paper", 0):
+        result = run_episode(spec, BY_NAME["SeeAsk"], "paper")
+        if result.questions >= 2 and result.unusable_answers == 0 and result.failure is None:
+            chosen.append((spec, result))
+            if len(chosen) == count:
+                return chosen
+    raise AssertionError(f"fewer than {count} episodes ask twice")
+
+
+def test_sessions_survive_sigkill_with_the_outcomes_of_an_uninterrupted_run(tmp_path):
+    profiles = {p.name: p for p in PROFILES}
+    episodes = _dialogues_worth_interrupting(20)
+    users, sessions, robot_said, actions = [], [], [], []
+    with demo_server(tmp_path) as (url, process), httpx.Client(base_url=url, timeout=120) as c:
+        for spec, reference in episodes:
+            world = world_of(spec)
+            scene = perceived_scene(spec, "paper", closed_vocabulary=False)
+            user = SimulatedUser(world, spec.target, profiles[spec.profile], seed=spec.seed + 1)
+            created = c.post("/api/sessions", json={"scene": scene.to_dict()})
+            assert created.status_code == 201, created.text
+            sid = created.json()["session_id"]
+            step = c.post(f"/api/sessions/{sid}/instruct", json={"text": reference.instruction}).json()
+            said = [step["action"]["text"]]
+            for _ in range(reference.questions // 2):  # halfway: half of the questions answered
+                step = answers(c, sid, user.reply(seeask.Action(**step["action"])))
+                said.append(step["action"]["text"])
+            users.append(user)
+            sessions.append(sid)
+            robot_said.append(said)
+            actions.append(step["action"])
+        kill(process, signal.SIGKILL)
+        assert process.returncode == -signal.SIGKILL
+
+    with demo_server(tmp_path) as (url, _), httpx.Client(base_url=url, timeout=120) as c:
+        for (spec, reference), user, sid, said, action in zip(
+            episodes, users, sessions, robot_said, actions, strict=True
+        ):
+            assert c.get(f"/api/sessions/{sid}").json()["action"] == action  # rebuilt where it stopped
+            step = {"action": action, "finished": False}
+            while not step["finished"]:
+                step = answers(c, sid, user.reply(seeask.Action(**step["action"])))
+                said.append(step["action"]["text"])
+            assert step["action"]["target"] == reference.grasped, spec
+            assert said == [text for who, text in reference.transcript if who == "robot"], spec
+            turns = c.get(f"/api/sessions/{sid}/transcript").json()["turns"]
+            assert turns[-1]["questions_asked"] == reference.questions
+    assert sum(r.success for _, r in episodes) > 10  # the dialogues are real ones, mostly won
+
+
+def test_demo_refuses_bad_worker_counts(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "demo", "--workers", "0", "--data-dir", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 2 and "--workers must be at least 1" in done.stderr
+    memory = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "demo", "--workers", "2", "--store", "memory"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert memory.returncode == 2 and "cannot share the memory store" in memory.stderr
