@@ -13,6 +13,7 @@ import time
 import pytest
 from fastapi.testclient import TestClient
 from live_server import free_port
+from test_cli import run_main
 
 from seeask.app.server import create_app
 from seeask.app.session_sqlite import SqliteBackend
@@ -23,7 +24,7 @@ from seeask.app.sessions import (
     TooManySessions,
     open_store,
 )
-from seeask.dialogue_log import Dialogue
+from seeask.dialogue_log import Dialogue, read_jsonl
 from seeask.errors import SeeAskError
 
 
@@ -95,6 +96,8 @@ def test_a_backend_keeps_versions_refuses_stale_writes_expires_and_caps(backend)
     backend.remove("c")
     with pytest.raises(SessionNotFound):
         backend.remove("c")
+    assert backend.fetch("a", now + 63, 60, touch=False) == (2, '{"n": 2}')  # a read that keeps its age
+    assert backend.live_ids(now + 65, 60) == []
 
 
 def test_sqlite_sessions_outlive_the_store_that_wrote_them(three_cups, tmp_path):
@@ -199,6 +202,26 @@ def test_the_transcript_route_serves_the_dialogues_as_logged(tmp_path):
         and dialogue["turns"][-1]["belief"] == step["belief"]
     )
     assert client.get("/api/sessions/nope/transcript").status_code == 404
+
+
+def test_sessions_export_writes_one_line_per_dialogue(three_cups, tmp_path, monkeypatch, capsys):
+    store = open_store("sqlite", tmp_path / "data")
+    two = store.create(three_cups, None, "test").id
+    store.step(two, "instruct", "give me the cup")
+    store.step(two, "answer", "the red one")
+    store.step(two, "instruct", "the blue cup")
+    one = store.create(three_cups, None, "test").id
+    store.step(one, "instruct", "give me the cup")
+    store.create(three_cups, None, "test")  # no instruction yet: no dialogue
+    out = tmp_path / "dialogues.jsonl"
+    code, stdout, _ = run_main(
+        monkeypatch, capsys, "sessions", "export", "--out", str(out), "--data-dir", str(tmp_path / "data")
+    )
+    assert code == 0 and "wrote 3 dialogues of 3 sessions" in stdout
+    records = {r.id: r for r in read_jsonl(out)}
+    assert set(records) == {f"{two}/0", f"{two}/1", one}
+    assert records[f"{two}/0"].outcome.grasped == "cup-red" and records[f"{two}/0"].outcome.finished
+    assert not records[one].outcome.finished and records[one].turns[0].user == "give me the cup"
 
 
 def test_a_bad_store_is_one_clear_error(tmp_path):

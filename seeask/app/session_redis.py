@@ -14,16 +14,17 @@ from seeask.errors import SeeAskError
 PREFIX = "seeask:session:"
 INDEX = "seeask:sessions"
 
-# KEYS: index; ARGV: now, ttl. Drops expired sessions; returns the ids left.
-_EXPIRE = """
+# KEYS[1]: index; ARGV: now, ttl, prefix. Drops the expired sessions.
+_DROP_EXPIRED = """
 local old = redis.call('ZRANGEBYSCORE', KEYS[1], '-inf', '(' .. (tonumber(ARGV[1]) - tonumber(ARGV[2])))
 for _, sid in ipairs(old) do redis.call('DEL', ARGV[3] .. sid) end
 if #old > 0 then redis.call('ZREM', KEYS[1], unpack(old)) end
-return redis.call('ZRANGE', KEYS[1], 0, -1)
 """
-# KEYS: index, session; ARGV: now, ttl, prefix, cap, id, data, image ('' for none).
+# KEYS: index; ARGV: now, ttl, prefix. Returns the ids left.
+_EXPIRE = _DROP_EXPIRED + "return redis.call('ZRANGE', KEYS[1], 0, -1)\n"
+# KEYS: index, session; ARGV: now, ttl, prefix, cap, id, data, image ('' for none). Returns 0 when full.
 _INSERT = (
-    _EXPIRE.replace("return redis.call('ZRANGE', KEYS[1], 0, -1)", "")
+    _DROP_EXPIRED
     + """
 if redis.call('ZCARD', KEYS[1]) >= tonumber(ARGV[4]) then return 0 end
 redis.call('HSET', KEYS[2], 'version', 1, 'data', ARGV[6])
@@ -32,13 +33,13 @@ redis.call('ZADD', KEYS[1], ARGV[1], ARGV[5])
 return 1
 """
 )
-# KEYS: index, session; ARGV: now, ttl, id. Returns {version, data} or nil.
+# KEYS: index, session; ARGV: now, ttl, id, touch ('1' marks it used). Returns {version, data} or nil.
 _FETCH = """
 local used = redis.call('ZSCORE', KEYS[1], ARGV[3])
 if not used or tonumber(used) < tonumber(ARGV[1]) - tonumber(ARGV[2]) then return nil end
 local row = redis.call('HMGET', KEYS[2], 'version', 'data')
 if not row[1] then return nil end
-redis.call('ZADD', KEYS[1], ARGV[1], ARGV[3])
+if ARGV[4] == '1' then redis.call('ZADD', KEYS[1], ARGV[1], ARGV[3]) end
 return row
 """
 # KEYS: index, session; ARGV: now, id, version, data. Returns 1 when swapped.
@@ -71,8 +72,10 @@ class RedisBackend:
         if not self._insert(keys=[INDEX, PREFIX + sid], args=args):
             raise TooManySessions(f"the server already holds {cap} sessions; try again later")
 
-    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
-        row = self._fetch(keys=[INDEX, PREFIX + sid], args=[repr(now), repr(ttl_s), sid])
+    def fetch(self, sid: str, now: float, ttl_s: float, touch: bool = True) -> tuple[int, str]:
+        row = self._fetch(
+            keys=[INDEX, PREFIX + sid], args=[repr(now), repr(ttl_s), sid, "1" if touch else "0"]
+        )
         if row is None:
             raise SessionNotFound(sid)
         return int(row[0]), row[1].decode("utf-8")

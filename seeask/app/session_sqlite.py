@@ -67,12 +67,17 @@ class SqliteBackend:
             db.execute("ROLLBACK")
             raise
 
-    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
+    def fetch(self, sid: str, now: float, ttl_s: float, touch: bool = True) -> tuple[int, str]:
         db = self._connection()
-        row = db.execute(
-            "UPDATE sessions SET last_used = ? WHERE id = ? AND last_used >= ? RETURNING version, data",
-            (now, sid, now - ttl_s),
-        ).fetchone()
+        if touch:
+            row = db.execute(
+                "UPDATE sessions SET last_used = ? WHERE id = ? AND last_used >= ? RETURNING version, data",
+                (now, sid, now - ttl_s),
+            ).fetchone()
+        else:
+            row = db.execute(
+                "SELECT version, data FROM sessions WHERE id = ? AND last_used >= ?", (sid, now - ttl_s)
+            ).fetchone()
         if row is None:
             raise SessionNotFound(sid)
         return row[0], row[1]

@@ -85,8 +85,8 @@ class SessionBackend(Protocol):
     def insert(self, sid: str, data: str, image: bytes | None, now: float, ttl_s: float, cap: int) -> None:
         """Store a new session after dropping the expired ones; TooManySessions when ``cap`` are live."""
 
-    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
-        """(version, data) of a live session, marking it used; SessionNotFound otherwise."""
+    def fetch(self, sid: str, now: float, ttl_s: float, touch: bool = True) -> tuple[int, str]:
+        """(version, data) of a live session, marking it used when ``touch``; SessionNotFound otherwise."""
 
     def swap(self, sid: str, version: int, data: str, now: float) -> bool:
         """Replace the data and bump the version if it is still ``version``; False if it moved on."""
@@ -114,12 +114,13 @@ class MemoryBackend:
                 raise TooManySessions(f"the server already holds {cap} sessions; try again later")
             self._rows[sid] = [1, data, image, now]
 
-    def fetch(self, sid: str, now: float, ttl_s: float) -> tuple[int, str]:
+    def fetch(self, sid: str, now: float, ttl_s: float, touch: bool = True) -> tuple[int, str]:
         with self._lock:
             row = self._rows.get(sid)
             if row is None or now - row[3] > ttl_s:
                 raise SessionNotFound(sid)
-            row[3] = now
+            if touch:
+                row[3] = now
             return row[0], row[1]
 
     def swap(self, sid: str, version: int, data: str, now: float) -> bool:
@@ -246,11 +247,15 @@ class SessionStore:
         self._forget(session_id)
 
     def all(self) -> list[SessionData]:
-        """Every live session's data (for export); sessions deleted meanwhile are left out."""
+        """Every live session's data (for export), read without extending its life; sessions deleted
+        meanwhile are left out."""
         out = []
-        for sid in self.backend.live_ids(time.time(), self.ttl_s):
+        now = time.time()
+        for sid in self.backend.live_ids(now, self.ttl_s):
             try:
-                out.append(self._fetch(sid)[1])
+                out.append(
+                    SessionData.model_validate_json(self.backend.fetch(sid, now, self.ttl_s, touch=False)[1])
+                )
             except SessionNotFound:
                 continue
         return out
