@@ -408,6 +408,30 @@ def bench_robustness(
     run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
 
 
+@bench_app.command("sessions")
+def bench_sessions(
+    dialogues: Annotated[int, typer.Option(help="Simulated dialogues per store.")] = 20,
+    data_dir: Annotated[Path, typer.Option(help="Scratch folder for the SQLite store.")] = Path(
+        "bench-out/sessions-store"
+    ),
+    out: Annotated[Path | None, typer.Option(help="Write the Markdown report here.")] = None,
+) -> None:
+    """What sessions as data cost: store I/O per turn (memory, SQLite) and a rebuild from the transcript."""
+    import shutil
+
+    from seeask.app.bench_sessions import run_sessions_benchmark
+
+    if dialogues < 1:
+        raise SeeAskError("--dialogues must be at least 1")
+    shutil.rmtree(data_dir, ignore_errors=True)
+    report = run_sessions_benchmark(dialogues, data_dir, console)
+    console.print(report, markup=False, highlight=False)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(report + "\n", encoding="utf-8")
+        console.print(f"wrote {out}")
+
+
 @bench_app.command("planner")
 def bench_planner(
     sizes: Annotated[str, typer.Option(help="Comma-separated object counts.")] = "5,10,20,30,50",
