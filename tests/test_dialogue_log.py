@@ -160,3 +160,19 @@ def test_cli_replay_reports_divergences(three_cups, tmp_path, capsys, monkeypatc
     assert code == 0 and "1 dialogues: 1 decide alike throughout, 0 differ" in out
     code, _, err = run_main(monkeypatch, capsys, "replay", str(path), "--config", '{"depth": 9}')
     assert code == 2 and "--config: depth:" in err and "Traceback" not in err
+
+
+def test_the_benchmark_logs_dialogues_that_replay_alike(tmp_path, capsys, monkeypatch):
+    log = tmp_path / "bench.jsonl"
+    code, _, err = run_main(
+        monkeypatch, capsys, "bench", "--episodes", "3", "--methods", "SeeAsk", "--workers", "1",
+        "--out", str(tmp_path / "out"), "--log", str(log),
+    )  # fmt: skip
+    assert code == 0, err
+    records = list(read_jsonl(log))
+    assert [r.id for r in records] == ["SeeAsk/0/0", "SeeAsk/0/1", "SeeAsk/0/2"]
+    for r in records:
+        assert r.outcome.target is not None and r.outcome.success == (r.outcome.grasped == r.outcome.target)
+        assert r.turns[0].kind == "instruct" and r.turns[-1].action["kind"] == "grasp"
+    code, out, _ = run_main(monkeypatch, capsys, "replay", str(log), "--json")
+    assert code == 0 and json.loads(out)["differ"] == 0  # the logged config decides alike on replay
