@@ -60,9 +60,14 @@ def _worker_init() -> None:
 
 
 def _run_spec(
-    spec: EpisodeSpec, method_names: tuple[str, ...], noise: str, user_error: float | None, max_questions: int
+    spec: EpisodeSpec,
+    method_names: tuple[str, ...],
+    noise: str,
+    user_error: float | None,
+    max_questions: int,
+    log: bool = False,
 ) -> list[EpisodeResult]:
-    return [run_episode(spec, BY_NAME[name], noise, user_error, max_questions) for name in method_names]
+    return [run_episode(spec, BY_NAME[name], noise, user_error, max_questions, log) for name in method_names]
 
 
 def run_benchmark(
@@ -74,8 +79,10 @@ def run_benchmark(
     workers: int = 2,
     console: Console | None = None,
     label: str = "episodes",
+    log: bool = False,
 ) -> dict[str, list[EpisodeResult]]:
-    """Run every method on every episode; results per method, in episode order."""
+    """Run every method on every episode; results per method, in episode order (with ``log``, each
+    carries its dialogue as a JSONL line)."""
     names = tuple(m.name for m in methods)
     results: dict[str, list[EpisodeResult]] = defaultdict(list)
     columns = (
@@ -101,10 +108,15 @@ def run_benchmark(
 
         if workers <= 1:
             for spec in specs:
-                done(_run_spec(spec, names, noise, user_error, max_questions))
+                done(_run_spec(spec, names, noise, user_error, max_questions, log))
         else:
             run = partial(
-                _run_spec, method_names=names, noise=noise, user_error=user_error, max_questions=max_questions
+                _run_spec,
+                method_names=names,
+                noise=noise,
+                user_error=user_error,
+                max_questions=max_questions,
+                log=log,
             )
             # leaving the block (finished, failed or interrupted) terminates and joins the workers
             with get_context("spawn").Pool(workers, initializer=_worker_init) as pool:
