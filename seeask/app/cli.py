@@ -385,6 +385,38 @@ def bench_planner(
         console.print(f"wrote {out}")
 
 
+@bench_app.command("sweep")
+def bench_sweep(
+    grid: Annotated[Path, typer.Option(help="Sweep TOML: settings and a [grid] of axes (docs/sweeps.md).")],
+    out: Annotated[Path, typer.Option(help="Folder for cells/, sweep.csv, episodes.csv, plots.")] = Path(
+        "sweep-out"
+    ),
+    backend: Annotated[str, typer.Option(help="'ray' (one task per cell) or 'processes'.")] = "ray",
+    address: Annotated[
+        str | None, typer.Option(help="Join the Ray cluster at this address (default: start a local Ray).")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="CPUs of the local Ray, or processes (default: the cores).")
+    ] = None,
+    max_cells: Annotated[
+        int | None, typer.Option(help="Stop after this many new cells (a rerun resumes).")
+    ] = None,
+    compare_backends: Annotated[
+        bool, typer.Option(help="Time the grid afresh on local Ray and on processes; write backends.md.")
+    ] = False,
+) -> None:
+    """A grid of methods x noise x user error x profiles x seeds, one Ray task per cell; resumable."""
+    from seeask.app.bench_sweep import compare_backends as compare
+    from seeask.app.bench_sweep import run_sweep_command
+
+    if workers is not None and workers < 1:
+        raise SeeAskError(f"--workers must be at least 1, got {workers}")
+    if compare_backends:
+        compare(grid, out, workers, console)
+    else:
+        run_sweep_command(grid, out, backend, address, workers, max_cells, console)
+
+
 def _int_list(text: str) -> list[int]:
     try:
         values = [int(v) for v in text.split(",") if v.strip()]
