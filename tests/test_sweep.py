@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -210,3 +211,21 @@ def test_a_cell_file_from_elsewhere_is_refused_by_name(tmp_path):
     path.write_text("not json", encoding="utf-8")
     with pytest.raises(SeeAskError, match="is not a sweep cell"):
         run_sweep(grid, tmp_path, "processes", workers=1)
+
+
+def test_the_example_grid_is_the_documented_36_cells():
+    grid = load_grid(Path(__file__).resolve().parent.parent / "examples" / "sweep.toml")
+    cells = grid.cells()
+    assert len(cells) == 36 and len(set(c.file_name for c in cells)) == 36
+    assert {c.method for c in cells} == {"SeeAsk", "Greedy Asking"} and grid.episodes == 10
+
+
+def test_without_ray_the_command_says_which_extra_to_install(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "ray", None)  # what `import ray` meets where the extra is absent
+    grid = tmp_path / "grid.toml"
+    grid.write_text('[grid]\nmethods = ["ReCLIP"]\n', encoding="utf-8")
+    code, _, err = run_main(
+        monkeypatch, capsys, "bench", "sweep", "--grid", str(grid), "--out", str(tmp_path)
+    )
+    assert code == 2 and "pip install -e '.[cluster]'" in err and "--backend processes" in err
+    assert not (tmp_path / "cells").exists()

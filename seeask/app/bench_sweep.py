@@ -14,7 +14,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from seeask.app.bench_sim import command_line
 from seeask.errors import SeeAskError
-from seeask.sim.sweep import Grid, SweepRun, load_grid, run_sweep, start_ray
+from seeask.sim.sweep import CellStore, Grid, SweepRun, load_grid, run_sweep, start_ray
 from seeask.sim.sweep_report import cell_rows, write_report
 
 
@@ -74,7 +74,8 @@ def _run_with_progress(
     cells = grid.cells()
     with Progress(*columns, console=console, transient=False) as progress:
         task = progress.add_task("sweep cells", total=len(cells), rate="-")
-        done_before = sum((Path(out) / "cells" / c.file_name).exists() for c in cells)
+        store = CellStore(out, grid.settings)
+        done_before = sum(store.path(c).exists() for c in cells)
         progress.update(task, completed=done_before)
         start = time.perf_counter()
         episodes = 0
