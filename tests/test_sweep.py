@@ -89,8 +89,15 @@ def test_ray_and_processes_give_the_same_cells(local_ray, tmp_path):
     on_ray = run_sweep(grid, tmp_path / "ray", "ray")
     inline = run_sweep(grid, tmp_path / "inline", "processes", workers=1)
     assert len(on_ray.records) == 6
-    assert episode_rows(on_ray.records) == episode_rows(inline.records)
     assert cell_rows(on_ray.records) == cell_rows(inline.records)
+    # a Ray worker runs torch on one thread, this process on several: the information measures may differ
+    # in their last bits (summation order), everything a person sees is identical
+    for ray_row, inline_row in zip(episode_rows(on_ray.records), episode_rows(inline.records), strict=True):
+        floats = [k for k, v in ray_row.items() if isinstance(v, float)]
+        assert {k: v for k, v in ray_row.items() if k not in floats} == {
+            k: v for k, v in inline_row.items() if k not in floats
+        }
+        assert [ray_row[k] for k in floats] == pytest.approx([inline_row[k] for k in floats], rel=1e-9)
 
 
 def test_command_runs_on_ray_stops_at_a_cell_limit_and_resumes(local_ray, tmp_path, monkeypatch, capsys):
@@ -205,7 +212,7 @@ def test_a_cell_file_from_elsewhere_is_refused_by_name(tmp_path):
     cell = grid.cells()[0]
     path = sweep.CellStore(tmp_path, grid.settings).path(cell)
     path.parent.mkdir(parents=True)
-    path.write_text(json.dumps({"cell": {"method": "SeeAsk"}, "settings": {}}), encoding="utf-8")
+    path.write_text(json.dumps({"format": 1, "cell": {"method": "SeeAsk"}, "settings": {}}), encoding="utf-8")
     with pytest.raises(SeeAskError, match="holds another cell"):
         run_sweep(grid, tmp_path, "processes", workers=1)
     path.write_text("not json", encoding="utf-8")

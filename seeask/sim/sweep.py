@@ -200,7 +200,6 @@ class Cell:
 
 def run_cell(cell: Cell, settings: Settings) -> dict:
     """Run one cell's episodes in this process; the record the driver stores (JSON-ready)."""
-    _worker_init()
     profiles = None if cell.profiles == PEOPLE else [cell.profiles]
     specs = protocol_episodes(settings.protocol, cell.seed, settings.episodes, settings.kinds, profiles)
     method = BY_NAME[cell.method]
@@ -251,6 +250,10 @@ class CellStore:
             raise SeeAskError(
                 f"{path} is not a sweep cell ({exc}); delete it to recompute the cell"
             ) from None
+        if record.get("format") != CELL_FORMAT:
+            raise SeeAskError(
+                f"{path} is in cell format {record.get('format')}, not {CELL_FORMAT}; use another --out"
+            )
         if stored_cell != cell.key:
             raise SeeAskError(f"{path} holds another cell ({stored_cell}); delete it to recompute the cell")
         if stored_settings != self.settings:
@@ -262,18 +265,13 @@ class CellStore:
             )
         return record
 
-    def save(self, record: dict) -> Path:
-        cell = Cell(**{**record["cell"], "user_error": _rate(record["cell"]["user_error"])})
+    def save(self, cell: Cell, record: dict) -> Path:
         path = self.path(cell)
         self.folder.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
         tmp.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
         os.replace(tmp, path)  # a reader (or a rerun after a crash) sees the whole cell or none of it
         return path
-
-
-def _rate(value: float | str) -> float | None:
-    return None if value == PER_PROFILE else float(value)
 
 
 # -- where cells run ----------------------------------------------------------------------------------------
@@ -297,7 +295,7 @@ def run_on_ray(cells: Sequence[Cell], settings: Settings) -> Finished:
     """One Ray task per cell (one CPU each), on whatever Ray this process is connected to."""
     import ray
 
-    task = ray.remote(num_cpus=1, max_retries=1)(run_cell)
+    task = ray.remote(num_cpus=1, max_retries=1)(_run_cell_in_worker)
     pending = {task.remote(cell, settings): cell for cell in cells}
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)
@@ -306,6 +304,11 @@ def run_on_ray(cells: Sequence[Cell], settings: Settings) -> Finished:
             yield cell, ray.get(done[0])
         except Exception as exc:  # a cell that raised: reported, not stored, recomputed by a rerun
             yield cell, getattr(exc, "cause", None) or exc  # a RayTaskError wraps the cell's own error
+
+
+def _run_cell_in_worker(cell: Cell, settings: Settings) -> dict:
+    _worker_init()  # one thread per worker, as the process pool's initializer sets it
+    return run_cell(cell, settings)
 
 
 def _guarded(fn: Callable[..., dict], *args) -> dict | BaseException:
@@ -396,7 +399,7 @@ def run_sweep(
             failed.append((cell, f"{type(outcome).__name__}: {outcome}".splitlines()[0]))
             record = None
         else:
-            store.save(outcome)
+            store.save(cell, outcome)
             stored[cell] = record = outcome
             computed.append(cell)
         if on_progress is not None:
