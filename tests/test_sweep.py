@@ -236,3 +236,11 @@ def test_without_ray_the_command_says_which_extra_to_install(tmp_path, monkeypat
     )
     assert code == 2 and "pip install -e '.[cluster]'" in err and "--backend processes" in err
     assert not (tmp_path / "cells").exists()
+
+
+def test_compare_backends_refuses_options_it_would_ignore(tmp_path, monkeypatch, capsys):
+    grid = tmp_path / "grid.toml"
+    grid.write_text('[grid]\nmethods = ["ReCLIP"]\n', encoding="utf-8")
+    args = ("bench", "sweep", "--grid", str(grid), "--compare-backends", "--max-cells", "1")
+    code, _, err = run_main(monkeypatch, capsys, *args)
+    assert code == 2 and "drop --address and --max-cells" in err

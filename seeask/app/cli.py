@@ -412,6 +412,10 @@ def bench_sweep(
     if workers is not None and workers < 1:
         raise SeeAskError(f"--workers must be at least 1, got {workers}")
     if compare_backends:
+        if address is not None or max_cells is not None:
+            raise SeeAskError(
+                "--compare-backends runs the whole grid locally: drop --address and --max-cells"
+            )
         compare(grid, out, workers, console)
     else:
         run_sweep_command(grid, out, backend, address, workers, max_cells, console)
