@@ -6,15 +6,17 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageFilter, UnidentifiedImageError
+from PIL import Image, ImageFilter
 
 from seeask.errors import ImageError
+from seeask.perception.image_input import UNREADABLE, decode_image
 
 BLUR_RADIUS = 12
 
 
 def load_image(image: str | Path | Image.Image | np.ndarray) -> Image.Image:
-    """An RGB PIL image from a path, a PIL image or an (H, W, 3) uint8 array."""
+    """An RGB PIL image from a path (checked and made upright by ``image_input``), a PIL image or an
+    (H, W, 3) uint8 array."""
     if isinstance(image, Image.Image):
         return image.convert("RGB")
     if isinstance(image, np.ndarray):
@@ -23,12 +25,10 @@ def load_image(image: str | Path | Image.Image | np.ndarray) -> Image.Image:
         return Image.fromarray(image.astype(np.uint8)).convert("RGB")
     path = Path(image)
     try:
-        with Image.open(path) as img:
-            return img.convert("RGB")
-    except FileNotFoundError:
-        raise ImageError(f"{path}: no such image file") from None
-    except (UnidentifiedImageError, OSError) as exc:
-        raise ImageError(f"{path}: cannot read image ({exc})") from None
+        return decode_image(path)  # a file is as untrusted as an upload: format, pixel cap, EXIF, modes
+    except ImageError as exc:
+        message = str(exc).replace(UNREADABLE, "cannot read image", 1)
+        raise type(exc)(message if message.startswith(str(path)) else f"{path}: {message}") from None
 
 
 def crop(image: Image.Image, box) -> Image.Image:
