@@ -20,11 +20,11 @@ def free_port() -> int:
 
 
 @contextmanager
-def live_server(store: SessionStore | None = None):
+def live_server(store: SessionStore | None = None, app=None):
+    """Serve ``app`` (default: a fresh ``create_app(store)``) until the block ends."""
     port = free_port()
-    server = uvicorn.Server(
-        uvicorn.Config(create_app(store), host="127.0.0.1", port=port, log_level="warning")
-    )
+    app = create_app(store) if app is None else app
+    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning"))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     deadline = time.monotonic() + 30

@@ -12,8 +12,12 @@ Actions have the shape of the Python ``Action`` (kind, text, question, target, a
 as SeeAsk boxes and as ROS 2 ``vision_msgs/Detection2D`` (centre and size in pixels). Limits: a request
 body of at most 20 MB (the image), texts of at most 2 kB, scenes of at most 60 objects; no file-system
 path is ever taken from a request (a scene's ``image.path`` is dropped, examples are chosen by name).
+Photos are untrusted input (``seeask.perception.image_input``): JPEG, PNG or WebP, at most 40 MP
+declared (``$SEEASK_MAX_PIXELS``), made upright from EXIF, perceived at most 1280 px on the long side.
+Perception and the dialogue run in bounded worker pools (``work_pool``), so overload is refused early.
 Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such session), 413 (too large),
-429 (too many sessions) or 503 (perception weights missing). OpenAPI at /openapi.json.
+415 (an image format that is not accepted), 429 (too many sessions) or 503 (perception weights missing,
+or the server busy: then with Retry-After). OpenAPI at /openapi.json.
 """
 
 from __future__ import annotations
@@ -28,10 +32,13 @@ from fastapi import FastAPI, File, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from seeask.agent import Action, Agent
 from seeask.app.sessions import Session, SessionNotFound, SessionStore, TooManySessions
+from seeask.app.work_pool import Overloaded, WorkPool, pools_from_env
 from seeask.errors import ModelNotFoundError, SeeAskError
+from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
 from seeask.scene import Scene
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -40,6 +47,7 @@ MAX_BODY = 20 * 1024 * 1024
 MAX_TEXT = 2048
 MAX_OBJECTS = 60
 DEFAULT_EXAMPLE = "three_cups"  # the table the page draws before its first request
+PHOTO_SIDE = 1280  # OWLv2 sees 960 px and CLIP 224; more pixels would only cost memory per proposal
 
 
 # -- request and response shapes ---------------------------------------------------------------------
@@ -133,7 +141,10 @@ class ExamplesOut(BaseModel):
 # -- the app ----------------------------------------------------------------------------------------
 
 
-def create_app(store: SessionStore | None = None) -> FastAPI:
+def create_app(
+    store: SessionStore | None = None, *, pools: tuple[WorkPool, WorkPool] | None = None
+) -> FastAPI:
+    """The app; ``pools`` is (perception, dialogue), by default sized from the environment."""
     app = FastAPI(
         title="SeeAsk",
         version="0.1.0",
@@ -142,6 +153,8 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
     app.state.store = store if store is not None else SessionStore()
     app.state.perceiver = None
     perceiver_lock = threading.Lock()
+    perception_pool, dialogue_pool = pools if pools is not None else pools_from_env()
+    app.state.perception_pool, app.state.dialogue_pool = perception_pool, dialogue_pool
 
     @app.middleware("http")
     async def limit_body(request: Request, call_next):
@@ -152,11 +165,32 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
-        return _error(422, _request_problem(request.headers.get("content-type"), await request.body(), exc))
+        try:
+            body = await request.body()
+        except RuntimeError:  # a multipart form was parsed from the stream, which cannot be read again
+            body = b""
+        return _error(422, _request_problem(request.headers.get("content-type"), body, exc))
 
     @app.exception_handler(SeeAskError)
     async def _seeask_error(_, exc: SeeAskError):
-        return _error(503 if isinstance(exc, ModelNotFoundError) else 400, str(exc))
+        for kind, status in ((ModelNotFoundError, 503), (ImageTooLarge, 413), (UnsupportedImageFormat, 415)):
+            if isinstance(exc, kind):
+                return _error(status, str(exc))
+        return _error(400, str(exc))
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http_error(_, exc: StarletteHTTPException):
+        # Starlette's own refusals (a malformed multipart form, an unknown route) in the API's error shape
+        message = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
+        if message == "Invalid multipart data.":
+            message = "the multipart form is malformed: send the photo as the form field 'image'"
+        return JSONResponse({"error": message}, status_code=exc.status_code, headers=exc.headers)
+
+    @app.exception_handler(Overloaded)
+    async def _overloaded(_, exc: Overloaded):
+        response = _error(503, str(exc))
+        response.headers["Retry-After"] = str(exc.retry_after_s)
+        return response
 
     @app.exception_handler(SessionNotFound)
     async def _no_session(_, exc: SessionNotFound):
@@ -175,7 +209,10 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return ExamplesOut(examples=_example_names())
 
     @app.post("/api/sessions", response_model=SessionOut, status_code=201)
-    def create_session(body: CreateSession) -> SessionOut:
+    async def create_session(body: CreateSession) -> SessionOut:
+        return await dialogue_pool.run(_create_session, body)
+
+    def _create_session(body: CreateSession) -> SessionOut:
         given = [k for k in ("example", "scene", "seed") if getattr(body, k) is not None]
         if len(given) > 1:
             raise SeeAskError(f"give one of example, scene or seed, not {' and '.join(given)}")
@@ -199,20 +236,23 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return _session_out(session)
 
     @app.post("/api/sessions/photo", response_model=SessionOut, status_code=201)
-    def create_photo_session(
-        image: Annotated[UploadFile, File(description="a photo, at most 20 MB")],
+    async def create_photo_session(
+        image: Annotated[UploadFile, File(description="a JPEG, PNG or WebP photo, at most 20 MB and 40 MP")],
     ) -> SessionOut:
-        data = image.file.read(MAX_BODY + 1)
+        data = await image.read(MAX_BODY + 1)
         if len(data) > MAX_BODY:
             return _error(413, f"the image is over the limit of {MAX_BODY} bytes")
-        from seeask.perception.images import load_image
+        return await perception_pool.run(_perceive_photo, data)
+
+    def _perceive_photo(data: bytes) -> SessionOut:
+        from seeask.perception.image_input import decode_image
         from seeask.perception.pipeline import Perceiver
 
-        picture = load_image(_image_from_bytes(data))
+        picture = decode_image(data, max_side=PHOTO_SIDE)
         with perceiver_lock:
             if app.state.perceiver is None:
                 app.state.perceiver = Perceiver()
-            perception = app.state.perceiver.perceive(picture)
+        perception = app.state.perceiver.perceive(picture)
         buffer = io.BytesIO()
         picture.save(buffer, format="PNG")
         agent = Agent(perception.scene, scorer=perception.scorer)
@@ -235,14 +275,20 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         return Response(status_code=204)
 
     @app.post("/api/sessions/{session_id}/instruct", response_model=StepOut)
-    def instruct(session_id: str, body: TextIn) -> StepOut:
+    async def instruct(session_id: str, body: TextIn) -> StepOut:
+        return await dialogue_pool.run(_instruct, session_id, body)
+
+    def _instruct(session_id: str, body: TextIn) -> StepOut:
         session = app.state.store.get(session_id)
         with session.lock:
             session.last_action = session.agent.instruct(body.text)
             return _step_out(session)
 
     @app.post("/api/sessions/{session_id}/answer", response_model=StepOut)
-    def answer(session_id: str, body: TextIn) -> StepOut:
+    async def answer(session_id: str, body: TextIn) -> StepOut:
+        return await dialogue_pool.run(_answer, session_id, body)
+
+    def _answer(session_id: str, body: TextIn) -> StepOut:
         session = app.state.store.get(session_id)
         with session.lock:
             session.last_action = session.agent.answer(body.text)
@@ -285,15 +331,6 @@ def _error(status: int, message: str) -> JSONResponse:
 
 def _example_names() -> list[str]:
     return sorted(p.stem for p in EXAMPLES.glob("*.json"))
-
-
-def _image_from_bytes(data: bytes):
-    from PIL import Image, UnidentifiedImageError
-
-    try:
-        return Image.open(io.BytesIO(data)).convert("RGB")
-    except (UnidentifiedImageError, OSError) as exc:
-        raise SeeAskError(f"the uploaded file is not a readable image ({exc})") from None
 
 
 def _generated(seed: int | None) -> tuple[Scene, bytes | None, str]:
