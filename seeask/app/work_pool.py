@@ -5,7 +5,7 @@ The server keeps two pools: one for perception (decoding and perceiving a photo:
 hundreds of MB at a time) and one for the dialogue (building an agent, instruct and answer: tens of
 milliseconds of numpy and spaCy). Each has its own threads and queue, so a slow photo never takes the
 place of another session's question. A job that waits in the queue longer than ``max_wait_s`` is refused
-when its turn comes, since its client has most likely given up by then.
+when its turn comes (30 s by default, a common client timeout): its client has most likely given up.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ class Overloaded(RuntimeError):
 class WorkPool:
     """``await pool.run(fn, *args)``: run ``fn`` on one of ``workers`` threads, at most ``queue`` waiting."""
 
-    def __init__(self, name: str, workers: int, queue: int, max_wait_s: float = 10.0):
+    def __init__(self, name: str, workers: int, queue: int, max_wait_s: float = 30.0):
         if workers < 1 or queue < 0 or max_wait_s <= 0:
             raise ValueError(f"{name} pool needs workers >= 1, queue >= 0, max_wait_s > 0")
         self.name, self.workers, self.queue, self.max_wait_s = name, workers, queue, max_wait_s
@@ -95,7 +95,7 @@ def pools_from_env() -> tuple[WorkPool, WorkPool]:
     a photo already uses every core torch is given; four dialogue workers keep answers flowing meanwhile."""
     env = _env_int
     return (
-        WorkPool("perception", env("SEEASK_PERCEPTION_WORKERS", 1), env("SEEASK_PERCEPTION_QUEUE", 4)),
+        WorkPool("perception", env("SEEASK_PERCEPTION_WORKERS", 1), env("SEEASK_PERCEPTION_QUEUE", 8)),
         WorkPool("dialogue", env("SEEASK_DIALOGUE_WORKERS", 4), env("SEEASK_DIALOGUE_QUEUE", 64)),
     )
 
