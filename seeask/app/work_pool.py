@@ -41,11 +41,6 @@ class WorkPool:
         self._lock = threading.Lock()
         self._admitted = 0  # running plus waiting
         self._mean_s = 0.05  # moving average of a job's run time, for Retry-After
-        self.refused = 0
-
-    @property
-    def in_flight(self) -> int:
-        return self._admitted
 
     def retry_after_s(self) -> int:
         """Whole seconds until the queue ahead has most likely drained (at least 1)."""
@@ -54,7 +49,6 @@ class WorkPool:
     async def run(self, fn: Callable[..., T], *args) -> T:
         with self._lock:
             if self._admitted >= self.workers + self.queue:
-                self.refused += 1
                 raise Overloaded(
                     f"the server is busy ({self.name}: {self.workers} running, {self.queue} waiting); "
                     "try again shortly",
@@ -71,8 +65,6 @@ class WorkPool:
     def _timed(self, queued_at: float, fn: Callable[..., T], *args) -> T:
         started = time.monotonic()
         if started - queued_at > self.max_wait_s:
-            with self._lock:
-                self.refused += 1
             raise Overloaded(
                 f"the server is busy ({self.name}: waited {started - queued_at:.0f} s for a worker); "
                 "try again shortly",
@@ -84,9 +76,6 @@ class WorkPool:
             elapsed = time.monotonic() - started
             with self._lock:
                 self._mean_s = 0.8 * self._mean_s + 0.2 * elapsed
-
-    def shutdown(self) -> None:
-        self._executor.shutdown(wait=False, cancel_futures=True)
 
 
 def pools_from_env() -> tuple[WorkPool, WorkPool]:
