@@ -322,12 +322,14 @@ def create_app(
 
     @app.post("/api/sessions/{session_id}/instruct", response_model=StepOut)
     async def instruct(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
-        step = await dialogue_pool.run(app.state.store.step, session_id, "instruct", body.text, idempotency_key)
+        store = app.state.store
+        step = await dialogue_pool.run(store.step, session_id, "instruct", body.text, idempotency_key)
         return _step_out(step)
 
     @app.post("/api/sessions/{session_id}/answer", response_model=StepOut)
     async def answer(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
-        step = await dialogue_pool.run(app.state.store.step, session_id, "answer", body.text, idempotency_key)
+        store = app.state.store
+        step = await dialogue_pool.run(store.step, session_id, "answer", body.text, idempotency_key)
         return _step_out(step)
 
     return app
