@@ -44,6 +44,7 @@ YCB_MESHES = {
 }
 CYLINDERS = frozenset({"wine glass", "carrot", "donut", "vase", "clock"})
 TABLE_RGB = (0.72, 0.62, 0.48)
+NEAR, FAR = 0.05, 5.0  # clipping planes of the camera, metres
 
 
 @dataclass(frozen=True)
@@ -82,26 +83,50 @@ def _mesh_frame(path: str) -> tuple[tuple[float, float, float], tuple[float, flo
     return extents, centre, extents[0] >= extents[1]
 
 
-def _visual_shape(pb, category, color: str) -> int:
+@dataclass(frozen=True)
+class MeshPlacement:
+    """A YCB mesh scaled to a category's size, its footprint centred on the body's origin, base at z=0."""
+
+    path: str
+    scale: list[float]
+    offset: list[float]
+    orientation: list[float]
+
+
+def mesh_placement(pb, category) -> MeshPlacement | None:
+    """Where a category's YCB mesh sits in its body (None: the category has no packaged mesh).
+
+    Shared by the renderer's visual shapes and the physics table's collision shapes, so what the camera
+    sees is what the arm touches."""
+    if category.name not in YCB_MESHES:
+        return None
+    w, d, h = category.size
+    path = str(_ycb_folder() / YCB_MESHES[category.name])
+    (ex, ey, ez), (cx, cy, cz), long_x = _mesh_frame(path)
+    turn = long_x != (w >= d)  # a quarter turn puts the mesh's long side where the catalogue has it
+    # the mesh is scaled in its own frame, then turned: after a turn its x runs along the world's y
+    scale = [d / ex, w / ey, h / ez] if turn else [w / ex, d / ey, h / ez]
+    quat = list(pb.getQuaternionFromEuler([0, 0, np.pi / 2 if turn else 0.0]))
+    offset = [cx * scale[0], cy * scale[1], cz * scale[2]]  # footprint centre to the origin, base at z=0
+    if turn:
+        offset = [-offset[1], offset[0], offset[2]]
+    return MeshPlacement(path, scale, offset, quat)
+
+
+def visual_shape(pb, category, color: str, client: int = 0) -> int:
+    """The category's look: its tinted YCB mesh, or a cylinder or box of its size."""
     w, d, h = category.size
     rgba = [*(c / 255.0 for c in COLOR_RGB[color]), 1.0]
-    if category.name in YCB_MESHES:
-        path = str(_ycb_folder() / YCB_MESHES[category.name])
-        (ex, ey, ez), (cx, cy, cz), long_x = _mesh_frame(path)
-        turn = long_x != (w >= d)  # a quarter turn puts the mesh's long side where the catalogue has it
-        # the mesh is scaled in its own frame, then turned: after a turn its x runs along the world's y
-        scale = [d / ex, w / ey, h / ez] if turn else [w / ex, d / ey, h / ez]
-        quat = pb.getQuaternionFromEuler([0, 0, np.pi / 2 if turn else 0.0])
-        offset = [cx * scale[0], cy * scale[1], cz * scale[2]]  # footprint centre to the origin, base at z=0
-        if turn:
-            offset = [-offset[1], offset[0], offset[2]]
+    mesh = mesh_placement(pb, category)
+    if mesh is not None:
         return pb.createVisualShape(
             pb.GEOM_MESH,
-            fileName=path,
-            meshScale=scale,
+            fileName=mesh.path,
+            meshScale=mesh.scale,
             rgbaColor=rgba,
-            visualFramePosition=offset,
-            visualFrameOrientation=quat,
+            visualFramePosition=mesh.offset,
+            visualFrameOrientation=mesh.orientation,
+            physicsClientId=client,
         )
     if category.name in CYLINDERS:
         return pb.createVisualShape(
@@ -110,10 +135,52 @@ def _visual_shape(pb, category, color: str) -> int:
             length=h,
             rgbaColor=rgba,
             visualFramePosition=[0, 0, h / 2],
+            physicsClientId=client,
         )
     return pb.createVisualShape(
-        pb.GEOM_BOX, halfExtents=[w / 2, d / 2, h / 2], rgbaColor=rgba, visualFramePosition=[0, 0, h / 2]
+        pb.GEOM_BOX,
+        halfExtents=[w / 2, d / 2, h / 2],
+        rgbaColor=rgba,
+        visualFramePosition=[0, 0, h / 2],
+        physicsClientId=client,
     )
+
+
+def table_body(pb, client: int, collision: bool = False) -> int:
+    """The table top, its surface at z=0 (with a collision box when the body must be touched)."""
+    half, centre = [0.7, 0.5, 0.01], [0, 0.55, -0.01]
+    shape = pb.createVisualShape(
+        pb.GEOM_BOX, halfExtents=half, rgbaColor=[*TABLE_RGB, 1.0], physicsClientId=client
+    )
+    solid = (
+        pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client) if collision else -1
+    )
+    return pb.createMultiBody(
+        baseMass=0,
+        baseCollisionShapeIndex=solid,
+        baseVisualShapeIndex=shape,
+        basePosition=centre,
+        physicsClientId=client,
+    )
+
+
+def camera_image(pb, client: int, width: int = IMAGE_W, height: int = IMAGE_H):
+    """(rgb, depth buffer, segmentation) from the world's camera; a smaller size keeps the same view."""
+    fov = float(np.degrees(2 * np.arctan(IMAGE_H / 2 / FOCAL)))
+    view = pb.computeViewMatrix(CAMERA_POSITION.tolist(), CAMERA_TARGET.tolist(), [0, 0, 1])
+    proj = pb.computeProjectionMatrixFOV(fov, IMAGE_W / IMAGE_H, NEAR, FAR)
+    _, _, rgb, depth, seg = pb.getCameraImage(
+        width,
+        height,
+        view,
+        proj,
+        renderer=pb.ER_TINY_RENDERER,
+        lightDirection=[0.4, -0.6, 1.0],
+        shadow=1,
+        physicsClientId=client,
+    )
+    rgb = np.asarray(rgb, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+    return rgb, np.asarray(depth, dtype=float).reshape(height, width), np.asarray(seg).reshape(height, width)
 
 
 def render(world: World) -> Rendering:
@@ -121,39 +188,21 @@ def render(world: World) -> Rendering:
     pb = _pybullet()
     client = pb.connect(pb.DIRECT)
     try:
-        table = pb.createVisualShape(
-            pb.GEOM_BOX, halfExtents=[0.7, 0.5, 0.01], rgbaColor=[*TABLE_RGB, 1.0], physicsClientId=client
-        )
-        pb.createMultiBody(
-            baseMass=0, baseVisualShapeIndex=table, basePosition=[0, 0.55, -0.01], physicsClientId=client
-        )
+        table_body(pb, client)
         bodies = {}
         for obj in world.objects:
-            shape = _visual_shape(pb, obj.category, obj.color)
             body = pb.createMultiBody(
                 baseMass=0,
-                baseVisualShapeIndex=shape,
+                baseVisualShapeIndex=visual_shape(pb, obj.category, obj.color, client),
                 basePosition=list(obj.position),
                 baseOrientation=pb.getQuaternionFromEuler([0, 0, obj.yaw]),
+                physicsClientId=client,
             )
             bodies[body] = obj.id
-        fov = float(np.degrees(2 * np.arctan(IMAGE_H / 2 / FOCAL)))
-        view = pb.computeViewMatrix(CAMERA_POSITION.tolist(), CAMERA_TARGET.tolist(), [0, 0, 1])
-        proj = pb.computeProjectionMatrixFOV(fov, IMAGE_W / IMAGE_H, 0.05, 5.0)
-        _, _, rgb, _, seg = pb.getCameraImage(
-            IMAGE_W,
-            IMAGE_H,
-            view,
-            proj,
-            renderer=pb.ER_TINY_RENDERER,
-            lightDirection=[0.4, -0.6, 1.0],
-            shadow=1,
-        )
+        rgb, _, seg = camera_image(pb, client)
     finally:
         pb.disconnect(client)
-    rgb = np.asarray(rgb, dtype=np.uint8).reshape(IMAGE_H, IMAGE_W, 4)[:, :, :3]
-    seg = np.asarray(seg).reshape(IMAGE_H, IMAGE_W)
-    return Rendering(rgb.copy(), {oid: seg == body for body, oid in bodies.items()})
+    return Rendering(rgb, {oid: seg == body for body, oid in bodies.items()})
 
 
 def write_rendering(world: World, out: Path) -> tuple[Path, Path, Path]:

@@ -1,0 +1,1 @@
+"""Interfaces a robot stack implements to carry out what the dialogue decided."""

@@ -1,0 +1,51 @@
+"""The grasp executor interface: what a simulated arm and a real robot driver both implement.
+
+The dialogue ends with ``Action(kind="grasp", target=...)``; an executor turns that into motion and says,
+honestly, what happened. ``GraspResult`` is plain data (JSON-ready), so a robot stack can also build one
+from its own sensors and report it back through the HTTP API.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal, Protocol
+
+from seeask.scene import Scene
+
+LIFT_FOR_SUCCESS_M = 0.05  # the target must be this far above where it stood after the hold
+
+# what happened, from best to worst; a failure names its cause so a benchmark can classify it
+REASONS = ("lifted", "picked_neighbour", "slipped", "missed", "collision", "unreachable", "too_wide")
+Reason = Literal["lifted", "picked_neighbour", "slipped", "missed", "collision", "unreachable", "too_wide"]
+
+
+@dataclass(frozen=True)
+class GraspResult:
+    """The outcome of one grasp: success means the target ended up held and lifted."""
+
+    success: bool
+    lifted_m: float  # how far the target rose above where it stood, after the hold
+    picked_id: str | None  # the object in the gripper at the end (None: nothing held)
+    disturbed_ids: list[str]  # other objects the grasp moved or knocked over
+    reason: Reason
+    frames: list[Any] = field(default_factory=list, repr=False)  # images of the motion (H, W, 3) uint8
+    detail: str = ""  # one line for a person: what the grasp planner chose and what it saw
+
+    def __post_init__(self):
+        if self.reason not in REASONS:
+            raise ValueError(f"reason must be one of {', '.join(REASONS)}, got {self.reason!r}")
+        if self.success != (self.reason == "lifted"):
+            raise ValueError(f"success={self.success} contradicts reason {self.reason!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field but the frames, which travel as files or URLs."""
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "frames"}
+        out["disturbed_ids"] = list(self.disturbed_ids)
+        out["lifted_m"] = round(float(self.lifted_m), 4)
+        return out
+
+
+class GraspExecutor(Protocol):
+    """Anything that can try to pick up one object of a scene and report what happened."""
+
+    def execute(self, scene: Scene, target_id: str) -> GraspResult: ...

@@ -1,0 +1,92 @@
+"""What a grasp planner can know of an object from a detection box and a depth image: its footprint.
+
+The robot's camera gives depth; pixels inside the object's box that stand above the table, cut apart
+where depth jumps (an object's edge against what lies behind it), form blobs; the blob nearest the
+detected position is the object. Its 3D points give the footprint centre, the long axis (so a gripper
+can close across the narrow side), the extents, the top and the base (an object may stand on a plate or
+a tray: nothing assumes z = 0). This is what a robot with an RGB-D camera does with a photo's box.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from seeask.sim.render import FAR, NEAR
+from seeask.sim.world import IMAGE_H, IMAGE_W, Camera
+
+ABOVE_TABLE_M = 0.004  # points higher than this are objects, not the table top
+EDGE_JUMP_M = 0.03  # neighbouring pixels farther apart than this in 3D belong to different surfaces
+MIN_PIXELS = 25
+
+
+@dataclass(frozen=True)
+class Footprint:
+    centre: np.ndarray  # (x, y) of the footprint centre, metres, table frame
+    yaw: float  # direction of the long axis, radians
+    length: float  # extent along the long axis
+    width: float  # extent across it: what the gripper must span
+    top: float  # highest point, metres above the table
+    base: float  # lowest visible point (the surface it stands on)
+
+
+def depth_points(depth_buffer: np.ndarray, camera: Camera) -> np.ndarray:
+    """(H, W, 3) table-frame points of a pybullet depth buffer seen through ``camera``."""
+    z = FAR * NEAR / (FAR - (FAR - NEAR) * depth_buffer)  # distance along the optical axis
+    vs, us = np.mgrid[0:IMAGE_H, 0:IMAGE_W]
+    rays = np.stack(
+        [(us + 0.5 - IMAGE_W / 2) / camera.focal, (vs + 0.5 - IMAGE_H / 2) / camera.focal, np.ones_like(z)],
+        axis=-1,
+    )
+    return camera.position + (rays * z[..., None]) @ camera.rotation
+
+
+def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
+    """The footprint of the object detected in ``box`` near ``near_xy``; None when nothing stands there."""
+    x0, y0, x1, y1 = (int(np.round(v)) for v in box)
+    x0, y0 = max(x0, 0), max(y0, 0)
+    x1, y1 = min(x1, IMAGE_W), min(y1, IMAGE_H)
+    patch = points[y0:y1, x0:x1]
+    if patch.size == 0:
+        return None
+    solid = patch[..., 2] > ABOVE_TABLE_M
+    jump_x = np.linalg.norm(np.diff(patch, axis=1), axis=-1) > EDGE_JUMP_M
+    jump_y = np.linalg.norm(np.diff(patch, axis=0), axis=-1) > EDGE_JUMP_M
+    edge = np.zeros_like(solid)
+    edge[:, 1:] |= jump_x
+    edge[1:, :] |= jump_y
+    labels, n = ndimage.label(solid & ~edge)
+    best, best_score = None, np.inf
+    for k in range(1, n + 1):
+        blob = patch[labels == k]
+        if len(blob) < MIN_PIXELS:
+            continue
+        distance = float(np.linalg.norm(np.median(blob[:, :2], axis=0) - np.asarray(near_xy)))
+        score = distance - 0.002 * np.log(len(blob))  # among blobs at one place, the bigger one
+        if score < best_score:
+            best, best_score = blob, score
+    if best is None:
+        return None
+    xy = best[:, :2]
+    mid = (np.percentile(xy, 2, axis=0) + np.percentile(xy, 98, axis=0)) / 2
+    cov = np.cov((xy - mid).T) if len(xy) > 2 else np.eye(2)
+    _, eigvec = np.linalg.eigh(cov)
+    major = eigvec[:, 1]
+    along = (xy - mid) @ major
+    across = (xy - mid) @ np.array([-major[1], major[0]])
+    a_lo, a_hi = np.percentile(along, [1, 99])
+    c_lo, c_hi = np.percentile(across, [1, 99])
+    centre = mid + major * (a_lo + a_hi) / 2 + np.array([-major[1], major[0]]) * (c_lo + c_hi) / 2
+    length, width, yaw = float(a_hi - a_lo), float(c_hi - c_lo), float(np.arctan2(major[1], major[0]))
+    if width > length:  # the spread of visible points and the extent can disagree on short, round things
+        length, width, yaw = width, length, yaw + np.pi / 2
+    return Footprint(
+        centre=centre,
+        yaw=yaw,
+        length=length,
+        width=width,
+        top=float(np.percentile(best[:, 2], 99)),
+        base=float(max(np.percentile(best[:, 2], 1) - ABOVE_TABLE_M, 0.0)),
+    )

@@ -1,0 +1,392 @@
+"""A simulated Franka Panda that grasps what the dialogue chose, and says honestly what happened.
+
+``PandaExecutor(world).execute(scene, target_id)`` builds the world on a physics table
+(``seeask.sim.physics``), looks at the target through the robot's depth camera (``seeask.sim.footprint``:
+the grasp is planned from the scene's box and position and the depth image, never from the world's
+ground truth), picks a grasp, and runs it with pybullet IK and joint position control: approach above
+(or beside) the object, descend, close, lift 10 cm, hold. Grasps:
+
+* ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in;
+* ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height;
+* ``top``: everything else from above, closing across the footprint's narrow side; round things
+  (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
+
+Anything wider than the hand's 8 cm stroke across its narrow side is reported ``too_wide`` untried, a
+target the arm cannot reach with the hand pointing as planned ``unreachable``. Success is the target at
+least 5 cm above where it stood after the hold and touching both fingers; a neighbour in the hand instead
+is ``picked_neighbour`` with its id.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from seeask.errors import SceneError
+from seeask.robot.executor import LIFT_FOR_SUCCESS_M, GraspResult
+from seeask.scene import Scene
+from seeask.sim.footprint import Footprint, depth_points, observe
+from seeask.sim.physics import TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
+from seeask.sim.render import camera_image
+from seeask.sim.world import World
+
+PANDA_BASE = (0.0, 0.0, 0.0)  # at the table's near edge, under the camera, facing the table (+y)
+HOME = (0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785)
+ARM, FINGERS, TCP = tuple(range(7)), (9, 10), 11
+ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)  # N m, the Panda's joint torque limits
+STROKE = 0.08  # the Franka hand opens 8 cm
+FINGER_FORCE = 40.0  # N per finger; the Franka hand holds 70 N continuously
+FINGER_FRICTION = 1.2  # rubber pads
+FINGERTIP_BELOW_TCP = 0.011  # the pads' lowest point under the grasp frame
+TABLE_CLEARANCE = 0.003
+ROUND = frozenset({"apple", "orange", "ball", "pear"})
+SIDE_GRASP_HEIGHT = 0.15  # taller than this and narrow: take it from the side
+LIFT_M = 0.10
+REACH_TOLERANCE_M = 0.01
+MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
+TIPPED = 0.35
+CONTACT_EVERY = 4  # physics steps between looks at what the robot touches
+OBSERVER_EYE, OBSERVER_TARGET = (0.85, -0.35, 0.75), (0.0, 0.5, 0.05)  # where the animation is seen from
+
+
+@dataclass(frozen=True)
+class Grasp:
+    kind: str  # top | rim | side
+    position: np.ndarray  # grasp frame (between the fingertips), table frame
+    approach: np.ndarray  # unit vector the hand moves along to reach the object
+    closing: np.ndarray  # unit vector the fingers close along
+
+    @property
+    def orientation(self) -> np.ndarray:
+        """Quaternion (x, y, z, w) of the hand: z along the approach, y along the closing direction."""
+        z = self.approach / np.linalg.norm(self.approach)
+        y = self.closing - z * (self.closing @ z)
+        y /= np.linalg.norm(y)
+        return _quaternion(np.stack([np.cross(y, z), y, z], axis=1))
+
+    def flipped(self) -> Grasp:
+        return Grasp(self.kind, self.position, self.approach, -self.closing)
+
+    def describe(self, fp: Footprint) -> str:
+        x, y, z = self.position
+        return (
+            f"{self.kind} grasp at ({x:.3f}, {y:.3f}, {z:.3f}) m; seen {fp.length * 100:.1f} x "
+            f"{fp.width * 100:.1f} cm, {fp.top * 100:.1f} cm high"
+        )
+
+
+def plan_grasp(label: str, fp: Footprint) -> Grasp | None:
+    """The grasp for an object of this label and footprint; None when the hand is too small for it."""
+    down = np.array([0.0, 0.0, -1.0])
+    centre = np.array([fp.centre[0], fp.centre[1], 0.0])
+    outward = centre - np.array(PANDA_BASE)
+    outward[2] = 0.0
+    outward /= max(np.linalg.norm(outward), 1e-9)
+    height = fp.top - fp.base
+    if label in VESSELS:
+        radius = fp.width / 2
+        rim = centre - outward * (radius - WALL_THICKNESS / 2)
+        wall_base = fp.base + min(WALL_THICKNESS, height / 3)
+        rim[2] = max(fp.top - 0.02, wall_base + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+        return Grasp("rim", rim, down, outward)
+    if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
+        return None
+    across = np.array([-np.sin(fp.yaw), np.cos(fp.yaw), 0.0])
+    if height > SIDE_GRASP_HEIGHT:
+        side = centre.copy()
+        side[2] = fp.base + 0.6 * height
+        return Grasp("side", side, outward, np.cross([0.0, 0.0, 1.0], outward))
+    grip = centre.copy()
+    if label in ROUND:
+        grip[2] = fp.base + 0.72 * height  # above the equator, where a sphere is 10% narrower
+    else:
+        grip[2] = max(fp.top - min(0.025, height / 2), fp.base + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+    return Grasp("top", grip, down, across)
+
+
+class PandaExecutor:
+    """The GraspExecutor of the simulated table; ``frames`` images of the motion come back with the result."""
+
+    def __init__(self, world: World, frames: int = 0, frame_size=(320, 240), hold_s: float = 1.0):
+        self.world = world
+        self.frames = frames
+        self.frame_size = frame_size
+        self.hold_s = hold_s
+
+    def execute(self, scene: Scene, target_id: str) -> GraspResult:
+        ids = [o.id for o in scene.objects]
+        if target_id not in ids:
+            raise SceneError(f"no object {target_id!r} in the scene to grasp (objects: {', '.join(ids)})")
+        detected = scene.objects[ids.index(target_id)]
+        table = build_table(self.world)
+        try:
+            return _Attempt(table, self).run(detected, target_id)
+        finally:
+            table.close()
+
+
+class _Attempt:
+    """One grasp on one physics table: planning, motion, and the verdict."""
+
+    def __init__(self, table: PhysicsTable, executor: PandaExecutor):
+        self.table, self.pb, self.client = table, table.pb, table.client
+        self.executor = executor
+        self.images: list[np.ndarray] = []
+        self.arm_hit: set[str] = set()
+        self.touched: set[str] = set()
+        self.steps = 0
+
+    def run(self, detected, target_id: str) -> GraspResult:
+        pb, world = self.pb, self.table.world
+        _, depth, _ = camera_image(pb, self.client)  # the robot looks before its arm comes into view
+        near_xy = detected.position[:2] if detected.position is not None else None
+        points = depth_points(depth, world.camera)
+        if near_xy is None:  # a photo's box with no position: the middle of the box, on the depth map
+            x0, y0, x1, y1 = detected.box
+            near_xy = points[int((y0 + y1) / 2), int((x0 + x1) / 2), :2]
+        fp = observe(points, detected.box, near_xy)
+        label = detected.label or max(detected.labels, key=detected.labels.get)
+        start = {oid: self.table.pose(oid) for oid in self.table.bodies}
+        if fp is None:
+            return self._verdict(target_id, start, "missed", "nothing above the table inside the box")
+        grasp = plan_grasp(label, fp)
+        if grasp is None:
+            detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
+            return self._verdict(target_id, start, "too_wide", detail)
+        self.robot = self._load_panda()
+        plan = self._plan(grasp) or self._plan(grasp.flipped())  # a parallel hand closes either way round
+        if plan is None:
+            return self._verdict(target_id, start, "unreachable", grasp.describe(fp))
+        pre, path, lift = plan
+        self._fingers(STROKE / 2)
+        self._move(pre, 1.2)
+        for q in path:
+            self._move(q, 0.8 / len(path), watch=True)
+        self._fingers(0.0)
+        self._wait(0.5)
+        for q in lift:
+            self._move(q, 1.0 / len(lift))
+        self._wait(self.executor.hold_s)
+        return self._verdict(target_id, start, None, grasp.describe(fp))
+
+    # --- planning: IK on a kinematic twin, so the physics table is never teleported -------------------
+
+    def _load_panda(self) -> int:
+        import pybullet_data
+
+        pb = self.pb
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        base_orn = pb.getQuaternionFromEuler([0, 0, np.pi / 2])
+        robot = pb.loadURDF(
+            "franka_panda/panda.urdf",
+            PANDA_BASE,
+            base_orn,
+            useFixedBase=True,
+            flags=pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+            physicsClientId=self.client,
+        )
+        for j, q in zip(ARM, HOME, strict=True):
+            pb.resetJointState(robot, j, q, physicsClientId=self.client)
+        for f in FINGERS:
+            pb.resetJointState(robot, f, STROKE / 2, physicsClientId=self.client)
+            pb.changeDynamics(robot, f, lateralFriction=FINGER_FRICTION, physicsClientId=self.client)
+        self.twin = pb.connect(pb.DIRECT)
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.twin)
+        self.twin_robot = pb.loadURDF(
+            "franka_panda/panda.urdf", PANDA_BASE, base_orn, useFixedBase=True, physicsClientId=self.twin
+        )
+        self.limits = [pb.getJointInfo(robot, j, physicsClientId=self.client)[8:10] for j in ARM]
+        return robot
+
+    def _solve(self, position, orientation, seed) -> np.ndarray | None:
+        pb, twin, r = self.pb, self.twin, self.twin_robot
+        q = list(seed)
+        for _ in range(4):
+            for j, v in zip(ARM, q, strict=True):
+                pb.resetJointState(r, j, v, physicsClientId=twin)
+            sol = pb.calculateInverseKinematics(
+                r,
+                TCP,
+                list(position),
+                list(orientation),
+                lowerLimits=[lo for lo, _ in self.limits],
+                upperLimits=[hi for _, hi in self.limits],
+                jointRanges=[hi - lo for lo, hi in self.limits],
+                restPoses=list(HOME),
+                maxNumIterations=200,
+                residualThreshold=1e-5,
+                physicsClientId=twin,
+            )
+            q = [float(np.clip(v, lo, hi)) for v, (lo, hi) in zip(sol[:7], self.limits, strict=True)]
+        for j, v in zip(ARM, q, strict=True):
+            pb.resetJointState(r, j, v, physicsClientId=twin)
+        reached = np.array(pb.getLinkState(r, TCP, computeForwardKinematics=True, physicsClientId=twin)[4])
+        return np.array(q) if np.linalg.norm(reached - position) < REACH_TOLERANCE_M else None
+
+    def _plan(self, grasp: Grasp):
+        orn = grasp.orientation
+        standoff = 0.12 if grasp.kind == "side" else 0.10
+        pre_pos = grasp.position - grasp.approach * standoff
+        pre = self._solve(pre_pos, orn, HOME)
+        if pre is None:
+            return None
+        path, seed = [], pre
+        for t in np.linspace(0.25, 1.0, 4):
+            seed = self._solve(pre_pos + (grasp.position - pre_pos) * t, orn, seed)
+            if seed is None:
+                return None
+            path.append(seed)
+        lift = []
+        for t in np.linspace(0.25, 1.0, 4):
+            seed = self._solve(grasp.position + np.array([0, 0, LIFT_M * t]), orn, seed)
+            if seed is None:
+                return None
+            lift.append(seed)
+        return pre, path, lift
+
+    # --- motion ------------------------------------------------------------------------------------------
+
+    def _fingers(self, opening: float) -> None:
+        self.finger_target = opening
+        self.pb.setJointMotorControlArray(
+            self.robot,
+            list(FINGERS),
+            self.pb.POSITION_CONTROL,
+            targetPositions=[opening, opening],
+            forces=[FINGER_FORCE, FINGER_FORCE],
+            physicsClientId=self.client,
+        )
+
+    def _joints(self) -> np.ndarray:
+        states = self.pb.getJointStates(self.robot, list(ARM), physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def _move(self, target: np.ndarray, seconds: float, watch: bool = False) -> None:
+        start = self._joints()
+        n = max(int(seconds / TIME_STEP), 1)
+        for k in range(1, n + 1):
+            s = k / n
+            s = s * s * (3 - 2 * s)  # smooth start and stop
+            self.pb.setJointMotorControlArray(
+                self.robot,
+                list(ARM),
+                self.pb.POSITION_CONTROL,
+                targetPositions=list(start + (target - start) * s),
+                forces=list(ARM_FORCES),
+                physicsClientId=self.client,
+            )
+            self._step(watch)
+
+    def _wait(self, seconds: float) -> None:
+        for _ in range(int(seconds / TIME_STEP)):
+            self._step(False)
+
+    def _step(self, watch: bool) -> None:
+        self.pb.stepSimulation(physicsClientId=self.client)
+        self.steps += 1
+        if self.steps % CONTACT_EVERY == 0:
+            for c in self.pb.getContactPoints(bodyA=self.robot, physicsClientId=self.client):
+                if c[2] in self.by_body:
+                    self.touched.add(self.by_body[c[2]])
+                    if watch and c[3] not in FINGERS:  # arm, hand or wrist on an object while reaching
+                        self.arm_hit.add(self.by_body[c[2]])
+        if self.executor.frames and self.steps % FRAME_EVERY == 0:
+            self.images.append(self._frame())
+
+    @property
+    def by_body(self) -> dict[int, str]:
+        return {b: oid for oid, b in self.table.bodies.items()}
+
+    def _frame(self) -> np.ndarray:
+        pb = self.pb
+        w, h = self.executor.frame_size
+        view = pb.computeViewMatrix(OBSERVER_EYE, OBSERVER_TARGET, [0, 0, 1])
+        proj = pb.computeProjectionMatrixFOV(50, w / h, 0.05, 5.0)
+        _, _, rgb, _, _ = pb.getCameraImage(
+            w, h, view, proj, renderer=pb.ER_TINY_RENDERER, shadow=0, physicsClientId=self.client
+        )
+        return np.asarray(rgb, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
+
+    # --- verdict -----------------------------------------------------------------------------------------
+
+    def _held(self) -> set[str]:
+        """Objects touching both fingers."""
+        touching = []
+        for f in FINGERS:
+            contacts = self.pb.getContactPoints(bodyA=self.robot, linkIndexA=f, physicsClientId=self.client)
+            touching.append({self.by_body[c[2]] for c in contacts if c[2] in self.by_body})
+        return touching[0] & touching[1]
+
+    def _verdict(self, target_id: str, start: dict, reason: str | None, detail: str) -> GraspResult:
+        table = self.table
+        now = {oid: table.pose(oid) for oid in start}
+        rise = {oid: float(now[oid][0][2] - start[oid][0][2]) for oid in start}
+        held = self._held() if hasattr(self, "robot") else set()
+        lifted_held = sorted((oid for oid in held if rise[oid] >= LIFT_FOR_SUCCESS_M), key=lambda o: -rise[o])
+        in_world = target_id in table.bodies
+        lifted = rise.get(target_id, 0.0)
+        picked = (
+            target_id if in_world and target_id in lifted_held else (lifted_held[0] if lifted_held else None)
+        )
+        if reason is None:
+            if picked == target_id:
+                reason = "lifted"
+            elif picked is not None:
+                reason = "picked_neighbour"
+            elif self.arm_hit:
+                reason = "collision"
+            elif in_world and (target_id in held or lifted > 0.01):
+                reason = "slipped"
+            else:
+                reason = "missed"
+        disturbed = sorted(
+            oid
+            for oid in start
+            if oid not in (target_id, picked)
+            and (
+                np.linalg.norm(now[oid][0] - start[oid][0]) > MOVED_M
+                or _tilt(start[oid][1], now[oid][1]) > TIPPED
+            )
+        )
+        if self.arm_hit and reason != "lifted":
+            detail += f"; the arm hit {', '.join(sorted(self.arm_hit))}"
+        if hasattr(self, "twin"):
+            self.pb.disconnect(self.twin)
+        return GraspResult(
+            success=reason == "lifted",
+            lifted_m=lifted,
+            picked_id=picked,
+            disturbed_ids=disturbed,
+            reason=reason,
+            frames=self.images,
+            detail=detail,
+        )
+
+
+FRAME_EVERY = 24  # physics steps between animation frames (10 a simulated second)
+
+
+def _tilt(before, after) -> float:
+    """Angle (radians) between an object's up axis before and after."""
+    import pybullet as pb
+
+    up = [np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2] for q in (before, after)]
+    return float(np.arccos(np.clip(up[0] @ up[1], -1.0, 1.0)))
+
+
+def _quaternion(m: np.ndarray) -> np.ndarray:
+    """(x, y, z, w) of a rotation matrix (Shepperd's method)."""
+    t = np.trace(m)
+    if t > 0:
+        s = 2 * np.sqrt(t + 1)
+        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, s / 4]
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2 * np.sqrt(1 + m[i, i] - m[j, j] - m[k, k])
+        q = [0.0, 0.0, 0.0, (m[k, j] - m[j, k]) / s]
+        q[i] = s / 4
+        q[j] = (m[j, i] + m[i, j]) / s
+        q[k] = (m[k, i] + m[i, k]) / s
+    return np.array(q)

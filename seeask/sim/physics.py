@@ -1,0 +1,173 @@
+"""A simulated world as a pybullet physics table: the table, and every object solid with a plausible mass.
+
+Collision shapes follow what the renderer draws (``seeask.sim.render``): a YCB mesh's convex hull at the
+same scale and placement, or the same cylinder or box. Vessels (cup, mug, bowl, plate, wine glass, vase)
+are hollow: a convex hull would fill them, and a parallel gripper takes such things by the rim, so their
+collision shape is a ring of thin wall segments on a base. Objects start where the world puts them,
+their z included (a thing standing on a plate starts on the plate), and settle under gravity.
+Headless (DIRECT mode), CPU only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from seeask.sim.catalogue import Category
+from seeask.sim.render import CYLINDERS, _pybullet, mesh_placement, table_body, visual_shape
+from seeask.sim.world import World
+
+TIME_STEP = 1 / 240
+VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
+WALL_SEGMENTS = 16
+WALL_THICKNESS = 0.005  # metres; a ceramic mug's wall is 4-6 mm
+# kg, roughly the YCB objects' and household things' weights
+MASS_KG = {
+    "cup": 0.03,
+    "mug": 0.12,
+    "bowl": 0.15,
+    "plate": 0.28,
+    "bottle": 0.35,
+    "can": 0.35,
+    "wine glass": 0.15,
+    "apple": 0.15,
+    "banana": 0.12,
+    "orange": 0.14,
+    "lemon": 0.06,
+    "pear": 0.16,
+    "carrot": 0.07,
+    "donut": 0.06,
+    "spoon": 0.03,
+    "fork": 0.03,
+    "knife": 0.03,
+    "marker": 0.016,
+    "scissors": 0.08,
+    "stapler": 0.2,
+    "book": 0.4,
+    "cell phone": 0.17,
+    "remote": 0.1,
+    "computer mouse": 0.09,
+    "toy car": 0.1,
+    "ball": 0.06,
+    "teddy bear": 0.15,
+    "sponge": 0.01,
+    "box": 0.3,
+    "toothbrush": 0.02,
+    "vase": 0.4,
+    "clock": 0.3,
+}
+COM_HEIGHT = 1 / 3  # centre of mass as a fraction of height: weight sits low (bases, contents)
+OBJECT_FRICTION = 0.9  # rubber fingertips on plastic, ceramic, fruit skin
+
+
+@dataclass
+class PhysicsTable:
+    """A live pybullet client holding the table and the world's objects (``bodies``: object id -> body)."""
+
+    pb: object
+    client: int
+    world: World
+    bodies: dict[str, int]
+
+    def step(self, n: int = 1) -> None:
+        for _ in range(n):
+            self.pb.stepSimulation(physicsClientId=self.client)
+
+    def pose(self, object_id: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position of the body's origin (its footprint centre at the base) and its orientation quaternion."""
+        com, orn = self.pb.getBasePositionAndOrientation(self.bodies[object_id], physicsClientId=self.client)
+        rot = np.array(self.pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        return np.array(com) - rot @ np.array(
+            [0.0, 0.0, self.world_object(object_id).category.size[2] * COM_HEIGHT]
+        ), np.array(orn)
+
+    def world_object(self, object_id: str):
+        return self.world.objects[self.world.index(object_id)]
+
+    def close(self) -> None:
+        self.pb.disconnect(self.client)
+
+
+def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
+    """The world on a physics table, after ``settle_s`` seconds of gravity."""
+    pb = _pybullet()
+    client = pb.connect(pb.DIRECT)
+    pb.setGravity(0, 0, -9.81, physicsClientId=client)
+    pb.setTimeStep(TIME_STEP, physicsClientId=client)
+    table = table_body(pb, client, collision=True)
+    pb.changeDynamics(table, -1, lateralFriction=0.6, physicsClientId=client)
+    bodies = {}
+    for obj in world.objects:
+        h = obj.category.size[2]
+        body = pb.createMultiBody(
+            baseMass=MASS_KG[obj.category.name],
+            baseCollisionShapeIndex=collision_shape(pb, obj.category, client),
+            baseVisualShapeIndex=visual_shape(pb, obj.category, obj.color, client),
+            basePosition=list(obj.position),
+            baseOrientation=pb.getQuaternionFromEuler([0, 0, obj.yaw]),
+            baseInertialFramePosition=[0, 0, h * COM_HEIGHT],
+            physicsClientId=client,
+        )
+        pb.changeDynamics(
+            body,
+            -1,
+            lateralFriction=OBJECT_FRICTION,
+            spinningFriction=0.003,
+            rollingFriction=0.002,
+            physicsClientId=client,
+        )
+        bodies[obj.id] = body
+    physics = PhysicsTable(pb, client, world, bodies)
+    physics.step(int(settle_s / TIME_STEP))
+    return physics
+
+
+def collision_shape(pb, category: Category, client: int) -> int:
+    """The solid the arm touches: a vessel's wall ring, a mesh's convex hull, or a cylinder or box."""
+    w, d, h = category.size
+    if category.name in VESSELS:
+        return _vessel(pb, min(w, d) / 2, h, client)
+    mesh = mesh_placement(pb, category)
+    if mesh is not None:
+        return pb.createCollisionShape(
+            pb.GEOM_MESH,
+            fileName=mesh.path,
+            meshScale=mesh.scale,
+            collisionFramePosition=mesh.offset,
+            collisionFrameOrientation=mesh.orientation,
+            physicsClientId=client,
+        )
+    if category.name in CYLINDERS:
+        return pb.createCollisionShape(
+            pb.GEOM_CYLINDER,
+            radius=min(w, d) / 2,
+            height=h,
+            collisionFramePosition=[0, 0, h / 2],
+            physicsClientId=client,
+        )
+    return pb.createCollisionShape(
+        pb.GEOM_BOX,
+        halfExtents=[w / 2, d / 2, h / 2],
+        collisionFramePosition=[0, 0, h / 2],
+        physicsClientId=client,
+    )
+
+
+def _vessel(pb, radius: float, height: float, client: int) -> int:
+    """A base disc and a ring of WALL_SEGMENTS thin boxes: open at the top, graspable by the rim."""
+    base = min(WALL_THICKNESS, height / 3)
+    angles = np.arange(WALL_SEGMENTS) * 2 * np.pi / WALL_SEGMENTS
+    chord = 2 * radius * np.tan(np.pi / WALL_SEGMENTS) / 2 + WALL_THICKNESS / 2
+    r = radius - WALL_THICKNESS / 2
+    return pb.createCollisionShapeArray(
+        shapeTypes=[pb.GEOM_CYLINDER] + [pb.GEOM_BOX] * WALL_SEGMENTS,
+        radii=[radius] + [0.0] * WALL_SEGMENTS,
+        lengths=[base] + [0.0] * WALL_SEGMENTS,
+        halfExtents=[[0, 0, 0]] + [[WALL_THICKNESS / 2, chord, height / 2]] * WALL_SEGMENTS,
+        collisionFramePositions=[[0, 0, base / 2]]
+        + [[r * np.cos(a), r * np.sin(a), height / 2] for a in angles],
+        collisionFrameOrientations=[[0, 0, 0, 1]]
+        + [list(pb.getQuaternionFromEuler([0, 0, a])) for a in angles],
+        physicsClientId=client,
+    )
