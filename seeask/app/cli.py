@@ -277,6 +277,38 @@ def sim_render(
     console.print(f"rendered in {time.perf_counter() - start:.2f} s")
 
 
+@sim_app.command("run")
+def sim_run(
+    seed: Annotated[int, typer.Option(help="World seed.")] = 0,
+    user: Annotated[
+        str, typer.Option(help="'terminal' (you answer) or 'scripted' (a simulated user).")
+    ] = "terminal",
+    instruction: Annotated[str | None, typer.Option(help="The first words (default: the user's).")] = None,
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    frames: Annotated[int, typer.Option(help="Animation frames of the arm (10 a simulated second).")] = 60,
+    out: Annotated[
+        Path, typer.Option(help="Folder for the camera image, frames, GIF and result.json.")
+    ] = Path("sim-run"),
+) -> None:
+    """See, Ask, Grasp on a simulated table: render, perceive, talk, execute the grasp with a Panda."""
+    from seeask.app.bench_sim import check_noise
+    from seeask.sim.see_ask_grasp import run
+
+    def say(who: str, text: str) -> None:
+        console.print(f"[bold]{who}:[/bold] {text}", highlight=False)
+
+    try:
+        result = run(seed, out, user, instruction, check_noise(noise), frames, say, _read)
+    except (_EndChat, _Restart):
+        raise typer.Exit(1) from None
+    grasp = result["grasp"]
+    verdict = "held" if grasp["success"] else f"failed ({grasp['reason']})"
+    console.print(
+        f"grasp {verdict}: lifted {grasp['lifted_m'] * 100:.1f} cm; {grasp['detail']}", highlight=False
+    )
+    console.print(f"wrote {out / 'result.json'}, {len(result['frames'])} frames, {result['animation']}")
+
+
 def _read(prompt: str) -> str:
     """A line the user typed; the chat's own commands (help, new, quit) are handled here."""
     while True:

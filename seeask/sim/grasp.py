@@ -6,7 +6,8 @@ the grasp is planned from the scene's box and position and the depth image, neve
 ground truth), picks a grasp, and runs it with pybullet IK and joint position control: approach above
 (or beside) the object, descend, close, lift 10 cm, hold. Grasps:
 
-* ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in;
+* ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in,
+  and a donut by its ring, one finger through the hole;
 * ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height;
 * ``top``: everything else from above, closing across the footprint's narrow side; round things
   (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
@@ -27,8 +28,8 @@ from seeask.errors import SceneError
 from seeask.robot.executor import LIFT_FOR_SUCCESS_M, GraspResult
 from seeask.scene import Scene
 from seeask.sim.footprint import Footprint, depth_points, observe
-from seeask.sim.physics import TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
-from seeask.sim.render import camera_image
+from seeask.sim.physics import RINGS, TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
+from seeask.sim.render import TORUS_TUBE, camera_image
 from seeask.sim.world import World
 
 PANDA_BASE = (0.0, 0.0, 0.0)  # at the table's near edge, under the camera, facing the table (+y)
@@ -47,7 +48,7 @@ REACH_TOLERANCE_M = 0.01
 MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
 TIPPED = 0.35
 CONTACT_EVERY = 4  # physics steps between looks at what the robot touches
-OBSERVER_EYE, OBSERVER_TARGET = (0.85, -0.35, 0.75), (0.0, 0.5, 0.05)  # where the animation is seen from
+OBSERVER_EYE, OBSERVER_TARGET = (1.05, -0.15, 0.85), (0.0, 0.5, 0.05)  # where the animation is seen from
 
 
 @dataclass(frozen=True)
@@ -84,11 +85,12 @@ def plan_grasp(label: str, fp: Footprint) -> Grasp | None:
     outward[2] = 0.0
     outward /= max(np.linalg.norm(outward), 1e-9)
     height = fp.top - fp.base
-    if label in VESSELS:
+    if label in VESSELS or label in RINGS:
         radius = fp.width / 2
-        rim = centre - outward * (radius - WALL_THICKNESS / 2)
-        wall_base = fp.base + min(WALL_THICKNESS, height / 3)
-        rim[2] = max(fp.top - 0.02, wall_base + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+        wall = radius * 2 * TORUS_TUBE if label in RINGS else WALL_THICKNESS
+        rim = centre - outward * (radius - wall / 2)
+        floor = fp.base + (min(WALL_THICKNESS, height / 3) if label in VESSELS else 0.0)
+        rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
         return Grasp("rim", rim, down, outward)
     if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
         return None
@@ -106,9 +108,10 @@ def plan_grasp(label: str, fp: Footprint) -> Grasp | None:
 
 
 class PandaExecutor:
-    """The GraspExecutor of the simulated table; ``frames`` images of the motion come back with the result."""
+    """The GraspExecutor of the simulated table; up to ``frames`` images of the motion, evenly spaced, come
+    back with the result (0: none, and no time spent rendering them)."""
 
-    def __init__(self, world: World, frames: int = 0, frame_size=(320, 240), hold_s: float = 1.0):
+    def __init__(self, world: World, frames: int = 0, frame_size=(400, 300), hold_s: float = 1.0):
         self.world = world
         self.frames = frames
         self.frame_size = frame_size
@@ -320,6 +323,10 @@ class _Attempt:
 
     def _verdict(self, target_id: str, start: dict, reason: str | None, detail: str) -> GraspResult:
         table = self.table
+        if self.executor.frames and not self.images:  # nothing moved: the animation shows the arm waiting
+            if not hasattr(self, "robot"):
+                self.robot = self._load_panda()
+            self.images = [self._frame()] * STILL_FRAMES
         now = {oid: table.pose(oid) for oid in start}
         rise = {oid: float(now[oid][0][2] - start[oid][0][2]) for oid in start}
         held = self._held() if hasattr(self, "robot") else set()
@@ -353,17 +360,19 @@ class _Attempt:
             detail += f"; the arm hit {', '.join(sorted(self.arm_hit))}"
         if hasattr(self, "twin"):
             self.pb.disconnect(self.twin)
+        keep = np.linspace(0, len(self.images) - 1, min(self.executor.frames, len(self.images))).round()
         return GraspResult(
             success=reason == "lifted",
             lifted_m=lifted,
             picked_id=picked,
             disturbed_ids=disturbed,
             reason=reason,
-            frames=self.images,
+            frames=[self.images[int(k)] for k in keep] if self.images else [],
             detail=detail,
         )
 
 
+STILL_FRAMES = 5
 FRAME_EVERY = 24  # physics steps between animation frames (10 a simulated second)
 
 

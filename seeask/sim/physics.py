@@ -15,11 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from seeask.sim.catalogue import Category
-from seeask.sim.render import CYLINDERS, _pybullet, mesh_placement, table_body, visual_shape
+from seeask.sim.render import CYLINDERS, TORUS_TUBE, _pybullet, mesh_placement, table_body, visual_shape
 from seeask.sim.world import World
 
 TIME_STEP = 1 / 240
 VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
+RINGS = frozenset({"donut"})  # open right through: a finger goes into the hole
 WALL_SEGMENTS = 16
 WALL_THICKNESS = 0.005  # metres; a ceramic mug's wall is 4-6 mm
 # kg, roughly the YCB objects' and household things' weights
@@ -127,7 +128,9 @@ def collision_shape(pb, category: Category, client: int) -> int:
     """The solid the arm touches: a vessel's wall ring, a mesh's convex hull, or a cylinder or box."""
     w, d, h = category.size
     if category.name in VESSELS:
-        return _vessel(pb, min(w, d) / 2, h, client)
+        return _ring(pb, min(w, d) / 2, h, WALL_THICKNESS, client, base=True)
+    if category.name in RINGS:
+        return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=False)  # the tube
     mesh = mesh_placement(pb, category)
     if mesh is not None:
         return pb.createCollisionShape(
@@ -154,20 +157,29 @@ def collision_shape(pb, category: Category, client: int) -> int:
     )
 
 
-def _vessel(pb, radius: float, height: float, client: int) -> int:
-    """A base disc and a ring of WALL_SEGMENTS thin boxes: open at the top, graspable by the rim."""
-    base = min(WALL_THICKNESS, height / 3)
+def _ring(pb, radius: float, height: float, wall: float, client: int, base: bool) -> int:
+    """A ring of WALL_SEGMENTS boxes (on a base disc for a vessel): open at the top, held by the rim."""
+    floor = min(WALL_THICKNESS, height / 3) if base else 0.0
     angles = np.arange(WALL_SEGMENTS) * 2 * np.pi / WALL_SEGMENTS
-    chord = 2 * radius * np.tan(np.pi / WALL_SEGMENTS) / 2 + WALL_THICKNESS / 2
-    r = radius - WALL_THICKNESS / 2
+    r = radius - wall / 2
+    chord = r * np.tan(np.pi / WALL_SEGMENTS) + wall / 2
+    walls = [[wall / 2, chord, height / 2]] * WALL_SEGMENTS
+    positions = [[r * np.cos(a), r * np.sin(a), height / 2] for a in angles]
+    turns = [list(pb.getQuaternionFromEuler([0, 0, a])) for a in angles]
+    if base:
+        return pb.createCollisionShapeArray(
+            shapeTypes=[pb.GEOM_CYLINDER] + [pb.GEOM_BOX] * WALL_SEGMENTS,
+            radii=[radius] + [0.0] * WALL_SEGMENTS,
+            lengths=[floor] + [0.0] * WALL_SEGMENTS,
+            halfExtents=[[0, 0, 0], *walls],
+            collisionFramePositions=[[0, 0, floor / 2], *positions],
+            collisionFrameOrientations=[[0, 0, 0, 1], *turns],
+            physicsClientId=client,
+        )
     return pb.createCollisionShapeArray(
-        shapeTypes=[pb.GEOM_CYLINDER] + [pb.GEOM_BOX] * WALL_SEGMENTS,
-        radii=[radius] + [0.0] * WALL_SEGMENTS,
-        lengths=[base] + [0.0] * WALL_SEGMENTS,
-        halfExtents=[[0, 0, 0]] + [[WALL_THICKNESS / 2, chord, height / 2]] * WALL_SEGMENTS,
-        collisionFramePositions=[[0, 0, base / 2]]
-        + [[r * np.cos(a), r * np.sin(a), height / 2] for a in angles],
-        collisionFrameOrientations=[[0, 0, 0, 1]]
-        + [list(pb.getQuaternionFromEuler([0, 0, a])) for a in angles],
+        shapeTypes=[pb.GEOM_BOX] * WALL_SEGMENTS,
+        halfExtents=walls,
+        collisionFramePositions=positions,
+        collisionFrameOrientations=turns,
         physicsClientId=client,
     )
