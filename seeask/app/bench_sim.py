@@ -69,6 +69,7 @@ def run_paper(
     console: Console,
     kinds: str | None = None,
     users: str | None = None,
+    execute: bool = False,
 ) -> None:
     chosen = parse_methods(methods)
     specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
@@ -103,6 +104,10 @@ def run_paper(
     console.print(f"{len(specs)} episodes x {len(chosen)} methods in {elapsed:.0f} s ({rate:.2f} episodes/s)")
     for path in write_outputs(out, results, summaries, command_line(), meta):
         console.print(f"wrote {path}")
+    if execute:
+        from seeask.app.bench_grasping import report_execution
+
+        report_execution(specs, results, chosen, noise, workers, out, console)
 
 
 def run_robustness(

@@ -361,6 +361,9 @@ def bench(
     workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
     seed: int = 0,
     out: Annotated[Path, typer.Option(help="Folder for CSV, JSON, Markdown and plots.")] = Path("bench-out"),
+    execute: Annotated[
+        bool, typer.Option("--execute", help="Also grasp each final choice with the simulated Panda.")
+    ] = False,
 ) -> None:
     """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
     if ctx.invoked_subcommand is not None:
@@ -370,8 +373,53 @@ def bench(
     from seeask.app.bench_sim import run_paper
 
     run_paper(
-        protocol, episodes, seeds, noise, user_error, methods, workers, seed, out, console, kinds, users
+        protocol,
+        episodes,
+        seeds,
+        noise,
+        user_error,
+        methods,
+        workers,
+        seed,
+        out,
+        console,
+        kinds,
+        users,
+        execute,
     )
+
+
+@bench_app.command("grasping")
+def bench_grasping(
+    worlds: Annotated[int, typer.Option(help="Seeded worlds per style, from --seed on.")] = 20,
+    styles: Annotated[str, typer.Option(help="Comma-separated world styles.")] = "easy,severe",
+    noise: Annotated[str, typer.Option(help="Perception noise the grasp is planned from.")] = "paper",
+    workers: int = 2,
+    seed: int = 0,
+    out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every trial beside it).")] = Path(
+        "docs/grasping.md"
+    ),
+) -> None:
+    """How often the simulated Panda lifts the right object, per category, with failures classified."""
+    from seeask.app.bench_grasping import grasping_report
+    from seeask.app.bench_sim import check_noise
+    from seeask.sim.world import WORLD_STYLES
+
+    chosen = [s.strip() for s in styles.split(",") if s.strip()]
+    if not chosen or any(s not in WORLD_STYLES for s in chosen) or worlds < 1:
+        raise SeeAskError(f"--styles must name {' or '.join(WORLD_STYLES)} and --worlds be at least 1")
+    grasping_report(worlds, seed, chosen, check_noise(noise), workers, out, console)
+
+
+@bench_app.command("grasp-time")
+def bench_grasp_time(
+    seed: Annotated[int, typer.Option(help="World seed.")] = 5,
+    repeats: Annotated[int, typer.Option(help="Grasps to time (the world's look-alike targets).")] = 5,
+) -> None:
+    """Wall time of single simulated grasps: build and settle, look, plan, approach, lift, hold."""
+    from seeask.app.bench_grasping import grasp_timing
+
+    grasp_timing(seed, repeats, console)
 
 
 @bench_app.command("robustness")

@@ -6,6 +6,8 @@
     POST /api/sessions/{id}/answer     {"text": "no, the one behind it"}    -> {"action": ..., "belief": ...}
     GET  /api/sessions/{id}            the scene, belief, last action and dialogue
     GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
+    POST /api/sessions/{id}/execute    {} | {"target": ...} | {"report": {...}} -> the GraspResult, frame URLs
+    GET  /api/sessions/{id}/frames/{k} frame k of the simulated arm's grasp (PNG)
     DELETE /api/sessions/{id}
 
 Actions have the shape of the Python ``Action`` (kind, text, question, target, args); objects come both
@@ -30,6 +32,7 @@ from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
 
 from seeask.agent import Action, Agent
+from seeask.app.grasping import add_grasp_routes
 from seeask.app.sessions import Session, SessionNotFound, SessionStore, TooManySessions
 from seeask.errors import ModelNotFoundError, SeeAskError
 from seeask.scene import Scene
@@ -248,6 +251,7 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
             session.last_action = session.agent.answer(body.text)
             return _step_out(session)
 
+    add_grasp_routes(app)
     return app
 
 

@@ -33,6 +33,7 @@ class Session:
     image_png: bytes | None = None  # the scene's image, served back to the page
     source: str = "example"
     last_action: Action | None = None
+    grasp_frames: list[bytes] = field(default_factory=list)  # PNGs of the last simulated grasp
     lock: threading.Lock = field(default_factory=threading.Lock)
     last_used: float = field(default_factory=time.monotonic)
 

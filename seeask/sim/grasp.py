@@ -32,7 +32,7 @@ from seeask.sim.physics import RINGS, TIME_STEP, VESSELS, WALL_THICKNESS, Physic
 from seeask.sim.render import TORUS_TUBE, camera_image
 from seeask.sim.world import World
 
-PANDA_BASE = (0.0, 0.0, 0.0)  # at the table's near edge, under the camera, facing the table (+y)
+PANDA_BASE = (0.0, 0.08, 0.0)  # on the table's near edge, under the camera, facing the table (+y)
 HOME = (0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785)
 ARM, FINGERS, TCP = tuple(range(7)), (9, 10), 11
 ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)  # N m, the Panda's joint torque limits
@@ -43,6 +43,7 @@ FINGERTIP_BELOW_TCP = 0.011  # the pads' lowest point under the grasp frame
 TABLE_CLEARANCE = 0.003
 ROUND = frozenset({"apple", "orange", "ball", "pear"})
 SIDE_GRASP_HEIGHT = 0.15  # taller than this and narrow: take it from the side
+TILTS = (0.0, 25.0, 45.0)  # degrees from straight down, tried in turn until one is reachable
 LIFT_M = 0.10
 REACH_TOLERANCE_M = 0.01
 MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
@@ -69,10 +70,25 @@ class Grasp:
     def flipped(self) -> Grasp:
         return Grasp(self.kind, self.position, self.approach, -self.closing)
 
+    def variants(self):
+        """This grasp, then the same with the hand tilted away from the robot (reaching farther than
+        straight down can), each with the fingers either way round (a parallel hand closes both ways)."""
+        outward = self.position - np.array(PANDA_BASE)
+        outward[2] = 0.0
+        outward /= max(np.linalg.norm(outward), 1e-9)
+        for tilt in TILTS if self.kind != "side" else (0.0,):
+            a = np.radians(tilt)
+            approach = self.approach * np.cos(a) + outward * np.sin(a)
+            tilted = Grasp(self.kind, self.position, approach, self.closing)
+            yield tilted
+            yield tilted.flipped()
+
     def describe(self, fp: Footprint) -> str:
         x, y, z = self.position
+        tilt = np.degrees(np.arccos(np.clip(-self.approach[2], -1.0, 1.0)))
+        hand = f", hand tilted {tilt:.0f} deg" if self.kind != "side" and tilt > 1 else ""
         return (
-            f"{self.kind} grasp at ({x:.3f}, {y:.3f}, {z:.3f}) m; seen {fp.length * 100:.1f} x "
+            f"{self.kind} grasp at ({x:.3f}, {y:.3f}, {z:.3f}) m{hand}; seen {fp.length * 100:.1f} x "
             f"{fp.width * 100:.1f} cm, {fp.top * 100:.1f} cm high"
         )
 
@@ -158,10 +174,10 @@ class _Attempt:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
             return self._verdict(target_id, start, "too_wide", detail)
         self.robot = self._load_panda()
-        plan = self._plan(grasp) or self._plan(grasp.flipped())  # a parallel hand closes either way round
-        if plan is None:
+        chosen = next(((g, plan) for g in grasp.variants() if (plan := self._plan(g))), None)
+        if chosen is None:
             return self._verdict(target_id, start, "unreachable", grasp.describe(fp))
-        pre, path, lift = plan
+        grasp, (pre, path, lift) = chosen
         self._fingers(STROKE / 2)
         self._move(pre, 1.2)
         for q in path:
