@@ -114,9 +114,8 @@ def _simulate(scene, target: str) -> tuple[GraspResult, list[bytes]]:
     from seeask.sim.grasp import PandaExecutor
     from seeask.sim.world import generate_world
 
-    result = PandaExecutor(generate_world(seed), frames=WEB_FRAMES, frame_size=WEB_FRAME_SIZE).execute(
-        scene, target
-    )
+    with PandaExecutor(generate_world(seed), frames=WEB_FRAMES, frame_size=WEB_FRAME_SIZE) as executor:
+        result = executor.execute(scene, target)
     frames = []
     for image in result.frames:
         buffer = io.BytesIO()

@@ -132,24 +132,108 @@ class PandaExecutor:
         self.frames = frames
         self.frame_size = frame_size
         self.hold_s = hold_s
+        self._rig: _Rig | None = None
 
     def execute(self, scene: Scene, target_id: str) -> GraspResult:
         ids = [o.id for o in scene.objects]
         if target_id not in ids:
             raise SceneError(f"no object {target_id!r} in the scene to grasp (objects: {', '.join(ids)})")
-        detected = scene.objects[ids.index(target_id)]
-        table = build_table(self.world)
-        try:
-            return _Attempt(table, self).run(detected, target_id)
-        finally:
-            table.close()
+        if self._rig is None:
+            self._rig = _Rig.build(self.world)
+        self._rig.reset()
+        return _Attempt(self._rig, self).run(scene.objects[ids.index(target_id)], target_id)
+
+    def close(self) -> None:
+        """Let go of the physics clients (they are kept between grasps of one world)."""
+        if self._rig is not None:
+            self._rig.close()
+            self._rig = None
+
+    def __enter__(self) -> PandaExecutor:
+        return self
+
+    def __exit__(self, *_) -> None:
+        self.close()
+
+
+@dataclass
+class _Rig:
+    """The settled physics table with the Panda beside it, a kinematic twin of the Panda for IK (so
+    planning never teleports the real one), and the depth camera's view of the table taken before the
+    arm came into view. Every grasp starts from the same saved state, so a world is built once."""
+
+    table: PhysicsTable
+    robot: int
+    twin: int
+    twin_robot: int
+    limits: list[tuple[float, float]]
+    points: np.ndarray
+    state: int
+
+    @classmethod
+    def build(cls, world: World) -> _Rig:
+        import pybullet_data
+
+        table = build_table(world)
+        pb, client = table.pb, table.client
+        _, depth, _ = camera_image(pb, client)
+        points = depth_points(depth, world.camera)
+        base_orn = pb.getQuaternionFromEuler([0, 0, np.pi / 2])
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
+        robot = pb.loadURDF(
+            "franka_panda/panda.urdf",
+            PANDA_BASE,
+            base_orn,
+            useFixedBase=True,
+            flags=pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+            physicsClientId=client,
+        )
+        for j, q in zip(ARM, HOME, strict=True):
+            pb.resetJointState(robot, j, q, physicsClientId=client)
+        for f in FINGERS:
+            pb.resetJointState(robot, f, STROKE / 2, physicsClientId=client)
+            pb.changeDynamics(robot, f, lateralFriction=FINGER_FRICTION, physicsClientId=client)
+        twin = pb.connect(pb.DIRECT)
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=twin)
+        twin_robot = pb.loadURDF(
+            "franka_panda/panda.urdf", PANDA_BASE, base_orn, useFixedBase=True, physicsClientId=twin
+        )
+        limits = [pb.getJointInfo(robot, j, physicsClientId=client)[8:10] for j in ARM]
+        return cls(table, robot, twin, twin_robot, limits, points, pb.saveState(physicsClientId=client))
+
+    def reset(self) -> None:
+        """Back to the settled table, the arm at home holding still, the hand open."""
+        pb, client = self.table.pb, self.table.client
+        pb.restoreState(self.state, physicsClientId=client)
+        pb.setJointMotorControlArray(
+            self.robot,
+            list(ARM),
+            pb.POSITION_CONTROL,
+            targetPositions=list(HOME),
+            forces=list(ARM_FORCES),
+            physicsClientId=client,
+        )
+        pb.setJointMotorControlArray(
+            self.robot,
+            list(FINGERS),
+            pb.POSITION_CONTROL,
+            targetPositions=[STROKE / 2] * 2,
+            forces=[FINGER_FORCE] * 2,
+            physicsClientId=client,
+        )
+
+    def close(self) -> None:
+        self.table.pb.disconnect(self.twin)
+        self.table.close()
 
 
 class _Attempt:
     """One grasp on one physics table: planning, motion, and the verdict."""
 
-    def __init__(self, table: PhysicsTable, executor: PandaExecutor):
-        self.table, self.pb, self.client = table, table.pb, table.client
+    def __init__(self, rig: _Rig, executor: PandaExecutor):
+        self.table, self.pb, self.client = rig.table, rig.table.pb, rig.table.client
+        self.robot, self.twin, self.twin_robot, self.limits = rig.robot, rig.twin, rig.twin_robot, rig.limits
+        self.points = rig.points
         self.executor = executor
         self.images: list[np.ndarray] = []
         self.arm_hit: set[str] = set()
@@ -157,10 +241,8 @@ class _Attempt:
         self.steps = 0
 
     def run(self, detected, target_id: str) -> GraspResult:
-        pb, world = self.pb, self.table.world
-        _, depth, _ = camera_image(pb, self.client)  # the robot looks before its arm comes into view
         near_xy = detected.position[:2] if detected.position is not None else None
-        points = depth_points(depth, world.camera)
+        points = self.points
         if near_xy is None:  # a photo's box with no position: the middle of the box, on the depth map
             x0, y0, x1, y1 = detected.box
             near_xy = points[int((y0 + y1) / 2), int((x0 + x1) / 2), :2]
@@ -173,7 +255,6 @@ class _Attempt:
         if grasp is None:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
             return self._verdict(target_id, start, "too_wide", detail)
-        self.robot = self._load_panda()
         chosen = next(((g, plan) for g in grasp.variants() if (plan := self._plan(g))), None)
         if chosen is None:
             return self._verdict(target_id, start, "unreachable", grasp.describe(fp))
@@ -190,33 +271,6 @@ class _Attempt:
         return self._verdict(target_id, start, None, grasp.describe(fp))
 
     # --- planning: IK on a kinematic twin, so the physics table is never teleported -------------------
-
-    def _load_panda(self) -> int:
-        import pybullet_data
-
-        pb = self.pb
-        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
-        base_orn = pb.getQuaternionFromEuler([0, 0, np.pi / 2])
-        robot = pb.loadURDF(
-            "franka_panda/panda.urdf",
-            PANDA_BASE,
-            base_orn,
-            useFixedBase=True,
-            flags=pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
-            physicsClientId=self.client,
-        )
-        for j, q in zip(ARM, HOME, strict=True):
-            pb.resetJointState(robot, j, q, physicsClientId=self.client)
-        for f in FINGERS:
-            pb.resetJointState(robot, f, STROKE / 2, physicsClientId=self.client)
-            pb.changeDynamics(robot, f, lateralFriction=FINGER_FRICTION, physicsClientId=self.client)
-        self.twin = pb.connect(pb.DIRECT)
-        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.twin)
-        self.twin_robot = pb.loadURDF(
-            "franka_panda/panda.urdf", PANDA_BASE, base_orn, useFixedBase=True, physicsClientId=self.twin
-        )
-        self.limits = [pb.getJointInfo(robot, j, physicsClientId=self.client)[8:10] for j in ARM]
-        return robot
 
     def _solve(self, position, orientation, seed) -> np.ndarray | None:
         pb, twin, r = self.pb, self.twin, self.twin_robot
@@ -340,12 +394,10 @@ class _Attempt:
     def _verdict(self, target_id: str, start: dict, reason: str | None, detail: str) -> GraspResult:
         table = self.table
         if self.executor.frames and not self.images:  # nothing moved: the animation shows the arm waiting
-            if not hasattr(self, "robot"):
-                self.robot = self._load_panda()
             self.images = [self._frame()] * STILL_FRAMES
         now = {oid: table.pose(oid) for oid in start}
         rise = {oid: float(now[oid][0][2] - start[oid][0][2]) for oid in start}
-        held = self._held() if hasattr(self, "robot") else set()
+        held = self._held()
         lifted_held = sorted((oid for oid in held if rise[oid] >= LIFT_FOR_SUCCESS_M), key=lambda o: -rise[o])
         in_world = target_id in table.bodies
         lifted = rise.get(target_id, 0.0)
@@ -374,8 +426,6 @@ class _Attempt:
         )
         if self.arm_hit and reason != "lifted":
             detail += f"; the arm hit {', '.join(sorted(self.arm_hit))}"
-        if hasattr(self, "twin"):
-            self.pb.disconnect(self.twin)
         keep = np.linspace(0, len(self.images) - 1, min(self.executor.frames, len(self.images))).round()
         return GraspResult(
             success=reason == "lifted",

@@ -24,28 +24,29 @@ def world_trials(world_seed: int, style: str = "easy", noise: str = "paper") -> 
     """One grasp of every look-alike target of one world (frames off)."""
     world = generate_world(world_seed, style=style)
     scene = perceive(world, noise, seed=world_seed)
-    executor = PandaExecutor(world)
     rows = []
-    for target in world.ambiguous_ids:
-        if target not in scene.ids:  # perception missed it: no dialogue can choose it
-            continue
-        start = time.perf_counter()
-        result = executor.execute(scene, target)
-        rows.append(
-            {
-                "world": world_seed,
-                "target": target,
-                "category": world.objects[world.index(target)].category.name,
-                "success": result.success,
-                "reason": result.reason,
-                "picked_id": result.picked_id,
-                "disturbed": len(result.disturbed_ids),
-                "lifted_m": round(result.lifted_m, 4),
-                "wall_s": round(time.perf_counter() - start, 2),
-                "detail": result.detail,
-            }
-        )
+    with PandaExecutor(world) as executor:
+        for target in world.ambiguous_ids:
+            if target in scene.ids:  # a target perception missed is one no dialogue can choose
+                rows.append(_trial(executor, world, scene, target))
     return rows
+
+
+def _trial(executor: PandaExecutor, world, scene, target: str) -> dict:
+    start = time.perf_counter()
+    result = executor.execute(scene, target)
+    return {
+        "world": world.seed,
+        "target": target,
+        "category": world.objects[world.index(target)].category.name,
+        "success": result.success,
+        "reason": result.reason,
+        "picked_id": result.picked_id,
+        "disturbed": len(result.disturbed_ids),
+        "lifted_m": round(result.lifted_m, 4),
+        "wall_s": round(time.perf_counter() - start, 2),
+        "detail": result.detail,
+    }
 
 
 def run_trials(seeds: list[int], style: str, noise: str, workers: int) -> list[dict]:
@@ -89,15 +90,16 @@ def summary(rows: list[dict]) -> dict:
 
 
 def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float]]:
-    """Wall time of single grasps (build and settle the table, look, plan, approach, lift, hold), one
-    process, no frames: (target, reason, seconds) for the first ``repeats`` look-alike targets."""
+    """Wall time of single grasps, one process, no frames: (target, reason, seconds) for the first
+    ``repeats`` look-alike targets, each on a fresh executor, so every time includes building and
+    settling the physics table and looking at it, then planning, approach, lift and hold."""
     world = generate_world(seed)
     scene = perceive(world, "paper", seed=seed)
-    executor = PandaExecutor(world)
     out = []
     for target in [t for t in world.ambiguous_ids if t in scene.ids][:repeats]:
         start = time.perf_counter()
-        result = executor.execute(scene, target)
+        with PandaExecutor(world) as executor:
+            result = executor.execute(scene, target)
         out.append((target, result.reason, time.perf_counter() - start))
     return out
 
@@ -110,7 +112,8 @@ def _execute_episode(job) -> tuple[bool, str]:
     scene = perceived_scene(spec, noise, closed)
     if grasped is None or grasped not in scene.ids:
         return False, "nothing grasped"
-    result = PandaExecutor(world_of(spec)).execute(scene, grasped)
+    with PandaExecutor(world_of(spec)) as executor:
+        result = executor.execute(scene, grasped)
     return result.success, result.reason
 
 

@@ -93,7 +93,8 @@ def run(
             transcript.append({"who": "robot", "text": str(exc)})
     say("robot", action.text)
     transcript.append({"who": "robot", "text": action.text})
-    grasp = PandaExecutor(world, frames=frames).execute(scene, action.target)
+    with PandaExecutor(world, frames=frames) as executor:
+        grasp = executor.execute(scene, action.target)
     frame_names, gif = write_animation(grasp.frames, out)
     result = {
         "seed": seed,
