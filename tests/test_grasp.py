@@ -107,3 +107,25 @@ def test_sim_run_writes_frames_an_animation_and_the_result(tmp_path):
     with Image.open(tmp_path / saved["animation"]) as gif:  # a GIF keeps one copy of frames that repeat
         assert 1 <= gif.n_frames <= len(saved["frames"])
     assert (tmp_path / saved["image"]).is_file()
+
+
+def test_execution_success_needs_the_right_choice_and_the_lift():
+    """A wrong object lifted is an execution failure too, as on a robot; the right one lifted succeeds."""
+    from seeask.sim.episode import EpisodeResult, EpisodeSpec
+    from seeask.sim.grasp_bench import execute_benchmark
+    from seeask.sim.methods import BY_NAME as METHODS
+
+    seeask = METHODS["SeeAsk"]
+    specs = [EpisodeSpec(i, 5, "terse", "banana-1", "self", 0) for i in range(2)]
+
+    def episode(i, grasped):
+        return EpisodeResult(
+            "SeeAsk", 0, i, 5, "terse", "self", "banana-1", "the banana", 2, grasped, grasped == "banana-1"
+        )
+
+    results = {"SeeAsk": [episode(0, "banana-1"), episode(1, "banana-2")]}
+    report = execute_benchmark(specs, results, [seeask], "none", workers=1)["SeeAsk"]
+    assert report["choice_success"] == 0.5
+    assert report["execution_success"] == 0.5
+    assert report["lifted_when_right"] == 1.0
+    assert report["failures"] == {"wrong object chosen": 1}
