@@ -85,6 +85,7 @@ def run_paper(
     kinds: str | None = None,
     users: str | None = None,
     log: Path | None = None,
+    execute: bool = False,
 ) -> None:
     chosen = parse_methods(methods)
     specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
@@ -133,6 +134,10 @@ def run_paper(
         log.parent.mkdir(parents=True, exist_ok=True)
         log.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
         console.print(f"wrote {len(lines)} dialogues to {log}")
+    if execute:
+        from seeask.app.bench_grasping import report_execution
+
+        report_execution(specs, results, chosen, noise, workers, out, console)
 
 
 def run_robustness(

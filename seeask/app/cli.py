@@ -324,6 +324,38 @@ def sim_render(
     console.print(f"rendered in {time.perf_counter() - start:.2f} s")
 
 
+@sim_app.command("run")
+def sim_run(
+    seed: Annotated[int, typer.Option(help="World seed.")] = 0,
+    user: Annotated[
+        str, typer.Option(help="'terminal' (you answer) or 'scripted' (a simulated user).")
+    ] = "terminal",
+    instruction: Annotated[str | None, typer.Option(help="The first words (default: the user's).")] = None,
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    frames: Annotated[int, typer.Option(help="Animation frames of the arm (10 a simulated second).")] = 60,
+    out: Annotated[
+        Path, typer.Option(help="Folder for the camera image, frames, GIF and result.json.")
+    ] = Path("sim-run"),
+) -> None:
+    """See, Ask, Grasp on a simulated table: render, perceive, talk, execute the grasp with a Panda."""
+    from seeask.app.bench_sim import check_noise
+    from seeask.sim.see_ask_grasp import run
+
+    def say(who: str, text: str) -> None:
+        console.print(f"[bold]{who}:[/bold] {text}", highlight=False)
+
+    try:
+        result = run(seed, out, user, instruction, check_noise(noise), frames, say, _read)
+    except (_EndChat, _Restart):
+        raise typer.Exit(1) from None
+    grasp = result["grasp"]
+    verdict = "held" if grasp["success"] else f"failed ({grasp['reason']})"
+    console.print(
+        f"grasp {verdict}: lifted {grasp['lifted_m'] * 100:.1f} cm; {grasp['detail']}", highlight=False
+    )
+    console.print(f"wrote {out / 'result.json'}, {len(result['frames'])} frames, {result['animation']}")
+
+
 def _read(prompt: str) -> str:
     """A line the user typed; the chat's own commands (help, new, quit) are handled here."""
     while True:
@@ -379,6 +411,9 @@ def bench(
     log: Annotated[
         Path | None, typer.Option(help="Also write every dialogue here as JSONL (docs/sessions.md).")
     ] = None,
+    execute: Annotated[
+        bool, typer.Option("--execute", help="Also grasp each final choice with the simulated Panda.")
+    ] = False,
 ) -> None:
     """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
     if ctx.invoked_subcommand is not None:
@@ -402,7 +437,41 @@ def bench(
             kinds,
             users,
             log,
+            execute,
         )
+
+
+@bench_app.command("grasping")
+def bench_grasping(
+    worlds: Annotated[int, typer.Option(help="Seeded worlds per style, from --seed on.")] = 20,
+    styles: Annotated[str, typer.Option(help="Comma-separated world styles.")] = "easy,severe",
+    noise: Annotated[str, typer.Option(help="Perception noise the grasp is planned from.")] = "paper",
+    workers: int = 2,
+    seed: int = 0,
+    out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every trial beside it).")] = Path(
+        "docs/grasping.md"
+    ),
+) -> None:
+    """How often the simulated Panda lifts the right object, per category, with failures classified."""
+    from seeask.app.bench_grasping import grasping_report
+    from seeask.app.bench_sim import check_noise
+    from seeask.sim.world import WORLD_STYLES
+
+    chosen = [s.strip() for s in styles.split(",") if s.strip()]
+    if not chosen or any(s not in WORLD_STYLES for s in chosen) or worlds < 1:
+        raise SeeAskError(f"--styles must name {' or '.join(WORLD_STYLES)} and --worlds be at least 1")
+    grasping_report(worlds, seed, chosen, check_noise(noise), workers, out, console)
+
+
+@bench_app.command("grasp-time")
+def bench_grasp_time(
+    seed: Annotated[int, typer.Option(help="World seed.")] = 5,
+    repeats: Annotated[int, typer.Option(help="Grasps to time (the world's look-alike targets).")] = 5,
+) -> None:
+    """Wall time of single simulated grasps: build and settle, look, plan, approach, lift, hold."""
+    from seeask.app.bench_grasping import grasp_timing
+
+    grasp_timing(seed, repeats, console)
 
 
 @bench_app.command("robustness")

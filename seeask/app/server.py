@@ -7,6 +7,8 @@
     GET  /api/sessions/{id}            the scene, belief, last action and dialogue
     GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
     GET  /api/sessions/{id}/transcript the session as data: scene, config, turns (seeask.dialogue_log)
+    POST /api/sessions/{id}/execute    {} | {"target": ...} | {"report": {...}} -> the GraspResult, frame URLs
+    GET  /api/sessions/{id}/frames/{k} frame k of the simulated arm's grasp (PNG)
     DELETE /api/sessions/{id}
 
 Actions have the shape of the Python ``Action`` (kind, text, question, target, args); objects come both
@@ -38,6 +40,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from seeask.agent import Action, Agent
+from seeask.app.grasping import add_grasp_routes
 from seeask.app.sessions import (
     IdempotencyConflict,
     Session,
@@ -332,6 +335,7 @@ def create_app(
         step = await dialogue_pool.run(store.step, session_id, "answer", body.text, idempotency_key)
         return _step_out(step)
 
+    add_grasp_routes(app)
     return app
 
 

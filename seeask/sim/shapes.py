@@ -45,12 +45,6 @@ def _carrot():
     return mesh
 
 
-def _donut():
-    import trimesh
-
-    return trimesh.creation.torus(major_radius=0.35, minor_radius=0.15, major_sections=40, minor_sections=16)
-
-
 def _clock():
     """A round face standing on its edge, facing the robot (its axis along y)."""
     import trimesh
@@ -114,7 +108,6 @@ SHAPES: dict[str, Callable] = {
     "wine glass": _wine_glass,
     "vase": _vase,
     "carrot": _carrot,
-    "donut": _donut,
     "clock": _clock,
     "teddy bear": _teddy_bear,
     "computer mouse": _computer_mouse,
