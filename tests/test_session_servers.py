@@ -10,6 +10,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from contextlib import contextmanager
@@ -25,6 +26,7 @@ from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import PROFILES, SimulatedUser
 
 ROOT = Path(__file__).resolve().parent.parent
+STARTUP_S = 600  # importing the models' libraries in each worker is slow on a busy 2-core machine
 FRESH = httpx.Limits(max_keepalive_connections=0)  # a new connection per request: any worker may take it
 
 
@@ -33,40 +35,33 @@ def demo_server(data_dir: Path, workers: int = 1):
     """`seeask demo` on a free port with its sessions in ``data_dir``; yields (url, process)."""
     port = free_port()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
-    command = [
-        sys.executable,
-        "-m",
-        "seeask.app.cli",
-        "demo",
-        "--port",
-        str(port),
-        "--data-dir",
-        str(data_dir),
-    ]
-    process = subprocess.Popen(
-        [*command, "--workers", str(workers)],
-        env=env,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        start_new_session=True,  # its own process group: the workers die with it
-    )
-    url = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 180
-        while True:
-            if process.poll() is not None:
-                raise RuntimeError(f"seeask demo exited: {process.stderr.read().decode()[-2000:]}")
-            try:
-                if httpx.get(f"{url}/api/examples", timeout=5).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError("seeask demo did not start within 180 s")
-            time.sleep(0.2)
-        yield url, process
-    finally:
-        kill(process)
+    command = [sys.executable, "-m", "seeask.app.cli", "demo", "--port", str(port), "--workers", str(workers)]
+    with tempfile.TemporaryFile() as log:  # a file, not a pipe: a full pipe would stall the server
+        process = subprocess.Popen(
+            [*command, "--data-dir", str(data_dir)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=log,
+            start_new_session=True,  # its own process group: the workers die with it
+        )
+        url = f"http://127.0.0.1:{port}"
+        try:
+            deadline = time.monotonic() + STARTUP_S
+            while True:
+                if process.poll() is not None:
+                    log.seek(0)
+                    raise RuntimeError(f"seeask demo exited: {log.read().decode()[-2000:]}")
+                try:
+                    if httpx.get(f"{url}/api/examples", timeout=5).status_code == 200:
+                        break
+                except httpx.HTTPError:
+                    pass
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"seeask demo did not start within {STARTUP_S} s")
+                time.sleep(0.2)
+            yield url, process
+        finally:
+            kill(process)
 
 
 def kill(process: subprocess.Popen, sig: int = signal.SIGTERM) -> None:
