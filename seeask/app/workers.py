@@ -16,6 +16,9 @@ from seeask.app.server import create_app
 from seeask.app.sessions import open_store
 from seeask.errors import SeeAskError
 
+# uvicorn kills a worker that does not answer its health check in time (5 s by default); a worker
+# importing torch and spaCy on a busy 2-core machine takes longer, and would be restarted forever
+HEALTHCHECK_S = 120
 STORE_ENV = "SEEASK_STORE"
 DATA_DIR_ENV = "SEEASK_DATA_DIR"
 WORKER_HEADER = "X-SeeAsk-Worker"
@@ -53,5 +56,6 @@ def serve(host: str, port: int, workers: int, store: str, data_dir: Path | None)
         host=host,
         port=port,
         workers=workers,
+        timeout_worker_healthcheck=HEALTHCHECK_S,
         log_level="warning",
     )
