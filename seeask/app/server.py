@@ -36,7 +36,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from seeask.agent import Action, Agent
 from seeask.app.sessions import Session, SessionNotFound, SessionStore, TooManySessions
-from seeask.app.work_pool import Overloaded, WorkPool, pools_from_env
+from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
 from seeask.errors import ModelNotFoundError, SeeAskError
 from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
 from seeask.scene import Scene
@@ -153,6 +153,8 @@ def create_app(
     app.state.store = store if store is not None else SessionStore()
     app.state.perceiver = None
     perceiver_lock = threading.Lock()
+    if pools is None:
+        limit_torch_threads()
     perception_pool, dialogue_pool = pools if pools is not None else pools_from_env()
     app.state.perception_pool, app.state.dialogue_pool = perception_pool, dialogue_pool
 

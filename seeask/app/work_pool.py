@@ -96,3 +96,12 @@ def _env_int(name: str, default: int) -> int:
     if not raw.strip().isdigit():
         raise ValueError(f"${name} must be a whole number, got {raw!r}")
     return int(raw)
+
+
+def limit_torch_threads() -> None:
+    """One torch thread per worker (``$SEEASK_TORCH_THREADS``, default 1): the pools give the parallelism,
+    and torch's own intra-op threads on top of them oversubscribe the cores. Measured on the shared 2-core
+    machine: a simulated user's instruct took 6.5-7.3 s with torch's default 2 threads, 1.7 s with 1."""
+    import torch
+
+    torch.set_num_threads(_env_int("SEEASK_TORCH_THREADS", 1) or 1)
