@@ -50,7 +50,7 @@ from seeask.app.sessions import (
     Step,
     TooManySessions,
 )
-from seeask.app.work_pool import Overloaded, WorkPool, pools_from_env
+from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
 from seeask.errors import ModelNotFoundError, SeeAskError
 from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
 from seeask.scene import Scene
@@ -182,6 +182,8 @@ def create_app(
     app.state.store = store if store is not None else SessionStore()
     app.state.perceiver = None
     perceiver_lock = threading.Lock()
+    if pools is None:
+        limit_torch_threads()
     perception_pool, dialogue_pool = pools if pools is not None else pools_from_env()
     app.state.perception_pool, app.state.dialogue_pool = perception_pool, dialogue_pool
 
