@@ -283,13 +283,16 @@ class Scene(BaseModel):
         return np.array([obj.score if obj.score is not None else 1.0 for obj in self.objects])
 
 
-# The keys of the scene format, and those SeeAsk's own tools add (simulator, renderer, perception): known,
-# so only a key nothing knows gets a SceneWarning.
+# The keys of the scene format, those SeeAsk's own tools add (simulator, renderer, perception), and the
+# comments JSON has no syntax for: known, so only a key nothing knows gets a SceneWarning.
+COMMENT_KEYS = frozenset({"note", "notes", "comment", "comments"})
 SCENE_KEYS = frozenset({"image", "objects", "world_seed", "noise", "detector", "scorer", "masks"})
-IMAGE_KEYS = frozenset({"width", "height", "path"})
+SCENE_KEYS |= COMMENT_KEYS
+IMAGE_KEYS = frozenset({"width", "height", "path"}) | COMMENT_KEYS
 OBJECT_KEYS = frozenset(
     {"id", "box", "label", "labels", "position", "attributes", "description", "score", "color", "colour"}
     | {"mask_value", "visible_pixels"}
+    | COMMENT_KEYS
 )
 
 

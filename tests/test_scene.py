@@ -269,7 +269,7 @@ def test_the_formats_own_keys_and_the_tools_metadata_give_no_warning(tmp_path, r
     from seeask.sim.world import generate_world
 
     world = generate_world(3)
-    Scene.from_dict(world.scene().to_dict())
+    Scene.from_dict({**world.scene().to_dict(), "note": "a comment, which JSON has no syntax for"})
     pytest.importorskip("pybullet")
     _, _, json_path = write_rendering(world, tmp_path)
     Scene.load(json_path)
