@@ -21,7 +21,8 @@ from seeask.sim.methods import ATTRIBUTES, BY_NAME, CONFIRM_ONLY, METHODS
 from seeask.sim.metrics import Comparison, Estimate, claim, cluster_bootstrap, paired_difference, summarise
 from seeask.sim.perception import _to_closed_set, perceive
 from seeask.sim.protocol import PEOPLE, protocol_episodes
-from seeask.sim.users import PROFILES, SimulatedUser
+from seeask.sim.user_lexicon import SYNONYMS
+from seeask.sim.users import PROFILES, Gesture, SimulatedUser
 from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
 
 
@@ -162,11 +163,12 @@ def test_users_give_both_instruction_kinds_and_vary_their_answers():
         self_ref = user.instruction("self")
         relational = user.instruction("relational")
         name = world.objects[world.index(target)].category.name
-        assert name in self_ref or " one" in self_ref
+        assert any(word in self_ref for word in (name, *SYNONYMS.get(name, ()), " one")), self_ref
         for pointed in (target, next(o.id for o in world.objects if o.id != target)):
             texts.add(
                 user.reply(
-                    Action("point", "Is it this one?", target=pointed, args={"options": ["yes", "no"]})
+                    Action("point", "Is it this one?", target=pointed, args={"options": ["yes", "no"]}),
+                    Gesture(world.box(world.index(pointed))),
                 )
             )
     assert len(PROFILES) >= 10 and len(texts) >= 4
@@ -274,9 +276,9 @@ def test_the_user_hears_the_robots_words_exactly(monkeypatch):
     heard = []
     reply = SimulatedUser.reply
 
-    def listening(self, action):
+    def listening(self, action, gesture=None):
         heard.append(action.text)
-        return reply(self, action)
+        return reply(self, action, gesture)
 
     monkeypatch.setattr(SimulatedUser, "reply", listening)
     for spec in protocol_episodes("paper", seed=2, n_episodes=3):

@@ -20,7 +20,7 @@ import seeask
 from seeask.action import Action
 from seeask.sim.catalogue import CATALOGUE
 from seeask.sim.user_language import parse_phrase
-from seeask.sim.users import PROFILES, SimulatedUser, UserProfile
+from seeask.sim.users import PROFILES, Gesture, SimulatedUser, UserProfile
 from seeask.sim.world import TABLE_X, TABLE_Y, World, generate_world
 
 PACKAGE = Path(seeask.__file__).parent
@@ -285,19 +285,42 @@ def test_a_notice_before_the_question_never_changes_the_answer():
     assert compared > 500
 
 
-def test_pointing_is_understood():
+def _empty_box(world: World) -> tuple[float, float, float, float]:
+    """A 20-pixel box on the image that overlaps no object's box (a false detection's)."""
+    boxes = [world.box(i) for i in range(len(world.objects))]
+    for x in range(0, 620, 10):
+        for y in range(0, 460, 10):
+            box = (x, y, x + 20.0, y + 20.0)
+            if all(b[2] <= box[0] or box[2] <= b[0] or b[3] <= box[1] or box[3] <= b[1] for b in boxes):
+                return box
+    raise AssertionError("no free spot on the image")
+
+
+def _jittered(box, rng) -> tuple[float, float, float, float]:
+    w, h = box[2] - box[0], box[3] - box[1]
+    return tuple(float(v + rng.normal(0, 0.05 * s)) for v, s in zip(box, (w, h, w, h), strict=True))
+
+
+def test_pointing_is_understood_from_the_gesture_not_the_id():
+    rng = np.random.default_rng(0)
     for k, world in enumerate(worlds(15)):
         target_id = world.ambiguous_ids[0]
-        other = next(o.id for o in world.objects if o.id != target_id)
+        t = world.index(target_id)
+        other = next(i for i, o in enumerate(world.objects) if i != t)
         for profile in PEOPLE:
             user = SimulatedUser(world, target_id, profile, seed=k, error_rate=0.0)
-            at_target = user.reply(Action("point", "Is it this one?", target=target_id))
-            at_other = user.reply(Action("point", "Is it this one?", target=other))
-            at_nothing = user.reply(Action("point", "Is it this one?", target="false-positive-1"))
+            # the Action's id says the opposite of the gesture each time: only the gesture may count
+            point = Action("point", "Is it this one?", target=world.objects[other].id)
+            at_target = user.reply(point, Gesture(_jittered(world.box(t), rng)))
+            at_other = user.reply(replace(point, target=target_id), Gesture(_jittered(world.box(other), rng)))
+            at_nothing = user.reply(replace(point, target=target_id), Gesture(_empty_box(world)))
             assert classify(at_target) in ("yes", "other"), at_target
             assert classify(at_other) in ("no", "other") and classify(at_nothing) in ("no", "other")
             if not off_topic(at_target) and not off_topic(at_other):
                 assert classify(at_target) == "yes" and classify(at_other) == "no", (at_target, at_other)
+    user = SimulatedUser(world, target_id, PEOPLE[0])
+    with pytest.raises(ValueError, match="pass the gesture"):
+        user.reply(Action("point", "Is it this one?", target=target_id))
 
 
 # -- the literal profile speaks the old users' templates ---------------------------------------------
@@ -370,7 +393,9 @@ def test_the_literal_profile_speaks_the_old_templates():
                         Action("ask", f"Do you mean the {o.color} {o.category.name}?", "do_you_mean", o.id)
                     )
                 )
-                replies.add(user.reply(Action("point", "Is it this one?", target=o.id)))
+                replies.add(
+                    user.reply(Action("point", "Is it this one?"), Gesture(world.box(world.index(o.id))))
+                )
             replies.add(
                 user.reply(
                     Action(
@@ -593,3 +618,110 @@ def test_a_phrase_is_split_into_the_parts_it_was_made_of(noun, colour, place, re
     for (c, n), landmark in zip(landmarks, phrase.landmarks, strict=False):
         assert (landmark.noun, landmark.color) == (n, grey.get(c, c) or None), text
     assert len(phrase.landmarks) == {"": 0, "between": 2}.get(relation, 1)
+
+
+# -- only the words: every question the agent asks, read from its text alone -------------------------
+
+_SIDES = {
+    "left": "left",
+    "right": "right",
+    "front": "front",
+    "back": "back",
+    "behind": "back",
+    "far": "back",
+    "furthest": "back",
+    "nearest": "front",
+}
+_OPPOSITE = {"left": "right", "right": "left", "front": "behind", "behind": "front"}
+
+
+def _said_sides(reply: str) -> set[str]:
+    return {_SIDES[w] for w in re.findall(rf"\b({'|'.join(_SIDES)})\b", reply.lower())}
+
+
+def _judged_reply(world: World, t: int, action: Action, reply: str) -> bool | None:
+    """Whether a reply is right about the target, by the test's own geometry; None: the test won't judge."""
+    names = [o.category.name for o in world.objects]
+    kind = "point" if action.kind == "point" else action.question
+    said = classify(reply)
+    if kind == "is_color":
+        return said == ("yes" if world.objects[t].color == action.args["color"] else "no")
+    if kind == "what_color":
+        return world.objects[t].color in reply.lower()
+    if kind == "is_location":
+        places = action.args["location"].split()
+        if not set(places) <= set(_SIDES):
+            return None
+        truths = [_table_truth(world, t, p) for p in places]
+        return None if None in truths else said == ("yes" if all(truths) else "no")
+    if kind == "where":
+        holder = world.objects[t].rests_on
+        if holder is not None and re.search(rf"\b(on|in) the {names[world.index(holder)]}\b", reply):
+            return True
+        sides = _said_sides(reply)
+        if not sides and "middle" in reply:  # in the middle: in no side's third
+            return all(_table_truth(world, t, s) is not True for s in ("left", "right", "front", "back"))
+        return bool(sides) and all(_table_truth(world, t, s) is not False for s in sides)
+    if kind in ("where_relative", "is_relative"):
+        ref = world.index(action.args["reference"])
+        if (
+            names.count(names[ref]) != 1
+            or ref == t
+            or world.objects[t].rests_on
+            or world.objects[ref].rests_on
+        ):
+            return None
+        direction, off = dominant_direction(world, t, ref)
+        if off > 15:
+            return None
+        if kind == "where_relative":
+            return _said_sides(reply) == {_SIDES[direction]} or "and a bit" in reply
+        if action.args["relation"] == direction:
+            return said == "yes"
+        return said == "no" if action.args["relation"] == _OPPOSITE[direction] else None
+    if kind == "do_you_mean":
+        asked = world.index(action.target)
+        if asked == t:
+            return said != "no"
+        return None if names[asked] == names[t] else said != "yes"
+    if kind == "point":
+        return said == ("yes" if world.index(action.target) == t else "no")
+    raise AssertionError(f"unexpected question {kind}")
+
+
+def _scrambled(action: Action, world: World) -> Action:
+    """The same words with every structured field changed: kind, target, colour, place, landmark, options."""
+    other = world.objects[-1].id if action.target != world.objects[-1].id else world.objects[0].id
+    args = {
+        "color": "purple",
+        "location": "front right",
+        "relation": "left",
+        "reference": other,
+        "options": ["x"],
+    }
+    question = "what_color" if action.question != "what_color" else "where"
+    return replace(action, question=question, target=other, args=args)
+
+
+def test_users_answer_every_agent_question_from_its_text_alone():
+    faithful = replace(BY_NAME["formal"], synonym_rate=0.0)
+    judged: dict[str, list[bool]] = {}
+    for world in worlds(16, start=300):
+        agent = seeask.Agent(world.scene())
+        agent.listen("something")
+        actions = [agent.ask(i) for i in range(len(agent.questions))]
+        for target_id in world.ambiguous_ids[:2]:
+            t = world.index(target_id)
+            for k, action in enumerate(actions):
+                gesture = Gesture(world.box(world.index(action.target))) if action.kind == "point" else None
+                a = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0)
+                b = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0)
+                reply = a.reply(action, gesture)
+                assert reply == b.reply(_scrambled(action, world), gesture), action.text
+                verdict = _judged_reply(world, t, action, reply)
+                if verdict is not None:
+                    judged.setdefault(action.question or "point", []).append(verdict)
+                    assert verdict, (action.text, world.objects[t], reply)
+    kinds = {"what_color", "is_color", "where", "is_location", "where_relative", "is_relative", "do_you_mean"}
+    assert set(judged) == kinds | {"point"}
+    assert all(len(v) >= 10 for v in judged.values()), {k: len(v) for k, v in judged.items()}

@@ -65,7 +65,21 @@ CATALOGUE: tuple[Category, ...] = (
     Category("toothbrush", (0.02, 0.18, 0.02), BRIGHT, "toothbrush", "plastic"),
     Category("vase", (0.10, 0.10, 0.22), ("white", "blue", "green", "red", "black"), "vase", "ceramic"),
     Category("clock", (0.12, 0.05, 0.12), ("black", "white", "silver", "red"), "clock"),
+    Category(
+        "tray", (0.36, 0.26, 0.02), ("brown", "black", "white", "silver", "red", "blue"), None, "plastic"
+    ),
 )
+
+# What can hold another object, and how a thing rests there: on a flat top, or in a hollow (then its
+# base sits at this share of the holder's height, on the inner floor). A bowl or a plate holds only
+# what people put there; a tray, a book or a box anything small enough.
+SUPPORTS: dict[str, str] = {"tray": "on", "plate": "on", "book": "on", "box": "on", "bowl": "in"}
+IN_FLOOR = 1 / 3
+FOOD = ("apple", "banana", "orange", "lemon", "pear", "carrot", "donut")
+HOLDS_ONLY: dict[str, tuple[str, ...]] = {
+    "bowl": FOOD,
+    "plate": (*FOOD, "cup", "mug", "wine glass", "can", "fork", "knife", "spoon"),
+}
 
 BY_NAME: dict[str, Category] = {c.name: c for c in CATALOGUE}
 

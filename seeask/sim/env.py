@@ -30,7 +30,7 @@ from gymnasium import spaces
 
 from seeask.agent import Action, Agent
 from seeask.errors import AnswerError, InstructionError
-from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, perceived_scene, world_of
+from seeask.sim.episode import PROFILE_BY_NAME, EpisodeSpec, gesture_of, perceived_scene, world_of
 from seeask.sim.methods import BY_NAME
 from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import SimulatedUser
@@ -148,7 +148,7 @@ class SeeAskEnv(gym.Env):
                 {**self._info(), "success": success, "grasped": done.target},
             )
         asked: Action = agent.ask(self._slots[action])
-        reply = self.user.reply(asked)
+        reply = self.user.reply(asked, gesture_of(asked, agent.scene))
         try:
             agent.observe(reply)
         except AnswerError:

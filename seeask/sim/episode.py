@@ -15,12 +15,13 @@ from functools import lru_cache
 
 import numpy as np
 
+from seeask.action import Action
 from seeask.agent import Agent
 from seeask.errors import AnswerError, InstructionError
 from seeask.scene import Scene
 from seeask.sim.methods import Method
 from seeask.sim.perception import perceive
-from seeask.sim.users import PROFILES, SimulatedUser
+from seeask.sim.users import PROFILES, Gesture, SimulatedUser
 from seeask.sim.world import World, generate_world
 
 PROFILE_BY_NAME = {p.name: p for p in PROFILES}
@@ -101,6 +102,14 @@ def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> S
     )
 
 
+def gesture_of(action: Action, scene: Scene) -> Gesture | None:
+    """What the user sees when the robot points: the pointed detection's outline in the image (the user
+    matches it to the real table; a false detection points at nothing there). None for a spoken question."""
+    if action.kind != "point" or action.target not in scene.ids:
+        return None
+    return Gesture(tuple(scene.objects[scene.ids.index(action.target)].box))
+
+
 def entropy_bits(p: np.ndarray) -> float:
     p = p[p > 0]
     return float(-(p * np.log2(p)).sum())
@@ -155,7 +164,8 @@ def run_episode(
         result.transcript.append(("robot", action.text))
         before = agent.belief_vector
         asked = action
-        reply = user.reply(asked)  # the robot's whole utterance, notices included, as a person hears it
+        gesture = gesture_of(asked, scene)
+        reply = user.reply(asked, gesture)  # the robot's whole utterance, notices included, as heard
         for attempt in range(RETRIES + 1):
             start = time.perf_counter()
             try:
@@ -164,7 +174,7 @@ def run_episode(
             except AnswerError:  # the robot says it did not understand; the user says it again
                 result.unusable_answers += 1
                 result.transcript.append(("user", reply))
-                reply = user.reply(asked) if attempt + 1 < RETRIES else "I'm not sure"
+                reply = user.reply(asked, gesture) if attempt + 1 < RETRIES else "I'm not sure"
         result.decision_ms.append((time.perf_counter() - start) * 1000)
         result.transcript.append(("user", reply))
         after = agent.belief_vector

@@ -8,7 +8,8 @@ The errors are shaped like an open-vocabulary detector's and CLIP's:
   the errors and another similar wrong label otherwise, so top-2 is not a free second chance;
 * colour confusion towards similar colours (distance of the sRGB prototypes: orange for red, not blue);
 * missed detections, false positives (a spurious object somewhere on the table), box jitter, and a
-  centimetre or two of error on the 3D position.
+  centimetre or two of error on the 3D position (half that on the height of an object's base, so a cup
+  on a tray is seen about 2 cm up).
 
 Levels (``--noise``): ``none`` is ground truth; ``paper`` is set so category top-1 is about 88% and colour
 top-1 about 83% (measured by tests/test_sim_perception.py), in the range a Detic + CLIP pipeline reaches
@@ -36,6 +37,7 @@ from seeask.vocabulary import COLOR_RGB, COLORS
 
 CLOSED_SET_MATCH = 0.55  # a COCO name this similar to a category stands in for it
 TRUE_RUNNER_UP = 0.65  # P(runner-up label is the true one | top label wrong), a detector's top-2 rate
+HEIGHT_JITTER = 0.5  # a base's height (from depth) errs by this share of the planar position error
 FALSE_POSITIVE_STREAM = 7919  # tags the random stream of spurious detections apart from the objects'
 
 
@@ -142,11 +144,13 @@ def perceive(
             "id": obj.id,
             "labels": labels if noisy else {obj.category.name: 1.0},
             "box": _jitter_box(rng, world.box(i), level.box_jitter),
-            "position": [round(float(v + rng.normal(0, level.position_jitter)), 4) for v in obj.position[:2]]
-            + [0.0],
+            "position": [round(float(v + rng.normal(0, level.position_jitter)), 4) for v in obj.position[:2]],
             "attributes": {"color": colors if noisy else {obj.color: 1.0}},
             "score": round(float(rng.uniform(0.5, 1.0)), 3) if noisy else None,
         }
+        # the base's height, from depth (drawn last, so the other draws stay those of flat worlds)
+        base = obj.position[2] + rng.normal(0, HEIGHT_JITTER * level.position_jitter)
+        detection["position"].append(round(float(base), 4))
         if closed_vocabulary:
             detection["labels"] = _to_closed_set(detection["labels"])
         if not missed and detection["labels"]:

@@ -4,6 +4,9 @@
 leftmost of the cups (people place things among their kind, not in image thirds); "on the left of the
 table" is the left third of the real table, with a band at each boundary where a person cannot tell.
 The viewpoint is the robot's (the user stands beside it): x to the right, y away, so "front" is near.
+A thing whose footprint centre lies over another's footprint, its base between that one's base and top,
+rests on it ("the cup on the tray") or, with its base below the top, in it ("the apple in the bowl");
+two things in contact are neither "left of" nor "next to" each other.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ SURE_ANGLE, UNSURE_ANGLE = np.cos(np.radians(25)), np.cos(np.radians(60))  # ful
 EXTREME_SPREAD = 0.08  # metres: a look-alike this much less extreme no longer fits "the left one"
 NEAR_GAP, FAR_GAP = 0.06, 0.16  # metres between footprint edges: next to, clearly not next to
 BOUNDARY = 0.03  # metres either side of a third's edge where a person says "I don't know"
+REST_TOLERANCE = 0.01  # metres: a base this close above a top still rests on it
 
 
 class Layout:
@@ -31,6 +35,15 @@ class Layout:
     def __init__(self, world: World):
         self.xy = np.array([o.position[:2] for o in world.objects], dtype=float)
         self.radius = np.array([0.5 * max(o.category.size[:2]) for o in world.objects])
+        base = np.array([o.position[2] for o in world.objects], dtype=float)
+        top = base + np.array([o.category.size[2] for o in world.objects])
+        over = np.linalg.norm(self.xy[:, None] - self.xy[None], axis=-1) < 0.5 * np.array(
+            [min(o.category.size[:2]) for o in world.objects]
+        )
+        # rests[i, j]: i stands on or in j; inside[i, j]: in it (its base below j's top)
+        self.rests = over & (base[:, None] > base[None]) & (base[:, None] <= top[None] + REST_TOLERANCE)
+        self.inside = self.rests & (base[:, None] < top[None] - REST_TOLERANCE)
+        self.touching = self.rests | self.rests.T
 
     def __len__(self) -> int:
         return len(self.xy)
@@ -42,7 +55,16 @@ class Layout:
         cos = d @ np.array(DIRECTIONS[relation]) / np.maximum(dist, 1e-9)
         fit = np.clip((cos - UNSURE_ANGLE) / (SURE_ANGLE - UNSURE_ANGLE), 0.0, 1.0)
         fit[landmark] = 0.0
+        fit[self.touching[:, landmark]] = 0.0
         return fit
+
+    def on(self, landmark: int) -> np.ndarray:
+        """(N,) 1 for each object resting on or in the landmark, else 0."""
+        return self.rests[:, landmark].astype(float)
+
+    def under(self, landmark: int) -> np.ndarray:
+        """(N,) 1 for each object the landmark rests on or in ("the tray under the mug"), else 0."""
+        return self.rests[landmark].astype(float)
 
     def gaps(self, landmark: int) -> np.ndarray:
         """(N,) metres between each footprint's edge and the landmark's."""
@@ -53,6 +75,7 @@ class Layout:
         """(N,) how well each object stands next to the landmark."""
         fit = np.clip((FAR_GAP - self.gaps(landmark)) / (FAR_GAP - NEAR_GAP), 0.0, 1.0)
         fit[landmark] = 0.0
+        fit[self.touching[:, landmark]] = 0.0
         return fit
 
     def between(self, a: int, b: int) -> np.ndarray:

@@ -23,9 +23,11 @@ from seeask.sim.world import World
 COMPARABLE = 0.6  # a second object fitting at least this share of the best fit makes a phrase ambiguous
 FITS = 0.5  # below this nothing is named
 
+_NOT_A_LANDMARK = r"(?! (the )?(left|right|middle|centre|center|front|back|far|table|side|corner|edge)\b)"
 _RELATION = re.compile(
     r"\b(to the left of|left of|on the left of|to the right of|right of|on the right of|in front of|"
-    r"behind|at the back of|next to|beside|by|near|close to|between)\b"
+    r"behind|at the back of|next to|beside|by|near|close to|between|"
+    rf"on top of|(?:on|in|inside|under|underneath|beneath){_NOT_A_LANDMARK})\b"
 )
 _RELATION_WORD = {
     "to the left of": "left",
@@ -43,6 +45,13 @@ _RELATION_WORD = {
     "near": "next to",
     "close to": "next to",
     "between": "between",
+    "on top of": "on",
+    "on": "on",
+    "in": "on",  # a person does not mind "on the bowl" for "in the bowl"
+    "inside": "on",
+    "under": "under",
+    "underneath": "under",
+    "beneath": "under",
 }
 _PLACES = (
     (r"\b(leftmost|left)\b", "left"),
@@ -66,7 +75,7 @@ class Phrase:
     noun: str | None  # None: "the one", "it" (any object)
     color: str | None = None
     places: tuple[str, ...] = ()
-    relation: str | None = None  # left | right | front | behind | next to | between
+    relation: str | None = None  # left | right | front | behind | next to | between | on | under
     landmarks: tuple[Phrase, ...] = ()
     unknown: bool = False  # a noun the user has never heard of
 
@@ -92,6 +101,58 @@ def question_of(text: str) -> str:
     """
     questions = _QUESTION.findall(text)
     return questions[0].strip() if questions else text.strip()
+
+
+@dataclass(frozen=True)
+class HeardQuestion:
+    """What a person takes the robot to be asking, from its words alone."""
+
+    kind: str  # a HEARD_KINDS entry
+    words: str = ""  # the phrase the question is about: "the red cup", "the bowl", "on the left"
+    color: str | None = None  # the colour an "Is it red?" asks about
+
+
+HEARD_KINDS = (
+    "do_you_mean",
+    "what_color",
+    "is_color",
+    "where",
+    "is_location",
+    "where_relative",
+    "is_relative",
+    "this_one",
+)
+_HEARD = (  # (pattern on the question sentence, kind); the words asked about are group "w"
+    (re.compile(r"^.*?\bdo you mean\s+(?P<w>.+?)[?.!]*$"), "do_you_mean"),
+    (re.compile(r"^(what|which) colou?r is it\b"), "what_color"),
+    (re.compile(r"^where is it relative to\s+(?P<w>.+?)\s*(:.*)?[?.!]*$"), "where_relative"),
+    (re.compile(r"^where is it\b"), "where"),
+    (re.compile(r"^is it (this|that) one\b"), "this_one"),
+    (re.compile(r"^is it\s+(?P<w>.+?)[?.!]*$"), "is"),
+)
+
+
+def heard_question(text: str) -> HeardQuestion:
+    """The question a person hears in the robot's words (a notice before it and help after it ignored).
+
+    "Is it ..." is a colour question when the rest is a colour word, a relational one when it relates
+    the object to a landmark ("to the left of the bowl"), else a question about a place on the table.
+    Raises ValueError for words that ask nothing a person could recognise.
+    """
+    sentence = question_of(text)
+    said = " ".join(sentence.lower().split())
+    for pattern, kind in _HEARD:
+        match = pattern.match(said)
+        if match is None:
+            continue
+        words = (match.groupdict().get("w") or "").strip(" ,")
+        if kind != "is":
+            return HeardQuestion(kind, words)
+        color = COLOR_WORDS.get(re.sub(r"[^a-z ]", "", words).strip())
+        if color is not None:
+            return HeardQuestion("is_color", words, color)
+        return HeardQuestion("is_relative" if parse_phrase(words).relation else "is_location", words)
+    raise ValueError(f"the simulated user does not understand the question {sentence!r}")
 
 
 def parse_phrase(text: str) -> Phrase:
@@ -217,6 +278,9 @@ class Reader:
             fits = [self.layout.between(a, b) for a in readings[0].named for b in readings[1].named if a != b]
         elif phrase.relation == "next to":
             fits = [self.layout.next_to(y) for y in readings[0].named]
+        elif phrase.relation in ("on", "under"):
+            contact = self.layout.on if phrase.relation == "on" else self.layout.under
+            fits = [contact(y) for y in readings[0].named]
         else:
             fits = [self.layout.direction(phrase.relation, y) for y in readings[0].named]
         return np.max(fits, axis=0) if fits else np.zeros(len(self.categories))

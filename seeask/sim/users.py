@@ -24,11 +24,21 @@ import numpy as np
 
 from seeask.action import Action
 from seeask.sim.user_geometry import DIRECTIONS
-from seeask.sim.user_language import Phrase, Reader, Reading, parse_phrase, question_of
-from seeask.sim.user_lexicon import HYPERNYMS, SAYS_COLOR, SYNONYMS, typo
+from seeask.sim.user_language import Phrase, Reader, Reading, heard_question, parse_phrase
+from seeask.sim.user_lexicon import COLOR_WORDS, HYPERNYMS, SAYS_COLOR, SYNONYMS, typo
 from seeask.sim.world import TABLE_X, TABLE_Y, World
 
 INSTRUCTION_KINDS = ("self", "relational", "category")
+KNOWN_COLORS = tuple(dict.fromkeys(COLOR_WORDS.values()))  # the colours a person tells apart by name
+MIN_POINTED_OVERLAP = 0.3  # a pointed box overlapping no true object this much points at nothing
+
+
+@dataclass(frozen=True)
+class Gesture:
+    """What a person sees of the robot pointing: the outline of the thing it points at (a pixel box in
+    the robot's camera image, where the pointed detection lies), never the detection's id."""
+
+    box: tuple[float, float, float, float]
 
 
 @dataclass(frozen=True)
@@ -264,32 +274,41 @@ class SimulatedUser:
 
     # -- answers --------------------------------------------------------------------------------------
 
-    def reply(self, action: Action) -> str:
-        """A free-form answer to the robot's words (and, for pointing, the gesture)."""
+    def reply(self, action: Action, gesture: Gesture | None = None) -> str:
+        """A free-form answer to the robot's words, and for "Is it this one?" to the gesture seen with them.
+
+        Only ``action.text`` is read (a person hears words, not the Action's fields), so the question's
+        kind, its colour, place or landmark, and its options all come from the user's own hearing.
+        """
         p = self.profile
+        heard = heard_question(action.text)
+        if heard.kind == "this_one" and gesture is None:
+            raise ValueError(f"{action.text!r} asks about a pointed object: pass the gesture the user sees")
         if not p.literal and self.rng.random() < p.off_topic_rate:
             return self._choose(OFF_TOPIC)
-        if action.kind == "point":  # the gesture is seen; at a false detection it points at nothing
-            pointed = self._ids.get(action.target) if action.target is not None else None
+        if heard.kind == "this_one":  # the gesture is seen; at a false detection it points at nothing
+            pointed = self.seen_pointing_at(gesture)
             return self._yes_no(pointed == self.target, about=pointed)
-        heard = question_of(action.text)
-        q = action.question
-        if q == "do_you_mean":
-            return self._do_you_mean(re.sub(r"(?i)^.*?\bdo you mean\s+", "", heard).rstrip("?").strip())
-        if q == "what_color":
-            return self._what_color(list(action.args.get("options", ())))
-        if q == "is_color":
-            return self._is_color(str(action.args.get("color", "")))
-        if q == "where":
-            return self._where(list(action.args.get("options", ())))
-        if q == "is_location":
-            return self._is_location(parse_phrase(_after_is_it(heard)).places)
-        if q == "where_relative":
-            match = re.search(r"(?i)relative to (.+?)\?*$", heard)
-            return self._where_relative(match.group(1) if match else "", list(action.args.get("options", ())))
-        if q == "is_relative":
-            return self._is_relative(parse_phrase(_after_is_it(heard)))
-        raise ValueError(f"the simulated user cannot answer {action.kind!r} question {q!r}: {action.text!r}")
+        if heard.kind == "do_you_mean":
+            return self._do_you_mean(heard.words)
+        if heard.kind == "what_color":
+            return self._what_color()
+        if heard.kind == "is_color":
+            return self._is_color(heard.color)
+        if heard.kind == "where":
+            return self._where()
+        if heard.kind == "is_location":
+            return self._is_location(parse_phrase(heard.words).places)
+        if heard.kind == "where_relative":
+            return self._where_relative(heard.words)
+        return self._is_relative(parse_phrase(heard.words))
+
+    def seen_pointing_at(self, gesture: Gesture) -> int | None:
+        """The true object a pointing gesture singles out: the one whose outline the pointed box covers
+        best (at least MIN_POINTED_OVERLAP of the union), else None (the robot points at nothing)."""
+        overlap = np.array([_iou(gesture.box, self.world.box(i)) for i in range(len(self.world.objects))])
+        best = int(np.argmax(overlap))
+        return best if overlap[best] >= MIN_POINTED_OVERLAP else None
 
     def _do_you_mean(self, words: str) -> str:
         reading = self.reader.read(words)
@@ -302,13 +321,13 @@ class SimulatedUser:
         about = reading.named[0] if reading.named else None
         return self._yes_no(self.target in reading.named, about=about)
 
-    def _what_color(self, options: list[str]) -> str:
+    def _what_color(self) -> str:
         p = self.profile
         if self.rng.random() < p.unsure_rate:
             return self._choose(UNSURE)
         if self._color in p.unnamed_colors:
             return self._choose(CANNOT_TELL)
-        color = self._maybe_wrong(self._color, options)
+        color = self._maybe_wrong(self._color, list(KNOWN_COLORS))
         return self._choose(COLOR_ANSWERS).format(c=self._say_color(color))
 
     def _is_color(self, color: str) -> str:
@@ -316,16 +335,18 @@ class SimulatedUser:
             return self._choose(CANNOT_TELL)
         return self._yes_no(self._color == color)
 
-    def _where(self, options: list[str]) -> str:
+    def _where(self) -> str:
         p = self.profile
         if self.rng.random() < p.unsure_rate:
             return self._choose(UNSURE if p.literal else UNSURE + CANNOT_TELL)
         if p.literal:
-            return self._choose(LITERAL_CELLS[self._maybe_wrong(self._table_cell(), options)])
+            return self._choose(LITERAL_CELLS[self._maybe_wrong(self._table_cell(), list(LITERAL_CELLS))])
         if self.rng.random() < p.error_rate:  # describes a look-alike's place instead
             others = [i for i in self._kin if i != self.target]
             if others:
                 return self._describe(int(self._choose(others))) or self._choose(CANNOT_TELL)
+        if len(self._kin) > 1 and (resting := self._describe(self.target, ("stacking",))):
+            return resting  # on a tray, a person says so before any place
         among_kin = self._describe(self.target, ("location", "relation")) if len(self._kin) > 1 else None
         on_table = self._table_place()
         first, second = (on_table, among_kin) if p.frame == "table" else (among_kin, on_table)
@@ -345,16 +366,22 @@ class SimulatedUser:
             return self._choose(UNSURE if self.profile.literal else CANNOT_TELL)
         return self._yes_no(verdict)
 
-    def _where_relative(self, landmark: str, options: list[str]) -> str:
+    def _where_relative(self, landmark: str) -> str:
         reading = self.reader.read(landmark)
         y = reading.unique
         if y is None:
             return self._unresolved_landmark(reading, landmark)
         if y == self.target:
             return self._choose(ITSELF_ANSWERS)
-        fits = {rel: float(self.reader.layout.direction(rel, y)[self.target]) for rel in DIRECTIONS}
+        layout = self.reader.layout
+        if layout.touching[self.target, y] and not self.profile.literal:  # no side: on it, in it, under it
+            contact = (
+                "in" if layout.inside[self.target, y] else "on" if layout.rests[self.target, y] else "under"
+            )
+            return self._filler(self._choose(["it's {c} {x}", "{c} {x}"]).format(c=contact, x=landmark))
+        fits = {rel: float(layout.direction(rel, y)[self.target]) for rel in DIRECTIONS}
         ranked = sorted(fits, key=fits.get, reverse=True)
-        best = self._maybe_wrong(ranked[0], [o for o in options if o in DIRECTIONS] or list(DIRECTIONS))
+        best = self._maybe_wrong(ranked[0], list(DIRECTIONS))
         if self.profile.literal:
             return self._choose(["{w}", "it's {w}", "{w}, I'd say"]).format(
                 w=LITERAL_RELATION[best].format(x="it")
@@ -454,7 +481,10 @@ class SimulatedUser:
     def _describe(self, i: int, kinds: tuple[str, ...] | None = None) -> str | None:
         """Words that single object ``i`` out on the table (checked with the user's own reading), or None."""
         name = self.world.objects[i].category.name
-        for kind in kinds or self.profile.prefers:
+        kinds = kinds or self.profile.prefers
+        if not self.profile.literal:  # "the cup on the tray": what a person sees first, when it settles it
+            kinds = ("stacking", *kinds)
+        for kind in kinds:
             for check, said in self._candidates(i, kind):
                 if self.reader.read(check.replace("the one", f"the {name}", 1)).unique == i:
                     return said
@@ -481,6 +511,8 @@ class SimulatedUser:
             return [(said, said)]
         if kind == "relation":
             return [(f"the one {words}", f"the one {words}") for words in self._relations(i)]
+        if kind == "stacking":
+            return [(f"the one {words}", f"the one {words}") for _, _, words in self._contacts(i)]
         raise ValueError(f"unknown kind of description {kind!r}")
 
     def _group_place(self, i: int | None = None) -> tuple[str, ...] | None:
@@ -507,7 +539,7 @@ class SimulatedUser:
         landmarks the user can name, the clearest first."""
         layout = self.reader.layout
         named = {y: name for y in range(len(layout)) if y != i and (name := self._landmark_name(y))}
-        options = []
+        options = [] if self.profile.literal else self._contacts(i)
         for y, name in named.items():
             for rel in DIRECTIONS:
                 fit = float(layout.direction(rel, y)[i])
@@ -531,6 +563,21 @@ class SimulatedUser:
 
         options.sort(key=lambda o: (also_true(o[0]), o[1]), reverse=True)
         return [words for _, _, words in options]
+
+    def _contacts(self, i: int) -> list[tuple[np.ndarray, float, str]]:
+        """ "on the tray", "in the bowl", "under the mug": what object ``i`` rests on or holds, as
+        (fit of every object, fit of ``i``, words), for each such thing the user can name."""
+        layout = self.reader.layout
+        out = []
+        for y in range(len(layout)):
+            name = self._landmark_name(y) if layout.touching[i, y] else None
+            if name is None:
+                continue
+            if layout.rests[i, y]:
+                out.append((layout.on(y), 1.0, f"{'in' if layout.inside[i, y] else 'on'} {name}"))
+            else:
+                out.append((layout.under(y), 0.95, f"under {name}"))
+        return out
 
     def _landmark_name(self, y: int) -> str | None:
         """ "the bowl" or "the red bowl": the shortest name that the user's own reading pins on ``y``."""
@@ -563,8 +610,14 @@ class SimulatedUser:
         return options[int(self.rng.integers(len(options)))]
 
 
-def _after_is_it(question: str) -> str:
-    return re.sub(r"(?i)^\s*is it\s+", "", question).rstrip("?")
+def _iou(a: tuple[float, ...], b: tuple[float, ...]) -> float:
+    """Intersection over union of two pixel boxes (x0, y0, x1, y1)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    if w <= 0 or h <= 0:
+        return 0.0
+    inter = w * h
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
 
 
 def _landmark_words(phrase: Phrase) -> str:

@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from seeask.scene import Scene
-from seeask.sim.catalogue import CATALOGUE, Category
+from seeask.sim.catalogue import BY_NAME, CATALOGUE, HOLDS_ONLY, IN_FLOOR, SUPPORTS, Category
 
 IMAGE_W, IMAGE_H = 640, 480
 TABLE_X = (-0.5, 0.5)
@@ -35,6 +35,10 @@ CAMERA_POSITION = np.array([0.0, 0.0, 0.95])  # above the robot's base, looking 
 CAMERA_TARGET = np.array([0.0, 0.55, 0.0])
 FOCAL = 560.0
 HUDDLE = 0.18  # half-width of the patch where a severe world's look-alikes stand together
+STACKED_SHARE = 0.3  # share of worlds where one object rests on or in another
+STACK_STREAM = 4243  # tags the random stream of the stacking choice apart from the world's own
+FITS_ON = 0.8  # an object rests on a holder whose smaller side is at least 1 / FITS_ON of its larger one
+STACK_OFFSET = 0.02  # metres: how far from the holder's centre a resting object may stand
 
 
 @dataclass(frozen=True)
@@ -42,8 +46,9 @@ class TrueObject:
     id: str
     category: Category
     color: str
-    position: tuple[float, float, float]  # centre of the footprint on the table
+    position: tuple[float, float, float]  # centre of the footprint; z: height of its base (0 on the table)
     yaw: float
+    rests_on: str | None = None  # id of the object it stands on or lies in (a tray, a plate, a bowl)
 
     @property
     def description(self) -> str:
@@ -135,6 +140,11 @@ class World:
         )
 
     @property
+    def stacked(self) -> list[tuple[str, str]]:
+        """(resting object's id, holder's id) for every object on or in another."""
+        return [(o.id, o.rests_on) for o in self.objects if o.rests_on is not None]
+
+    @property
     def ambiguous_ids(self) -> list[str]:
         """Objects that share their category with another object: the targets worth asking about."""
         names = [o.category.name for o in self.objects]
@@ -178,19 +188,85 @@ def generate_world(seed: int, n_objects: int | None = None, style: str = "easy")
         cat = CATALOGUE[cat_index]
         categories.append(cat)
         colors.append(str(rng.choice(cat.colors)))
+    stack = _stacking(
+        np.random.default_rng([seed, STACK_STREAM]), categories, group_sizes[0], sum(group_sizes)
+    )
+    if stack is not None and categories[stack[1]] != stack[2]:  # a distractor becomes the holder
+        categories[stack[1]] = stack[2]
+        colors[stack[1]] = str(np.random.default_rng([seed, STACK_STREAM, 1]).choice(stack[2].colors))
     # severe: the first group stands together, so a landmark's side is the same for most look-alikes
     huddle = group_sizes[0] if style == "severe" else 0
-    positions = _place(rng, [c.size for c in categories], huddle)
-    objects = []
+    standing = [k for k in range(len(categories)) if stack is None or k != stack[0]]
+    if stack is not None and stack[0] < huddle:
+        huddle -= 1
+    placed = _place(rng, [categories[k].size for k in standing], huddle)
+    positions: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)] * len(categories)
+    for k, (x, y) in zip(standing, placed, strict=True):
+        positions[k] = (float(x), float(y), 0.0)
+    yaws = rng.uniform(-0.6, 0.6, len(categories))
+    if stack is not None:
+        item, holder, _ = stack
+        positions[item] = _resting_place(rng, positions[holder], categories[holder])
+        yaws[item] = yaws[holder]
+    ids = []
     counts: dict[str, int] = {}
-    for cat, color, (x, y), yaw in zip(
-        categories, colors, positions, rng.uniform(-0.6, 0.6, len(categories)), strict=True
-    ):
+    for cat in categories:
         counts[cat.name] = counts.get(cat.name, 0) + 1
-        oid = f"{cat.name.replace(' ', '-')}-{counts[cat.name]}"
-        objects.append(TrueObject(oid, cat, str(color), (float(x), float(y), 0.0), float(yaw)))
+        ids.append(f"{cat.name.replace(' ', '-')}-{counts[cat.name]}")
+    objects = [
+        TrueObject(
+            ids[k],
+            cat,
+            str(color),
+            positions[k],
+            float(yaws[k]),
+            ids[stack[1]] if stack is not None and k == stack[0] else None,
+        )
+        for k, (cat, color) in enumerate(zip(categories, colors, strict=True))
+    ]
     order = rng.permutation(len(objects))  # ids carry no hint of the groups' order in the list
     return World(seed, tuple(objects[i] for i in order))
+
+
+def _fits(item: Category, holder: Category) -> bool:
+    if holder.name not in SUPPORTS or item.name in SUPPORTS:
+        return False
+    if item.name not in HOLDS_ONLY.get(holder.name, (item.name,)):
+        return False
+    return max(item.size[:2]) <= FITS_ON * min(holder.size[:2])
+
+
+def _stacking(
+    rng: np.random.Generator, categories: list[Category], n_alike: int, n_grouped: int
+) -> tuple[int, int, Category] | None:
+    """In STACKED_SHARE of worlds: (resting object, holder, holder's category), where one of the two is
+    a look-alike (of the first ``n_alike``) and the other is not, so resting on the holder (or holding
+    something) tells a look-alike apart: "the cup on the tray", "the apple in the bowl", "the plate
+    under the mug". Without such a pair, a distractor (past the first ``n_grouped``, the repeated
+    categories) becomes a tray or a bowl to hold a look-alike."""
+    if rng.random() >= STACKED_SHARE:
+        return None
+    alike, others = range(n_alike), range(n_alike, len(categories))
+    pairs = [(a, o, categories[o]) for a in alike for o in others if _fits(categories[a], categories[o])]
+    pairs += [(o, a, categories[a]) for a in alike for o in others if _fits(categories[o], categories[a])]
+    if not pairs:
+        present = {c.name for c in categories}
+        holders = [BY_NAME[h] for h in ("tray", "bowl") if h not in present]
+        distractors = range(n_grouped, len(categories))
+        pairs = [(a, o, h) for a in alike for o in distractors for h in holders if _fits(categories[a], h)]
+    if not pairs:
+        return None
+    return pairs[int(rng.integers(len(pairs)))]
+
+
+def _resting_place(
+    rng: np.random.Generator, holder_position: tuple[float, float, float], holder: Category
+) -> tuple[float, float, float]:
+    """Where an object on (or in) the holder stands: near its centre, its base on the top or the floor."""
+    x, y, z = holder_position
+    dx, dy = rng.uniform(-STACK_OFFSET, STACK_OFFSET, 2)
+    lift = holder.size[2] * (IN_FLOOR if SUPPORTS[holder.name] == "in" else 1.0)
+    return float(x + dx), float(y + dy), round(float(z + lift), 4)
 
 
 def _place(
