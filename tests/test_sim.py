@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import seeask
 import seeask.sim.episode as episode_module
 from seeask.agent import Action
 from seeask.errors import SeeAskError
@@ -64,6 +65,77 @@ def test_severe_worlds_hold_many_look_alikes_sharing_few_colours():
                 assert len({o.color for o in world.objects if o.category.name == name}) <= 2
     assert min(easy_groups) >= 2 and max(easy_groups) <= 4
     assert np.mean(severe_groups) > np.mean(easy_groups) + 2
+
+
+HOLDERS = {"tray", "plate", "book", "box", "bowl"}
+
+
+def _stacked_worlds(n: int = 150):
+    for style in ("easy", "severe"):
+        for seed in range(n):
+            world = generate_world(seed, style=style)
+            if world.stacked:
+                yield style, world
+
+
+def _crowded(a, b) -> bool:
+    """Footprints' bounding circles overlap by more than 2 cm."""
+    gap = np.hypot(*np.subtract(a.position[:2], b.position[:2]))
+    return gap < 0.5 * max(a.category.size[:2]) + 0.5 * max(b.category.size[:2]) - 0.02
+
+
+def test_some_worlds_stack_one_object_on_another_consistently_in_3d():
+    share = {style: 0 for style in ("easy", "severe")}
+    for style, world in _stacked_worlds():
+        share[style] += 1
+        assert len(world.stacked) == 1
+        item_id, holder_id = world.stacked[0]
+        item, holder = world.objects[world.index(item_id)], world.objects[world.index(holder_id)]
+        names = Counter(o.category.name for o in world.objects)
+        assert holder.category.name in HOLDERS and holder.position[2] == 0.0
+        # a look-alike rests on or holds a thing of another kind: resting tells it apart from its kind
+        assert item.category != holder.category, world.stacked
+        assert names[item.category.name] > 1 or names[holder.category.name] > 1, world.stacked
+        # standing on its holder: over the footprint's middle, its base on the top (in a bowl: lower)
+        w, d, h = holder.category.size
+        assert np.hypot(*np.subtract(item.position[:2], holder.position[:2])) < 0.25 * min(w, d)
+        assert max(item.category.size[:2]) < min(w, d)
+        floor = h / 3 if holder.category.name == "bowl" else h
+        assert item.position[2] == pytest.approx(floor, abs=1e-4)
+        hx0, hy0, hx1, hy1 = world.box(world.index(holder_id))
+        ((u, v),) = world.camera.project(np.array([item.position]))
+        assert hx0 <= u <= hx1 and hy0 <= v <= hy1  # the image shows its base on the holder
+        for o in world.objects:  # everything else stands on the table; the item crowds none of it
+            if o.id != item_id:
+                assert o.position[2] == 0.0
+            if o.id not in (item_id, holder_id) and _crowded(item, o):
+                assert _crowded(holder, o), (item_id, o.id)  # a crowded holder, not the item, is the cause
+    assert all(0.15 <= k / 150 <= 0.45 for k in share.values()), share
+    flat = next(generate_world(s) for s in range(50) if not generate_world(s).stacked)
+    assert all(o.rests_on is None and o.position[2] == 0.0 for o in flat.objects)
+
+
+def test_perception_sees_a_resting_object_raised_and_the_agent_grounds_it():
+    """The agent's stacking concept works on what simulated perception reports of a stacked world."""
+    grounded = tried = 0
+    for _, world in list(_stacked_worlds(60))[:30]:
+        item_id, holder_id = world.stacked[0]
+        scene = perceive(world, "paper", seed=1)
+        if item_id not in scene.ids or holder_id not in scene.ids:
+            continue
+        lifted = scene.objects[scene.ids.index(item_id)].position[2]
+        assert lifted == pytest.approx(world.objects[world.index(item_id)].position[2], abs=0.02)
+        names = {o.id: o.category.name for o in world.objects}
+        word = "in" if names[holder_id] == "bowl" else "on"
+        truth = world.scene()
+        for text, meant in (
+            (f"the {names[item_id]} {word} the {names[holder_id]}", item_id),
+            (f"the {names[holder_id]} under the {names[item_id]}", holder_id),
+        ):
+            tried += 1
+            p = seeask.ground(truth, text)
+            grounded += max(p, key=p.get) == meant
+    assert tried >= 30 and grounded >= 0.9 * tried, (grounded, tried)
 
 
 def test_nearer_objects_are_lower_in_the_image():

@@ -725,3 +725,76 @@ def test_users_answer_every_agent_question_from_its_text_alone():
     kinds = {"what_color", "is_color", "where", "is_location", "where_relative", "is_relative", "do_you_mean"}
     assert set(judged) == kinds | {"point"}
     assert all(len(v) >= 10 for v in judged.values()), {k: len(v) for k, v in judged.items()}
+
+
+# -- stacked objects: "the cup on the tray", "the apple in the bowl", "the tray under the mug" ---------
+
+
+def _stacked_cases(n_worlds: int = 200):
+    """(world, resting index, holder index, the look-alike of the two) where the holder's kind is unique."""
+    for style in ("easy", "severe"):
+        for seed in range(n_worlds):
+            world = generate_world(seed, style=style)
+            names = [o.category.name for o in world.objects]
+            for item_id, holder_id in world.stacked:
+                i, h = world.index(item_id), world.index(holder_id)
+                over = [  # a crowded world may leave the item over another footprint too: not judged
+                    j
+                    for j, o in enumerate(world.objects)
+                    if j not in (i, h)
+                    and np.linalg.norm(xy(world, i) - xy(world, j)) < 0.5 * max(o.category.size[:2])
+                ]
+                if over:
+                    continue
+                if names.count(names[i]) > 1 and names.count(names[h]) == 1:
+                    yield world, i, h, i
+                elif names.count(names[h]) > 1 and names.count(names[i]) == 1:
+                    yield world, i, h, h
+
+
+def test_users_say_what_a_look_alike_rests_on_or_holds():
+    describer = replace(BY_NAME["describer"], synonym_rate=0.0)
+    cases = list(_stacked_cases())
+    assert len(cases) >= 40
+    for k, (world, i, h, alike) in enumerate(cases):
+        item, holder = world.objects[i].category.name, world.objects[h].category.name
+        said = rf"\b(on|in) the ([a-z]+ )?{holder}\b" if alike == i else rf"\bunder the ([a-z]+ )?{item}\b"
+        user = SimulatedUser(world, world.objects[alike].id, describer, seed=k, error_rate=0.0)
+        where = user.reply(Action("ask", "Where is it on the table?"))
+        assert re.search(said, where), (where, world.stacked)
+        other = next(
+            j
+            for j, o in enumerate(world.objects)
+            if j != alike and o.category == world.objects[alike].category
+        )
+        no = user.reply(
+            Action(
+                "ask", f"Do you mean the {world.objects[other].color} {world.objects[other].category.name}?"
+            )
+        )
+        if world.objects[other].color != world.objects[alike].color:  # the words name the other one alone
+            assert classify(no) == "no" and (re.search(said, no) or "the other one" in no), no
+        if alike == i:
+            relative = user.reply(Action("ask", f"Where is it relative to the {holder}?"))
+            assert re.search(rf"\b(on|in) (it|the {holder})\b", relative), relative
+            assert not _said_sides(relative), relative
+
+
+def test_users_understand_the_robot_naming_a_resting_object():
+    asked = 0
+    for k, (world, i, h, alike) in enumerate(_stacked_cases()):
+        item, holder = world.objects[i].category.name, world.objects[h].category.name
+        word = "in" if holder == "bowl" else "on"
+        question = (
+            f"Do you mean the {item} {word} the {holder}?"
+            if alike == i
+            else f"Do you mean the {holder} under the {item}?"
+        )
+        for j, o in enumerate(world.objects):
+            if o.category != world.objects[alike].category:
+                continue
+            user = SimulatedUser(world, o.id, BY_NAME["formal"], seed=k, error_rate=0.0)
+            reply = user.reply(Action("ask", question))
+            asked += 1
+            assert classify(reply) == ("yes" if j == alike else "no"), (question, o.id, reply)
+    assert asked >= 100

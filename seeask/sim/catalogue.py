@@ -66,7 +66,7 @@ CATALOGUE: tuple[Category, ...] = (
     Category("vase", (0.10, 0.10, 0.22), ("white", "blue", "green", "red", "black"), "vase", "ceramic"),
     Category("clock", (0.12, 0.05, 0.12), ("black", "white", "silver", "red"), "clock"),
     Category(
-        "tray", (0.36, 0.26, 0.02), ("brown", "black", "white", "silver", "red", "blue"), None, "plastic"
+        "tray", (0.30, 0.22, 0.02), ("brown", "black", "white", "silver", "red", "blue"), None, "plastic"
     ),
 )
 

@@ -38,7 +38,7 @@ HUDDLE = 0.18  # half-width of the patch where a severe world's look-alikes stan
 STACKED_SHARE = 0.3  # share of worlds where one object rests on or in another
 STACK_STREAM = 4243  # tags the random stream of the stacking choice apart from the world's own
 FITS_ON = 0.8  # an object rests on a holder whose smaller side is at least 1 / FITS_ON of its larger one
-STACK_OFFSET = 0.02  # metres: how far from the holder's centre a resting object may stand
+STACK_OFFSET = 0.15  # share of the holder's smaller side by which a resting object may stand off-centre
 
 
 @dataclass(frozen=True)
@@ -197,8 +197,11 @@ def generate_world(seed: int, n_objects: int | None = None, style: str = "easy")
     # severe: the first group stands together, so a landmark's side is the same for most look-alikes
     huddle = group_sizes[0] if style == "severe" else 0
     standing = [k for k in range(len(categories)) if stack is None or k != stack[0]]
-    if stack is not None and stack[0] < huddle:
-        huddle -= 1
+    if stack is not None:  # the holder goes down early (after the huddle), while the table is clear
+        if stack[0] < huddle:
+            huddle -= 1
+        standing.remove(stack[1])
+        standing.insert(huddle if stack[1] >= huddle else stack[1], stack[1])
     placed = _place(rng, [categories[k].size for k in standing], huddle)
     positions: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)] * len(categories)
     for k, (x, y) in zip(standing, placed, strict=True):
@@ -240,9 +243,9 @@ def _stacking(
     rng: np.random.Generator, categories: list[Category], n_alike: int, n_grouped: int
 ) -> tuple[int, int, Category] | None:
     """In STACKED_SHARE of worlds: (resting object, holder, holder's category), where one of the two is
-    a look-alike (of the first ``n_alike``) and the other is not, so resting on the holder (or holding
-    something) tells a look-alike apart: "the cup on the tray", "the apple in the bowl", "the plate
-    under the mug". Without such a pair, a distractor (past the first ``n_grouped``, the repeated
+    a look-alike (of the first ``n_alike``) and the other of another kind, so resting on the holder
+    (or holding something) tells a look-alike apart: "the cup on the tray", "the apple in the bowl",
+    "the plate under the mug". Without such a pair, a distractor (past the first ``n_grouped``, the repeated
     categories) becomes a tray or a bowl to hold a look-alike."""
     if rng.random() >= STACKED_SHARE:
         return None
@@ -264,7 +267,8 @@ def _resting_place(
 ) -> tuple[float, float, float]:
     """Where an object on (or in) the holder stands: near its centre, its base on the top or the floor."""
     x, y, z = holder_position
-    dx, dy = rng.uniform(-STACK_OFFSET, STACK_OFFSET, 2)
+    reach = STACK_OFFSET * min(holder.size[:2])
+    dx, dy = rng.uniform(-reach, reach, 2)
     lift = holder.size[2] * (IN_FLOOR if SUPPORTS[holder.name] == "in" else 1.0)
     return float(x + dx), float(y + dy), round(float(z + lift), 4)
 
