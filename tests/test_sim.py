@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 from collections import Counter
 
 import numpy as np
@@ -14,6 +15,7 @@ import seeask
 import seeask.sim.episode as episode_module
 from seeask.agent import Action
 from seeask.errors import SeeAskError
+from seeask.sim import strict_json
 from seeask.sim.benchmark import run_benchmark, write_outputs
 from seeask.sim.catalogue import CATALOGUE
 from seeask.sim.env import N_ACTIONS, SeeAskEnv
@@ -432,3 +434,78 @@ def test_gymnasium_environment_runs_an_episode():
         steps += 1
     assert "success" in info and total in (10.0 - (steps - 1), -10.0 - (steps - 1))
     assert env.render().count("robot:") >= 1
+
+
+# -- strict JSON: never NaN or Infinity -------------------------------------------------------------------
+
+
+def _refuse(constant: str):
+    raise ValueError(f"{constant} is not JSON")
+
+
+def test_summary_json_holds_no_nan_and_says_why_a_value_is_null(small_run, tmp_path):
+    _, results = small_run
+    summaries = [summarise(m.name, results[m.name]) for m in METHODS]
+    assert np.isnan(next(s for s in summaries if s.method == "ReCLIP").truth_gain_bits.mean)  # never asks
+    write_outputs(tmp_path, results, summaries, "seeask bench --episodes 8", {"episodes": 8})
+    summary = json.loads((tmp_path / "summary.json").read_text(), parse_constant=_refuse)
+    reclip = next(m for m in summary["methods"] if m["method"] == "ReCLIP")
+    assert reclip["truth_gain_bits"]["mean"] is None
+    assert "asked nothing" in reclip["truth_gain_bits"]["null_reasons"]["mean"]
+    seeask_row = next(m for m in summary["methods"] if m["method"] == "SeeAsk")
+    assert isinstance(seeask_row["truth_gain_bits"]["mean"], float)  # a real value stays a number
+
+
+finite_or_not = st.floats(allow_nan=True, allow_infinity=True)
+nested = st.recursive(
+    finite_or_not | st.integers() | st.text(max_size=3) | st.none(),
+    lambda inner: (
+        st.lists(inner, max_size=4) | st.dictionaries(st.text("abc", max_size=3), inner, max_size=4)
+    ),
+    max_leaves=20,
+)
+
+
+def _nulls_expected(data) -> int:
+    if isinstance(data, float):
+        return int(not np.isfinite(data))
+    if isinstance(data, dict):
+        return sum(_nulls_expected(v) for v in data.values())
+    if isinstance(data, list):
+        return sum(_nulls_expected(v) for v in data)
+    return 0
+
+
+def _nulls_from_numbers(original, cleaned) -> int:
+    """How many finite-or-not floats of ``original`` came out as None in ``cleaned``."""
+    if isinstance(original, float):
+        if np.isfinite(original):
+            assert cleaned == original
+            return 0
+        assert cleaned is None
+        return 1
+    if isinstance(original, dict):
+        return sum(_nulls_from_numbers(v, cleaned[k]) for k, v in original.items())
+    if isinstance(original, list):
+        return sum(_nulls_from_numbers(v, c) for v, c in zip(original, cleaned, strict=True))
+    assert cleaned == original
+    return 0
+
+
+@given(nested)
+def test_strict_json_turns_every_non_finite_number_into_a_null_with_a_reason(data):
+    text = strict_json.dumps({"data": data})
+    loaded = json.loads(text, parse_constant=_refuse)["data"]
+    assert _nulls_from_numbers(data, loaded) == _nulls_expected(data)
+    if isinstance(data, dict):
+        nulls = [k for k, v in data.items() if isinstance(v, float) and not np.isfinite(v)]
+        assert set(nulls) <= set(loaded.get("null_reasons", {}))
+
+
+def test_strict_json_reasons_are_specific():
+    out = json.loads(
+        strict_json.dumps({"SeeAsk": {"truth_gain_bits": {"mean": float("nan")}}, "x": float("-inf")}),
+        parse_constant=_refuse,
+    )
+    assert out["SeeAsk"]["truth_gain_bits"]["null_reasons"]["mean"] == strict_json.REASONS["truth_gain_bits"]
+    assert out["x"] is None and out["null_reasons"]["x"] == strict_json.INFINITE
