@@ -659,6 +659,12 @@ def _judged_reply(world: World, t: int, action: Action, reply: str) -> bool | No
         if holder is not None and re.search(rf"\b(on|in) the {names[world.index(holder)]}\b", reply):
             return True
         sides = _said_sides(reply)
+        if re.search(r"\b(of|next to|between|behind) the\b", reply) and "table" not in reply:
+            return None  # a relation to a landmark: other tests judge those
+        if re.search(r"\bone\b", reply):  # "the leftmost one": among the things of its kind
+            if "middle" in reply or len(sides) != 1:  # a diagonal extreme: the test won't judge it
+                return None
+            return _group_truth(world, t, sides.pop()) is not False
         if not sides and "middle" in reply:  # in the middle: in no side's third
             return all(_table_truth(world, t, s) is not True for s in ("left", "right", "front", "back"))
         return bool(sides) and all(_table_truth(world, t, s) is not False for s in sides)

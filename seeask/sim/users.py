@@ -5,8 +5,11 @@ relational ("the cup next to the bowl") or by category alone ("something to eat"
 each Action from the robot's words and the table as it really is, read with their own vocabulary and
 their own sense of place (``user_language``, ``user_geometry``): a landmark or a "Do you mean ...?" is
 resolved against the true scene, so an ambiguous phrase gets "which one?" and a phrase that names
-nothing gets "I don't see that". A pointing gesture is seen, so a pointed object is known. They never
-read the agent's belief, its ids or its code; nothing here imports the agent's packages.
+nothing gets "I don't see that". They hear only the robot's words (``Action.text``): the kind of
+question, its colour, place, landmark and options are read from the sentence, never from the Action's
+fields. A pointing gesture is seen (``Gesture``: the outline the robot points at, matched to the real
+table), so a pointed object is known. They never read the agent's belief, its ids or its code; nothing
+here imports the agent's packages.
 
 Profiles set how people talk: terse or chatty, synonyms and typos, fillers ("uh, yes"), descriptions
 without a yes or no, "I don't know" on a boundary or for a colour they would not name, off-topic
@@ -195,7 +198,6 @@ class SimulatedUser:
         self.target = ids.index(target_id)
         self.profile = profile if error_rate is None else replace(profile, error_rate=error_rate)
         self.reader = Reader(world)
-        self._ids = {oid: i for i, oid in enumerate(ids)}
         self._category = world.objects[self.target].category.name
         self._color = world.objects[self.target].color
         self._kin = [i for i, o in enumerate(world.objects) if o.category.name == self._category]
