@@ -119,6 +119,7 @@ class Record:
 
 async def dialogue_client(index: int, url: str, stop_at: float, record: Record) -> None:
     from seeask.action import Action
+    from seeask.sim.episode import gesture_of
     from seeask.sim.users import INSTRUCTION_KINDS, PROFILES, SimulatedUser
     from seeask.sim.world import generate_world
 
@@ -130,9 +131,9 @@ async def dialogue_client(index: int, url: str, stop_at: float, record: Record) 
             world = generate_world(index * 100_000 + k)
             target = world.objects[int(rng.integers(len(world.objects)))].id
             user = SimulatedUser(world, target, PROFILES[int(rng.integers(len(PROFILES)))], seed=k)
-            created = await record.call(
-                client, "create", "POST", "/api/sessions", json={"scene": world.scene().to_dict()}
-            )
+            scene = world.scene()
+            new_session = {"scene": scene.to_dict()}
+            created = await record.call(client, "create", "POST", "/api/sessions", json=new_session)
             if created is None or created.status_code != 201:
                 continue
             sid = created.json()["session_id"]
@@ -149,7 +150,8 @@ async def dialogue_client(index: int, url: str, stop_at: float, record: Record) 
                     record.correct += body["action"]["target"] == target
                     break
                 try:
-                    reply = user.reply(Action(**body["action"]))
+                    action = Action(**body["action"])
+                    reply = user.reply(action, gesture_of(action, scene))
                 except ValueError as exc:
                     record.client_errors[str(exc)[:60]] += 1
                     break

@@ -20,7 +20,7 @@ import httpx
 from live_server import free_port
 
 import seeask
-from seeask.sim.episode import perceived_scene, run_episode, world_of
+from seeask.sim.episode import gesture_of, perceived_scene, run_episode, world_of
 from seeask.sim.methods import BY_NAME
 from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import PROFILES, SimulatedUser
@@ -151,10 +151,16 @@ def _dialogues_worth_interrupting(count: int) -> list:
     raise AssertionError(f"fewer than {count} episodes ask twice")
 
 
+def _reply(user, step: dict, scene) -> str:
+    """The user's answer to the robot's last action, seeing where it points."""
+    action = seeask.Action(**step["action"])
+    return user.reply(action, gesture_of(action, scene))
+
+
 def test_sessions_survive_sigkill_with_the_outcomes_of_an_uninterrupted_run(tmp_path):
     profiles = {p.name: p for p in PROFILES}
     episodes = _dialogues_worth_interrupting(20)
-    users, sessions, robot_said, actions = [], [], [], []
+    users, scenes, sessions, robot_said, actions = [], [], [], [], []
     with demo_server(tmp_path) as (url, process), httpx.Client(base_url=url, timeout=120) as c:
         for spec, reference in episodes:
             world = world_of(spec)
@@ -166,9 +172,10 @@ def test_sessions_survive_sigkill_with_the_outcomes_of_an_uninterrupted_run(tmp_
             step = c.post(f"/api/sessions/{sid}/instruct", json={"text": reference.instruction}).json()
             said = [step["action"]["text"]]
             for _ in range(reference.questions // 2):  # halfway: half of the questions answered
-                step = answers(c, sid, user.reply(seeask.Action(**step["action"])))
+                step = answers(c, sid, _reply(user, step, scene))
                 said.append(step["action"]["text"])
             users.append(user)
+            scenes.append(scene)
             sessions.append(sid)
             robot_said.append(said)
             actions.append(step["action"])
@@ -176,13 +183,13 @@ def test_sessions_survive_sigkill_with_the_outcomes_of_an_uninterrupted_run(tmp_
         assert process.returncode == -signal.SIGKILL
 
     with demo_server(tmp_path) as (url, _), httpx.Client(base_url=url, timeout=120) as c:
-        for (spec, reference), user, sid, said, action in zip(
-            episodes, users, sessions, robot_said, actions, strict=True
+        for (spec, reference), user, scene, sid, said, action in zip(
+            episodes, users, scenes, sessions, robot_said, actions, strict=True
         ):
             assert c.get(f"/api/sessions/{sid}").json()["action"] == action  # rebuilt where it stopped
             step = {"action": action, "finished": False}
             while not step["finished"]:
-                step = answers(c, sid, user.reply(seeask.Action(**step["action"])))
+                step = answers(c, sid, _reply(user, step, scene))
                 said.append(step["action"]["text"])
             assert step["action"]["target"] == reference.grasped, spec
             assert said == [text for who, text in reference.transcript if who == "robot"], spec

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 from collections import Counter
 
 import numpy as np
@@ -10,9 +11,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import seeask
 import seeask.sim.episode as episode_module
 from seeask.agent import Action
 from seeask.errors import SeeAskError
+from seeask.sim import strict_json
 from seeask.sim.benchmark import run_benchmark, write_outputs
 from seeask.sim.catalogue import CATALOGUE
 from seeask.sim.env import N_ACTIONS, SeeAskEnv
@@ -21,7 +24,8 @@ from seeask.sim.methods import ATTRIBUTES, BY_NAME, CONFIRM_ONLY, METHODS
 from seeask.sim.metrics import Comparison, Estimate, claim, cluster_bootstrap, paired_difference, summarise
 from seeask.sim.perception import _to_closed_set, perceive
 from seeask.sim.protocol import PEOPLE, protocol_episodes
-from seeask.sim.users import PROFILES, SimulatedUser
+from seeask.sim.user_lexicon import SYNONYMS
+from seeask.sim.users import PROFILES, Gesture, SimulatedUser
 from seeask.sim.world import IMAGE_H, IMAGE_W, generate_world
 
 
@@ -63,6 +67,77 @@ def test_severe_worlds_hold_many_look_alikes_sharing_few_colours():
                 assert len({o.color for o in world.objects if o.category.name == name}) <= 2
     assert min(easy_groups) >= 2 and max(easy_groups) <= 4
     assert np.mean(severe_groups) > np.mean(easy_groups) + 2
+
+
+HOLDERS = {"tray", "plate", "book", "box", "bowl"}
+
+
+def _stacked_worlds(n: int = 150):
+    for style in ("easy", "severe"):
+        for seed in range(n):
+            world = generate_world(seed, style=style)
+            if world.stacked:
+                yield style, world
+
+
+def _crowded(a, b) -> bool:
+    """Footprints' bounding circles overlap by more than 2 cm."""
+    gap = np.hypot(*np.subtract(a.position[:2], b.position[:2]))
+    return gap < 0.5 * max(a.category.size[:2]) + 0.5 * max(b.category.size[:2]) - 0.02
+
+
+def test_some_worlds_stack_one_object_on_another_consistently_in_3d():
+    share = {style: 0 for style in ("easy", "severe")}
+    for style, world in _stacked_worlds():
+        share[style] += 1
+        assert len(world.stacked) == 1
+        item_id, holder_id = world.stacked[0]
+        item, holder = world.objects[world.index(item_id)], world.objects[world.index(holder_id)]
+        names = Counter(o.category.name for o in world.objects)
+        assert holder.category.name in HOLDERS and holder.position[2] == 0.0
+        # a look-alike rests on or holds a thing of another kind: resting tells it apart from its kind
+        assert item.category != holder.category, world.stacked
+        assert names[item.category.name] > 1 or names[holder.category.name] > 1, world.stacked
+        # standing on its holder: over the footprint's middle, its base on the top (in a bowl: lower)
+        w, d, h = holder.category.size
+        assert np.hypot(*np.subtract(item.position[:2], holder.position[:2])) < 0.25 * min(w, d)
+        assert max(item.category.size[:2]) < min(w, d)
+        floor = h / 3 if holder.category.name == "bowl" else h
+        assert item.position[2] == pytest.approx(floor, abs=1e-4)
+        hx0, hy0, hx1, hy1 = world.box(world.index(holder_id))
+        ((u, v),) = world.camera.project(np.array([item.position]))
+        assert hx0 <= u <= hx1 and hy0 <= v <= hy1  # the image shows its base on the holder
+        for o in world.objects:  # everything else stands on the table; the item crowds none of it
+            if o.id != item_id:
+                assert o.position[2] == 0.0
+            if o.id not in (item_id, holder_id) and _crowded(item, o):
+                assert _crowded(holder, o), (item_id, o.id)  # a crowded holder, not the item, is the cause
+    assert all(0.15 <= k / 150 <= 0.45 for k in share.values()), share
+    flat = next(generate_world(s) for s in range(50) if not generate_world(s).stacked)
+    assert all(o.rests_on is None and o.position[2] == 0.0 for o in flat.objects)
+
+
+def test_perception_sees_a_resting_object_raised_and_the_agent_grounds_it():
+    """The agent's stacking concept works on what simulated perception reports of a stacked world."""
+    grounded = tried = 0
+    for _, world in list(_stacked_worlds(60))[:30]:
+        item_id, holder_id = world.stacked[0]
+        scene = perceive(world, "paper", seed=1)
+        if item_id not in scene.ids or holder_id not in scene.ids:
+            continue
+        lifted = scene.objects[scene.ids.index(item_id)].position[2]
+        assert lifted == pytest.approx(world.objects[world.index(item_id)].position[2], abs=0.02)
+        names = {o.id: o.category.name for o in world.objects}
+        word = "in" if names[holder_id] == "bowl" else "on"
+        truth = world.scene()
+        for text, meant in (
+            (f"the {names[item_id]} {word} the {names[holder_id]}", item_id),
+            (f"the {names[holder_id]} under the {names[item_id]}", holder_id),
+        ):
+            tried += 1
+            p = seeask.ground(truth, text)
+            grounded += max(p, key=p.get) == meant
+    assert tried >= 30 and grounded >= 0.9 * tried, (grounded, tried)
 
 
 def test_nearer_objects_are_lower_in_the_image():
@@ -162,11 +237,12 @@ def test_users_give_both_instruction_kinds_and_vary_their_answers():
         self_ref = user.instruction("self")
         relational = user.instruction("relational")
         name = world.objects[world.index(target)].category.name
-        assert name in self_ref or " one" in self_ref
+        assert any(word in self_ref for word in (name, *SYNONYMS.get(name, ()), " one")), self_ref
         for pointed in (target, next(o.id for o in world.objects if o.id != target)):
             texts.add(
                 user.reply(
-                    Action("point", "Is it this one?", target=pointed, args={"options": ["yes", "no"]})
+                    Action("point", "Is it this one?", target=pointed, args={"options": ["yes", "no"]}),
+                    Gesture(world.box(world.index(pointed))),
                 )
             )
     assert len(PROFILES) >= 10 and len(texts) >= 4
@@ -274,9 +350,9 @@ def test_the_user_hears_the_robots_words_exactly(monkeypatch):
     heard = []
     reply = SimulatedUser.reply
 
-    def listening(self, action):
+    def listening(self, action, gesture=None):
         heard.append(action.text)
-        return reply(self, action)
+        return reply(self, action, gesture)
 
     monkeypatch.setattr(SimulatedUser, "reply", listening)
     for spec in protocol_episodes("paper", seed=2, n_episodes=3):
@@ -358,3 +434,78 @@ def test_gymnasium_environment_runs_an_episode():
         steps += 1
     assert "success" in info and total in (10.0 - (steps - 1), -10.0 - (steps - 1))
     assert env.render().count("robot:") >= 1
+
+
+# -- strict JSON: never NaN or Infinity -------------------------------------------------------------------
+
+
+def _refuse(constant: str):
+    raise ValueError(f"{constant} is not JSON")
+
+
+def test_summary_json_holds_no_nan_and_says_why_a_value_is_null(small_run, tmp_path):
+    _, results = small_run
+    summaries = [summarise(m.name, results[m.name]) for m in METHODS]
+    assert np.isnan(next(s for s in summaries if s.method == "ReCLIP").truth_gain_bits.mean)  # never asks
+    write_outputs(tmp_path, results, summaries, "seeask bench --episodes 8", {"episodes": 8})
+    summary = json.loads((tmp_path / "summary.json").read_text(), parse_constant=_refuse)
+    reclip = next(m for m in summary["methods"] if m["method"] == "ReCLIP")
+    assert reclip["truth_gain_bits"]["mean"] is None
+    assert "asked nothing" in reclip["truth_gain_bits"]["null_reasons"]["mean"]
+    seeask_row = next(m for m in summary["methods"] if m["method"] == "SeeAsk")
+    assert isinstance(seeask_row["truth_gain_bits"]["mean"], float)  # a real value stays a number
+
+
+finite_or_not = st.floats(allow_nan=True, allow_infinity=True)
+nested = st.recursive(
+    finite_or_not | st.integers() | st.text(max_size=3) | st.none(),
+    lambda inner: (
+        st.lists(inner, max_size=4) | st.dictionaries(st.text("abc", max_size=3), inner, max_size=4)
+    ),
+    max_leaves=20,
+)
+
+
+def _nulls_expected(data) -> int:
+    if isinstance(data, float):
+        return int(not np.isfinite(data))
+    if isinstance(data, dict):
+        return sum(_nulls_expected(v) for v in data.values())
+    if isinstance(data, list):
+        return sum(_nulls_expected(v) for v in data)
+    return 0
+
+
+def _nulls_from_numbers(original, cleaned) -> int:
+    """How many finite-or-not floats of ``original`` came out as None in ``cleaned``."""
+    if isinstance(original, float):
+        if np.isfinite(original):
+            assert cleaned == original
+            return 0
+        assert cleaned is None
+        return 1
+    if isinstance(original, dict):
+        return sum(_nulls_from_numbers(v, cleaned[k]) for k, v in original.items())
+    if isinstance(original, list):
+        return sum(_nulls_from_numbers(v, c) for v, c in zip(original, cleaned, strict=True))
+    assert cleaned == original
+    return 0
+
+
+@given(nested)
+def test_strict_json_turns_every_non_finite_number_into_a_null_with_a_reason(data):
+    text = strict_json.dumps({"data": data})
+    loaded = json.loads(text, parse_constant=_refuse)["data"]
+    assert _nulls_from_numbers(data, loaded) == _nulls_expected(data)
+    if isinstance(data, dict):
+        nulls = [k for k, v in data.items() if isinstance(v, float) and not np.isfinite(v)]
+        assert set(nulls) <= set(loaded.get("null_reasons", {}))
+
+
+def test_strict_json_reasons_are_specific():
+    out = json.loads(
+        strict_json.dumps({"SeeAsk": {"truth_gain_bits": {"mean": float("nan")}}, "x": float("-inf")}),
+        parse_constant=_refuse,
+    )
+    assert out["SeeAsk"]["truth_gain_bits"]["null_reasons"]["mean"] == strict_json.REASONS["truth_gain_bits"]
+    assert out["x"] is None and out["null_reasons"]["x"] == strict_json.INFINITE

@@ -15,7 +15,7 @@ from rich.console import Console
 
 from seeask.app.sessions import SessionStore, open_store
 from seeask.errors import AnswerError
-from seeask.sim.episode import perceived_scene, world_of
+from seeask.sim.episode import gesture_of, perceived_scene, world_of
 from seeask.sim.protocol import protocol_episodes
 from seeask.sim.users import PROFILES, SimulatedUser
 
@@ -45,7 +45,8 @@ def _dialogue(store: SessionStore, spec, timed: TimedBackend) -> tuple[str, list
     world = world_of(spec)
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
     user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1)
-    sid = store.create(perceived_scene(spec, "paper", False), None, "bench").id
+    scene = perceived_scene(spec, "paper", False)
+    sid = store.create(scene, None, "bench").id
     turn_ms, store_ms = [], []
     kind, text = "instruct", instruction
     while True:
@@ -59,7 +60,7 @@ def _dialogue(store: SessionStore, spec, timed: TimedBackend) -> tuple[str, list
         store_ms.append(timed.seconds * 1000)
         if step.finished:
             return sid, turn_ms, store_ms
-        kind, text = "answer", user.reply(step.action)
+        kind, text = "answer", user.reply(step.action, gesture_of(step.action, scene))
 
 
 def run_sessions_benchmark(dialogues: int, data_dir: Path, console: Console) -> str:

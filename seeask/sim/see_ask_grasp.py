@@ -17,6 +17,7 @@ import numpy as np
 
 from seeask.agent import Agent
 from seeask.errors import AnswerError, SeeAskError
+from seeask.sim.episode import gesture_of
 from seeask.sim.grasp import PandaExecutor
 from seeask.sim.perception import perceive
 from seeask.sim.users import PROFILES, SimulatedUser
@@ -69,7 +70,9 @@ def run(
         target = str(np.random.default_rng(seed).choice(targets))
         person = SimulatedUser(world, target, SCRIPTED_PROFILE, seed=seed)
         instruction = instruction or person.instruction("self")
-        reply = person.reply
+
+        def reply(action):
+            return person.reply(action, gesture_of(action, scene))  # a pointing gesture is seen, not read
     else:
         instruction = instruction or ask("you: ")
 
