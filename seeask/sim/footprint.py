@@ -20,6 +20,7 @@ from seeask.sim.world import IMAGE_H, IMAGE_W, Camera
 ABOVE_TABLE_M = 0.004  # points higher than this are objects, not the table top
 EDGE_JUMP_M = 0.03  # neighbouring pixels farther apart than this in 3D belong to different surfaces
 MIN_PIXELS = 25
+RIDGE_SLICE_M = 0.02
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,8 @@ class Footprint:
     width: float  # extent across it: what the gripper must span
     top: float  # highest point, metres above the table
     base: float  # lowest visible point (the surface it stands on)
+    ridge: float = 0.0  # offset along the long axis of the thickest part (a handle), from the centre
+    ridge_top: float = 0.0  # the height there
 
 
 def depth_points(depth_buffer: np.ndarray, camera: Camera) -> np.ndarray:
@@ -82,11 +85,32 @@ def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
     length, width, yaw = float(a_hi - a_lo), float(c_hi - c_lo), float(np.arctan2(major[1], major[0]))
     if width > length:  # the spread of visible points and the extent can disagree on short, round things
         length, width, yaw = width, length, yaw + np.pi / 2
+    top = float(np.percentile(best[:, 2], 99))
+    ridge, ridge_top = _ridge(best, centre, yaw, length, top)
     return Footprint(
         centre=centre,
         yaw=yaw,
         length=length,
         width=width,
-        top=float(np.percentile(best[:, 2], 99)),
+        top=top,
         base=float(max(np.percentile(best[:, 2], 1) - ABOVE_TABLE_M, 0.0)),
+        ridge=ridge,
+        ridge_top=ridge_top,
     )
+
+
+def _ridge(points: np.ndarray, centre, yaw: float, length: float, top: float) -> tuple[float, float]:
+    """Where along its long axis an elongated thing is thickest (in 2 cm slices, within the middle 70%,
+    nearest the centre among slices within 3 mm of the thickest): a knife's handle, not its blade."""
+    along = (points[:, :2] - centre) @ np.array([np.cos(yaw), np.sin(yaw)])
+    slices = np.arange(-0.35 * length, 0.35 * length + 1e-9, RIDGE_SLICE_M)
+    heights = []
+    for mid in slices:
+        inside = points[np.abs(along - mid) < RIDGE_SLICE_M / 2, 2]
+        heights.append(np.percentile(inside, 90) if len(inside) >= 5 else -np.inf)
+    heights = np.array(heights)
+    if not np.isfinite(heights).any():
+        return 0.0, top
+    near_best = np.flatnonzero(heights >= heights.max() - 0.003)
+    k = near_best[np.argmin(np.abs(slices[near_best]))]
+    return float(slices[k]), float(heights[k])

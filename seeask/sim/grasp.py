@@ -8,8 +8,9 @@ ground truth), picks a grasp, and runs it with pybullet IK and joint position co
 
 * ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in,
   and a donut by its ring, one finger through the hole;
-* ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height;
-* ``top``: everything else from above, closing across the footprint's narrow side; round things
+* ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height, or else by the top;
+* ``top``: everything else from above, closing across the footprint's narrow side at its thickest part
+  along the long axis (a knife's handle, not its flat blade); round things
   (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
 
 Anything wider than the hand's 8 cm stroke across its narrow side is reported ``too_wide`` untried, a
@@ -46,6 +47,7 @@ SIDE_GRASP_HEIGHT = 0.15  # taller than this and narrow: take it from the side
 TILTS = (0.0, 25.0, 45.0)  # degrees from straight down, tried in turn until one is reachable
 LIFT_M = 0.10
 REACH_TOLERANCE_M = 0.01
+IK_ROUNDS = 6  # IK restarts from its own last answer: pybullet's damped least squares creeps
 MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
 TIPPED = 0.35
 CONTACT_EVERY = 4  # physics steps between looks at what the robot touches
@@ -93,8 +95,8 @@ class Grasp:
         )
 
 
-def plan_grasp(label: str, fp: Footprint) -> Grasp | None:
-    """The grasp for an object of this label and footprint; None when the hand is too small for it."""
+def plan_grasps(label: str, fp: Footprint) -> list[Grasp]:
+    """The grasps for an object of this label and footprint, best first; none when the hand is too small."""
     down = np.array([0.0, 0.0, -1.0])
     centre = np.array([fp.centre[0], fp.centre[1], 0.0])
     outward = centre - np.array(PANDA_BASE)
@@ -107,20 +109,22 @@ def plan_grasp(label: str, fp: Footprint) -> Grasp | None:
         rim = centre - outward * (radius - wall / 2)
         floor = fp.base + (min(WALL_THICKNESS, height / 3) if label in VESSELS else 0.0)
         rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
-        return Grasp("rim", rim, down, outward)
+        return [Grasp("rim", rim, down, outward)]
     if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
-        return None
+        return []
     across = np.array([-np.sin(fp.yaw), np.cos(fp.yaw), 0.0])
-    if height > SIDE_GRASP_HEIGHT:
+    grasps = []
+    if height > SIDE_GRASP_HEIGHT:  # a tall thing from the side; failing that, by its top
         side = centre.copy()
         side[2] = fp.base + 0.6 * height
-        return Grasp("side", side, outward, np.cross([0.0, 0.0, 1.0], outward))
-    grip = centre.copy()
+        grasps.append(Grasp("side", side, outward, np.cross([0.0, 0.0, 1.0], outward)))
+    grip = centre + np.array([np.cos(fp.yaw), np.sin(fp.yaw), 0.0]) * fp.ridge  # its thickest part
     if label in ROUND:
         grip[2] = fp.base + 0.72 * height  # above the equator, where a sphere is 10% narrower
     else:
-        grip[2] = max(fp.top - min(0.025, height / 2), fp.base + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
-    return Grasp("top", grip, down, across)
+        top = fp.ridge_top
+        grip[2] = max(top - min(0.025, (top - fp.base) / 2), fp.base + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+    return [*grasps, Grasp("top", grip, down, across)]
 
 
 class PandaExecutor:
@@ -251,13 +255,14 @@ class _Attempt:
         start = {oid: self.table.pose(oid) for oid in self.table.bodies}
         if fp is None:
             return self._verdict(target_id, start, "missed", "nothing above the table inside the box")
-        grasp = plan_grasp(label, fp)
-        if grasp is None:
+        grasps = plan_grasps(label, fp)
+        if not grasps:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
             return self._verdict(target_id, start, "too_wide", detail)
-        chosen = next(((g, plan) for g in grasp.variants() if (plan := self._plan(g))), None)
+        tries = (v for g in grasps for v in g.variants())
+        chosen = next(((g, plan) for g in tries if (plan := self._plan(g))), None)
         if chosen is None:
-            return self._verdict(target_id, start, "unreachable", grasp.describe(fp))
+            return self._verdict(target_id, start, "unreachable", grasps[0].describe(fp))
         grasp, (pre, path, lift) = chosen
         self._fingers(STROKE / 2)
         self._move(pre, 1.2)
@@ -275,7 +280,7 @@ class _Attempt:
     def _solve(self, position, orientation, seed) -> np.ndarray | None:
         pb, twin, r = self.pb, self.twin, self.twin_robot
         q = list(seed)
-        for _ in range(4):
+        for _ in range(IK_ROUNDS):
             for j, v in zip(ARM, q, strict=True):
                 pb.resetJointState(r, j, v, physicsClientId=twin)
             sol = pb.calculateInverseKinematics(
@@ -286,7 +291,7 @@ class _Attempt:
                 lowerLimits=[lo for lo, _ in self.limits],
                 upperLimits=[hi for _, hi in self.limits],
                 jointRanges=[hi - lo for lo, hi in self.limits],
-                restPoses=list(HOME),
+                restPoses=list(seed),
                 maxNumIterations=200,
                 residualThreshold=1e-5,
                 physicsClientId=twin,
@@ -301,7 +306,9 @@ class _Attempt:
         orn = grasp.orientation
         standoff = 0.12 if grasp.kind == "side" else 0.10
         pre_pos = grasp.position - grasp.approach * standoff
-        pre = self._solve(pre_pos, orn, HOME)
+        offset = pre_pos - np.array(PANDA_BASE)
+        facing = float(np.arctan2(-offset[0], offset[1]))  # the base's x axis looks along the table's +y
+        pre = self._solve(pre_pos, orn, (facing, *HOME[1:]))
         if pre is None:
             return None
         path, seed = [], pre
