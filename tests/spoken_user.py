@@ -90,14 +90,55 @@ class SpokenUser:
     # -- reading the robot's words ----------------------------------------------------------------------
 
     def resolve(self, phrase: str) -> int | None:
-        """The one object the phrase names, by its label, colour and place words; None when not one."""
-        words = set(re.findall(r"[a-z]+", phrase.lower()))
+        """The one object the phrase names, by its label, colour and place words, its rank among the
+        objects it names ("the middle cup", "the second cup from the left") or a landmark ("the cup
+        nearest the fork", "the cup to the left of the fork"); None when not one."""
+        lowered = phrase.lower()
+        first = lowered.split(",")[0]  # "..., the one at the front on the left": a rephrasing's help
+        m = re.search(
+            r" (nearest(?: to)?|to the left of|to the right of|in front of|behind) (the .+)$", first
+        )
+        if m and m.group(1).startswith("nearest") and m.group(2).split()[1:2] in (["front"], ["back"]):
+            m = None  # "nearest the front" is a place, not a landmark
+        if m:
+            landmark = self.resolve(m.group(2))
+            named = self._named(first[: m.start()])
+            if landmark is not None and named and m.group(1).startswith("nearest"):
+                lx, ly = self.centre(landmark)
+                return min(named, key=lambda i: (self.centre(i)[0] - lx) ** 2 + (self.centre(i)[1] - ly) ** 2)
+            if landmark is not None:
+                way = SAID_DIRECTION[m.group(1)]
+                fits = [i for i in named if i != landmark and self.direction(i, landmark) == way]
+                if len(fits) == 1:
+                    return fits[0]
+        return self._resolve_plain(lowered)
+
+    def _named(self, phrase: str) -> list[int]:
+        """The objects whose label and colour the words name."""
+        words = set(re.findall(r"[a-z]+", phrase))
         named = [i for i, o in enumerate(self.scene.objects) if set(o.name.split()) <= words]
         colours = words & COLOUR_WORDS
         if colours:
             named = [
                 i for i in named if self.colour(i) in colours | ({"gray"} if "grey" in colours else set())
             ]
+        return named
+
+    def _resolve_plain(self, phrase: str) -> int | None:
+        words = set(re.findall(r"[a-z]+", phrase.lower()))
+        named = self._named(phrase)
+        counted = re.search(r"\b(second|third|fourth) .*from the (left|right|front|back)", phrase)
+        if len(named) > 1 and counted:
+            way = counted.group(2)
+            sign = {"left": 1, "right": -1, "front": -1, "back": 1}[way]
+            axis = 0 if way in ("left", "right") else 1
+            order = sorted(named, key=lambda i: sign * self.centre(i)[axis])
+            rank = ("second", "third", "fourth").index(counted.group(1)) + 1
+            return order[rank] if rank < len(order) else None
+        if len(named) >= 3 and len(named) % 2 == 1 and re.search(r"\bthe middle\b", phrase):
+            xs, ys = zip(*(self.centre(i) for i in named), strict=True)
+            axis = 0 if max(xs) - min(xs) >= max(ys) - min(ys) else 1
+            return sorted(named, key=lambda i: self.centre(i)[axis])[len(named) // 2]
         extreme = re.search(
             r"(?:furthest|nearest) (?:to )?the (left|right|front)|furthest back", phrase.lower()
         )

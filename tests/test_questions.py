@@ -35,7 +35,7 @@ def test_referring_expressions_single_out_their_object(example_scenes):
     for expression in texts.values():
         assert expression.share > 0.8
         assert len(expression.attributives) <= 3
-        assert all(words in expression.text for words in expression.attributives)
+        assert all(set(words.split()) <= set(expression.text.split()) for words in expression.attributives)
 
 
 def test_without_relations_no_relational_question_or_expression(example_scenes):

@@ -383,8 +383,8 @@ class _Scanner:
             while self.word(j) in ("to", "the", "on", "at", "from"):
                 j += 1
             target = self.word(j)
-            if target in DIRECTION_MEASURE and w0 in EXTREME_WORDS:
-                measure = DIRECTION_MEASURE[target]
+            if target in DIRECTION_MEASURE and (w0 in EXTREME_WORDS or target not in ("near", "far")):
+                measure = DIRECTION_MEASURE[target]  # "furthest to the left", "nearest the front"
                 self.i += j + 1
             elif target in VIEWER_WORDS or target == "" or j == 1:
                 # "closest to me", "the nearest cup": nearest the viewer; "furthest from you": away
