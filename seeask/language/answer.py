@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 from seeask.errors import InstructionError
 from seeask.language.correction import corrected
-from seeask.language.expression import parse_expression
+from seeask.language.expression import Entity, parse_expression
 from seeask.language.lexicon import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS
 from seeask.vocabulary import REGIONS, canonical_color
 
@@ -237,19 +237,27 @@ def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
     tokens = text.replace(",", " , ").replace(";", " ; ").split()
     negated = _negated_tokens(tokens)
     view = [f"\x00{i}" if neg else w for i, (w, neg) in enumerate(zip(tokens, negated, strict=True))]
-    option, rest = _positive_option(" ".join(view), view, options)
+    option, rest = _positive_option(" ".join(view), view, options, _landmark_view(text))
     if option is None:
         return None, text
     restored = re.sub(r"\x00(\d+)", lambda m: tokens[int(m.group(1))], rest)
     return option, " ".join(restored.split()).replace(" ,", ",").replace(" ;", ";")
 
 
-def _positive_option(text: str, words: list[str], options: Sequence[str]) -> tuple[str | None, str]:
+def _positive_option(
+    text: str, words: list[str], options: Sequence[str], landmarked: Entity | None
+) -> tuple[str | None, str]:
+    """The option the words name; ``landmarked`` is the answer's parse when it places the object by a
+    named landmark, whose words then answer nothing themselves: "in front of the red bowl" says no colour
+    and no side of the table, and "behind the bowl" is no answer to "Where is it relative to the cup?"."""
     if all(canonical_color(o) == o for o in options):
+        own = None if landmarked is None else {t.color for t in landmarked.colors if not t.negated}
         for i, w in enumerate(words):
             color = canonical_color(w.strip(".,!?"))
-            if color in options:
+            if color in options and (own is None or color in own):
                 return color, " ".join(words[:i] + words[i + 1 :])
+    if landmarked is not None:
+        return None, text
     if set(options) <= set(RELATIVE_WORDS.values()):
         m = RELATIVE_PHRASE.search(text)
         if m and RELATIVE_WORDS[m.group("word")] in options:
@@ -259,6 +267,20 @@ def _positive_option(text: str, words: list[str], options: Sequence[str]) -> tup
         if region is not None:
             return region, rest
     return None, text
+
+
+def _landmark_view(text: str) -> Entity | None:
+    """The parse of an answer that places the object by a landmark it names ("the one behind the bowl",
+    "nearest the fork"), else None ("behind it" names no landmark: "it" is the object asked about)."""
+    try:
+        entity = parse_expression(text, allow_anaphora=True)
+    except InstructionError:
+        return None
+    landmarks = [r.landmark for r in entity.relations] + [
+        s.landmark for s in entity.superlatives if s.landmark
+    ]
+    named = any(lm.phrase is not None or lm.colors for lm in landmarks)
+    return entity if named else None
 
 
 def _region(words: list[str]) -> tuple[str | None, str]:
