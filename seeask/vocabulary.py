@@ -162,6 +162,22 @@ NOUN_SYNONYMS: dict[str, tuple[str, ...]] = {
     word: tuple(w for w in group if w != word) for group in _NOUN_SYNONYM_GROUPS for word in group
 }
 
+# Kinds a person takes for one another when the one named is not there, which WordNet puts more than
+# siblings apart (a tumbler is a glass, not a cup; a bin a container, a bowl a vessel): "the tumbler" on a
+# table of cups means a cup more likely than a fork. Read both ways; weaker than a synonym.
+_NOUN_STAND_IN_PAIRS: tuple[tuple[str, str], ...] = (
+    ("tumbler", "cup"),
+    ("tumbler", "mug"),
+    ("bin", "bowl"),
+    ("bin", "box"),
+    ("bin", "crate"),
+    ("basket", "bowl"),
+)
+NOUN_STAND_INS: dict[str, tuple[str, ...]] = {}
+for _a, _b in _NOUN_STAND_IN_PAIRS:
+    NOUN_STAND_INS[_a] = (*NOUN_STAND_INS.get(_a, ()), _b)
+    NOUN_STAND_INS[_b] = (*NOUN_STAND_INS.get(_b, ()), _a)
+
 
 HOUSEHOLD_OBJECTS: tuple[str, ...] = (
     # drinkware and tableware

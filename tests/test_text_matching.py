@@ -210,3 +210,34 @@ def test_wordnet_reads_plurals_synonyms_and_kinds():
 def test_a_missing_wordnet_says_how_to_install_it(tmp_path):
     with pytest.raises(seeask.errors.ModelNotFoundError, match="wordnet-base"):
         WordNet(tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("labels", "text", "kin"),
+    [
+        (["cup", "cup", "fork", "apple"], "the glass", {"cup"}),  # WordNet siblings: both containers
+        (["cup", "mug", "fork", "apple"], "the tumbler", {"cup", "mug"}),  # a curated stand-in
+        (["bowl", "plate", "fork", "apple"], "the bin", {"bowl"}),
+        (["box", "plate", "fork", "apple"], "the bin", {"box"}),
+    ],
+)
+def test_an_absent_thing_with_kin_on_the_table_is_grounded_on_its_kin_not_refused(labels, text, kin):
+    probs = seeask.ground(scene_of(labels), text)
+    on_kin = [p for key, p in probs.items() if key.rsplit("-", 1)[0] in kin]
+    others = [p for key, p in probs.items() if key.rsplit("-", 1)[0] not in kin]
+    assert min(on_kin) > 1.5 * max(others), probs  # not flat: the kin is preferred
+    action = seeask.Agent(scene_of(labels)).instruct(f"give me {text}")
+    assert action.kind != "grasp"  # a stand-in is confirmed first
+
+
+@pytest.mark.parametrize(
+    ("labels", "text"),
+    [
+        (["cup", "plate", "fork"], "the bottle"),  # related, but no kin of a cup
+        (["cup", "cup", "fork", "apple"], "the wallet"),  # WordNet's cousins (both containers) are not kin
+        (["marker", "mug", "notebook", "scissors", "stapler"], "the keyboard"),
+    ],
+)
+def test_an_absent_thing_without_kin_on_the_table_is_still_refused(labels, text):
+    with pytest.raises(NothingMatchesError):
+        seeask.ground(scene_of(labels), text)

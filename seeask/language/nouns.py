@@ -12,7 +12,14 @@ the same cosine scale so the scorer's one calibration applies:
 * SIBLING (0.5): both are kinds of one thing (a pineapple and a banana are fruit): not the same kind, and
   too weak to stand in for a household object named outright, but a lead for a noun the household list
   lacks;
-* NEAR_SYNONYM (0.8): the curated pairs of vocabulary.NOUN_SYNONYMS that WordNet lacks ("bin"/basket).
+* NEAR_SYNONYM (0.8): the curated pairs of vocabulary.NOUN_SYNONYMS that WordNet lacks ("bin"/basket);
+* STAND_IN (0.45): the curated pairs of vocabulary.NOUN_STAND_INS, kinds people take for one another on
+  a table that WordNet puts further apart than siblings ("tumbler"/cup, "bin"/bowl; WordNet's three-step
+  cousins would also make a wallet a can, both being containers).
+
+A stand-in, or a sibling that MiniLM also puts close, is ``kin``: a named thing that is absent ("the
+glass" on a table of cups, "the bin" beside a bowl) is then not refused but grounded on its kin, with the
+confidence kept low.
 
 The numbers that chose this combination are in docs/text-matching.md (scripts/text_matching_bench.py).
 """
@@ -28,13 +35,15 @@ from rapidfuzz.distance import OSA
 
 from seeask.language.embeddings import TextEmbedder, default_embedder
 from seeask.language.wordnet import WordNet, default_wordnet
-from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_SYNONYMS, appearance
+from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_STAND_INS, NOUN_SYNONYMS, appearance
 
 EXACT = 1.0
 KIND_OF = 0.8
 TYPO = 0.8
 NEAR_SYNONYM = 0.8
 SIBLING = 0.5
+STAND_IN = 0.45
+KIN_COSINE = 0.45  # MiniLM cosine at which a WordNet sibling is also close enough to stand in
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
 KIND_DEPTH = (
     3  # WordNet steps within which a noun still names a kind of another: orange, citrus, edible fruit, fruit
@@ -143,7 +152,7 @@ class NounMatcher:
                     score = SIBLING  # "water bottle" / "wine bottle": two kinds of bottle
                 elif (q_head and direction == "general") or (n_head and direction == "specific"):
                     score = SIBLING
-                elif through_head and direction == "sibling":
+                elif through_head and direction in ("sibling", "stand-in"):
                     score = 0.0
                 best = max(best, score)
                 if best == EXACT:
@@ -177,9 +186,20 @@ class NounMatcher:
                 sibling = sibling or bool(set(qs.hypernyms) & set(ns.hypernyms))
         if sibling:
             return SIBLING, "sibling"
+        if any(name in NOUN_STAND_INS.get(form, ()) for form in (query, *q_lemmas)):
+            return STAND_IN, "stand-in"
         if spelling and not q_senses and " " not in query and self._typo(query, name):
             return TYPO, "typo"
         return 0.0, None
+
+    def kin(self, query: str, name: str) -> bool:
+        """True when ``name`` can stand in for the query's noun: the same kind, a kind of it, a curated
+        synonym or stand-in ("the bin" and a bowl), a typo, or a WordNet sibling that MiniLM also puts
+        close ("the glass" and a cup, 0.50; not a saw and a hammer, 0.40, both hand tools)."""
+        lexical = self.lexical(query, name)
+        if lexical == SIBLING:
+            return float(self.embedder.similarity([query], [name])[0, 0]) >= KIN_COSINE
+        return lexical >= STAND_IN
 
     def _holds(self, query: str, q_lemmas: set[str], name: str) -> bool:
         """True when ``name`` is a container of the query's stuff: "soda" -> can (a household "soda

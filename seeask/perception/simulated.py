@@ -153,11 +153,20 @@ class SimulatedScorer:
 
     def _presence(self, texts: list[str], best_in_scene: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(T,) plausibility that the thing a text names is in this scene at all, and (T,) in [0, 1] how
-        far the scene's best is from the household object the text names (0: that very thing is here)."""
+        far the scene's best is from the household object the text names (0: that very thing is here).
+
+        A named thing that is absent is still taken as meant when a WordNet relative of it is here ("the
+        glass" on a table of cups, "the bin" beside a bowl): the relative stands in, held close to the
+        rest by the stand-in floor, so the robot confirms before it grasps.
+        """
         best_known = self.matcher.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
         sensible = _sigmoid((best_in_scene - NONSENSE) / PRESENCE_WIDTH)
         named_elsewhere = best_known >= NAMED
-        close_enough = _sigmoid((best_in_scene - (best_known - ABSENT_GAP)) / PRESENCE_WIDTH)
+        labels = [label for obj in self.scene.objects for label in obj.label_distribution]
+        kin_here = np.array([any(self.matcher.kin(t, label) for label in labels) for t in texts])
+        close_enough = np.where(
+            kin_here, 1.0, _sigmoid((best_in_scene - (best_known - ABSENT_GAP)) / PRESENCE_WIDTH)
+        )
         presence = sensible * np.where(named_elsewhere, close_enough, 1.0)
         shortfall = np.clip((best_known - best_in_scene) / ABSENT_GAP, 0.0, 1.0)
         return presence, np.where(named_elsewhere, shortfall, 0.0)
