@@ -25,13 +25,20 @@ from functools import cached_property
 import numpy as np
 
 from seeask.errors import InstructionError
-from seeask.language.expression import Entity, LocationTerm, RelationTerm, Superlative, parse_expression
+from seeask.language.expression import (
+    ColorTerm,
+    Entity,
+    LocationTerm,
+    RelationTerm,
+    Superlative,
+    parse_expression,
+)
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.probability import normalize
 from seeask.scene import Scene
-from seeask.vocabulary import COLORS, RELATIONS
+from seeask.vocabulary import COLORS, RELATIONS, SHADE_SHIFT
 
 NOTHING_MATCHES = 0.1  # best match below which a phrase names nothing in the scene
 RANK_SOFTNESS = 0.03  # superlative comparisons soften over this fraction of the scene's extent
@@ -106,7 +113,7 @@ class Grounder:
         kind = self._kind_fit(entity, antecedent)
         evidence = np.ones(c.n)
         for term in entity.colors:
-            evidence *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
+            evidence *= _maybe_not(self._color_fit(term), term.negated)
         if entity.excluded is not None:
             evidence *= 1.0 - self.scorer.match([entity.excluded])[0]
         if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
@@ -123,6 +130,18 @@ class Grounder:
                 self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent), sup.negated
             )
         return kind, evidence
+
+    def _color_fit(self, term: ColorTerm) -> np.ndarray:
+        """P(x has the colour): the hue, and for "light blue" or "navy" how far x leans to white or
+        black beyond its hue (vocabulary.shaded): a light blue object fits "light blue" fully, a plain
+        blue one half, a navy one hardly."""
+        c = self.concepts
+        fit = c.color_yes[:, COLORS.index(term.color)]
+        if term.shade == 0 or term.color in ("white", "black", "gray"):
+            return fit
+        tone, opposite = ("white", "black") if term.shade > 0 else ("black", "white")
+        lean = np.clip(c.color[:, [COLORS.index(tone), COLORS.index(opposite)]] / SHADE_SHIFT, 0.0, 1.0)
+        return fit * (1.0 + lean[:, 0] - lean[:, 1]) / 2.0
 
     def _kind_fit(self, entity: Entity, antecedent: int | None) -> np.ndarray:
         """How well each object is of the kind the entity names (ones when it names none).

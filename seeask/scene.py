@@ -26,7 +26,7 @@ from pydantic import (
 )
 
 from seeask.errors import SceneError
-from seeask.vocabulary import COLORS, canonical_color, color_weights
+from seeask.vocabulary import COLORS, canonical_color, color_weights, shade
 
 
 class ImageInfo(BaseModel):
@@ -84,7 +84,8 @@ class SceneObject(BaseModel):
     @field_validator("attributes")
     @classmethod
     def _color_is_a_colour_phrase(cls, attributes: dict[str, Any]) -> dict[str, Any]:
-        """Colours are kept as written, except that names of COLORS' synonyms fold onto them.
+        """Colours are kept as written, except that names of COLORS' synonyms fold onto them (not a shaded
+        one such as "navy": its darkness tells it from a light blue).
 
         Any phrase with a letter, or a #rrggbb code, is a colour a person may write ("dark blue", "clear");
         ``vocabulary.color_weights`` reads it onto the 13 colours when a question needs them.
@@ -102,7 +103,8 @@ class SceneObject(BaseModel):
             if not any(ch.isalpha() for ch in phrase) and not color_weights(phrase):
                 examples = ", ".join(COLORS[:4])
                 raise ValueError(f"color {name!r} is not a colour name (e.g. {examples}, 'dark blue')")
-            phrase = canonical_color(phrase) or phrase
+            if not shade(phrase):  # "navy" stays navy: it says dark blue, which "light blue" is not
+                phrase = canonical_color(phrase) or phrase
             if not isinstance(p, int | float) or not np.isfinite(p) or p < 0:
                 raise ValueError(f"color probability of {name!r} must be a non-negative number")
             color[phrase] = color.get(phrase, 0.0) + float(p)

@@ -114,13 +114,42 @@ _SHADE_WORDS = frozenset(
     ["dark", "light", "pale", "bright", "deep", "vivid", "dull", "pastel", "neon", "soft", "dusty", "hot"]
 )
 _COLOR_JOINERS = frozenset(["and", "or", "with"])
+# How much lighter (+) or darker (-) than its hue a word makes a colour: "light blue", "navy".
+SHADES: dict[str, float] = {
+    "light": 1.0,
+    "pale": 1.0,
+    "pastel": 1.0,
+    "bright": 0.5,
+    "dark": -1.0,
+    "deep": -1.0,
+}
+SHADED_COLORS: dict[str, float] = {"navy": -1.0, "maroon": -1.0, "burgundy": -1.0, "charcoal": -1.0}
+SHADE_SHIFT = 0.25  # share of a fully light (dark) colour's weight that goes to white (black)
+
+
+def shade(text: str) -> float:
+    """Lightness of a colour phrase in [-1, 1]: "light blue" +1, "navy" and "dark blue" -1, "blue" 0."""
+    words = text.lower().replace("-", " ").split()
+    return float(np.clip(sum(SHADES.get(w, SHADED_COLORS.get(w, 0.0)) for w in words), -1.0, 1.0))
+
+
+def shaded(weights: dict[str, float], lightness: float) -> dict[str, float]:
+    """Colour weights moved towards white (lightness > 0) or black (< 0), so a light blue object is
+    told from a navy one on the 13 colours; white, black and gray themselves are not shaded."""
+    if lightness == 0 or not weights or set(weights) <= {"white", "black", "gray"}:
+        return weights
+    tone, share = ("white" if lightness > 0 else "black"), SHADE_SHIFT * abs(lightness)
+    out = {c: w * (1.0 - share) for c, w in weights.items()}
+    out[tone] = out.get(tone, 0.0) + share
+    return out
 
 
 def color_weights(name: str) -> dict[str, float]:
     """The colours of COLORS a colour phrase names, with weights summing to 1; {} when it names none.
 
-    "dark blue" -> blue, "silver-grey" -> silver and gray, "bluish" -> blue, "#1e90ff" -> the nearest
-    prototype, "clear" -> white and silver; "multicolored" and words that are no colour give {}.
+    "dark blue" -> mostly blue, some black (``shaded``), "silver-grey" -> silver and gray, "bluish" ->
+    blue, "#1e90ff" -> the nearest prototype, "clear" -> white and silver; "multicolored" and words that
+    are no colour give {}.
     """
     text = " ".join(name.lower().replace("-", " ").replace("/", " ").split())
     if _HEX.fullmatch(text):
@@ -135,7 +164,7 @@ def color_weights(name: str) -> dict[str, float]:
         )
         if not hues:
             hues = tuple(c for w in text.split() for c in APPEARANCE_COLORS.get(w, ()))
-    return {h: hues.count(h) / len(hues) for h in hues}
+    return shaded({h: hues.count(h) / len(hues) for h in hues}, shade(text))
 
 
 def _hue(word: str) -> str | None:

@@ -172,7 +172,7 @@ def test_a_scene_with_free_colour_words_loads_and_keeps_them():
         }
     )
     colours = [next(iter(obj.attributes["color"])) for obj in scene.objects]
-    assert colours == ["clear", "transparent", "multicolored", "dark blue", "blue", "silver-grey"]
+    assert colours == ["clear", "transparent", "multicolored", "dark blue", "navy", "silver-grey"]
     assert Scene.from_dict(scene.to_dict()).to_dict() == scene.to_dict()
 
 

@@ -63,7 +63,7 @@ from seeask.language.lexicon import (
     WITH_TAILS,
 )
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import canonical_color
+from seeask.vocabulary import SHADES, canonical_color, shade
 
 __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 
@@ -81,6 +81,7 @@ _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
 class ColorTerm:
     color: str
     negated: bool = False
+    shade: float = 0.0  # lighter (+) or darker (-) than the hue: "light blue" +1, "navy" -1
 
 
 @dataclass
@@ -473,14 +474,20 @@ class _Scanner:
         return True
 
     def _color(self) -> bool:
-        color = canonical_color(self.word())
+        lighter = SHADES.get(self.word(), 0.0)  # "light blue", "dark-blue": a shade word before the hue
+        k = (2 if self.word(1) == "-" else 1) if lighter else 0
+        word = self.word(k)
+        color = canonical_color(word)
         if color is None:
             return False
-        if self.word() in NOUN_COLORS and not self._noun_follows():
+        self.i += k
+        if word in NOUN_COLORS and not self._noun_follows():
+            self.i -= k
             return False  # "the orange to the right of ...": the fruit, not the colour
         self.i += 1
         self._skip("-", "colored", "coloured", "ish", "ish-")
-        self.current.colors.append(ColorTerm(color, negated=self._take_negation()))
+        term = ColorTerm(color, negated=self._take_negation(), shade=lighter or shade(word))
+        self.current.colors.append(term)
         return True
 
     def _noun_follows(self) -> bool:

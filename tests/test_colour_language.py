@@ -1,0 +1,72 @@
+"""Lightness words on colours (issue 8): "light blue" is told from navy, "dark blue" from light blue.
+
+Four mugs: navy, light blue, plain blue, red (annotated colours, as written). The expected mug of every
+phrase is the one whose annotation a person would pick.
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import seeask
+from seeask.vocabulary import COLORS, SHADES, color_weights
+
+MUGS = {
+    "image": {"width": 640, "height": 480},
+    "objects": [
+        {"id": "mug-navy", "label": "mug", "box": [10, 10, 60, 60], "attributes": {"color": "navy"}},
+        {"id": "mug-light", "label": "mug", "box": [110, 10, 160, 60], "attributes": {"color": "light blue"}},
+        {"id": "mug-blue", "label": "mug", "box": [210, 10, 260, 60], "attributes": {"color": "blue"}},
+        {"id": "mug-red", "label": "mug", "box": [310, 10, 360, 60], "attributes": {"color": "red"}},
+    ],
+}
+
+
+@pytest.fixture(scope="module")
+def mugs() -> seeask.Scene:
+    return seeask.Scene.from_dict(MUGS)
+
+
+@pytest.mark.parametrize(
+    ("text", "meant", "least"),
+    [
+        ("the light blue mug", "mug-light", "mug-navy"),
+        ("the pale blue mug", "mug-light", "mug-navy"),
+        ("the light-blue mug", "mug-light", "mug-navy"),
+        ("the navy mug", "mug-navy", "mug-light"),
+        ("the dark blue mug", "mug-navy", "mug-light"),
+        ("the deep blue mug", "mug-navy", "mug-light"),
+    ],
+)
+def test_a_lightness_word_prefers_the_object_of_that_shade(mugs, text, meant, least):
+    probs = seeask.ground(mugs, text)
+    assert max(probs, key=probs.get) == meant, probs
+    assert probs[least] < 0.5 * probs["mug-blue"] < probs[meant], probs  # plain blue sits between
+    assert probs["mug-red"] < 0.02
+
+
+def test_plain_blue_still_fits_every_blue_mug(mugs):
+    probs = seeask.ground(mugs, "the blue mug")
+    assert min(probs["mug-navy"], probs["mug-light"], probs["mug-blue"]) > 10 * probs["mug-red"]
+
+
+def test_navy_is_kept_as_written_and_still_answers_blue():
+    scene = seeask.Scene.from_dict(MUGS)
+    assert scene.objects[0].attributes["color"] == {"navy": 1.0}
+    agent = seeask.Agent(scene)
+    color = agent.grounder.concepts.color
+    assert int(color[0].argmax()) == COLORS.index("blue")  # "What colour is it?": blue
+
+
+@given(
+    st.sampled_from([c for c in COLORS if c not in ("white", "black", "gray")]),
+    st.sampled_from(sorted(SHADES)),
+)
+def test_shaded_weights_stay_a_distribution_led_by_the_hue(hue, word):
+    weights = color_weights(f"{word} {hue}")
+    assert sum(weights.values()) == pytest.approx(1.0)
+    assert max(weights, key=weights.get) == hue
+    tone = "white" if SHADES[word] > 0 else "black"
+    assert weights[tone] > 0
