@@ -37,6 +37,7 @@ from seeask.scene import Scene
 from seeask.vocabulary import REGIONS
 
 RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
+HEDGED_WEIGHT = 0.5  # share of a response's contrast kept when the user says they are not sure
 
 
 @dataclass(frozen=True)
@@ -229,7 +230,10 @@ class Agent:
         eps = self.config.user_error
         out: list[np.ndarray] = []
         if parsed.response in question.outcomes:
-            out.append(question.likelihood[question.outcomes.index(parsed.response)])
+            observed = question.likelihood[question.outcomes.index(parsed.response)]
+            if parsed.hedged:  # "I think so but not sure": the same evidence, with less contrast
+                observed = HEDGED_WEIGHT * observed + (1 - HEDGED_WEIGHT) * observed.mean()
+            out.append(observed)
         elif parsed.response in REGIONS:  # a coarser place than the cell asked for, e.g. "on the left"
             region = list(REGIONS).index(parsed.response)
             out.append(description_likelihood(self.grounder.concepts.regions[:, region], eps))

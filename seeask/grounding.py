@@ -230,7 +230,16 @@ class Grounder:
     def _relation_fit(self, rel: RelationTerm, antecedent: int | None) -> np.ndarray:
         """P(x stands in the relation to the landmark), the landmark summed out."""
         c = self.concepts
-        landmark = self.posterior(rel.landmark, antecedent)
+        try:
+            landmark = self.posterior(rel.landmark, antecedent)
+        except NothingMatchesError:
+            if not rel.negated:
+                raise
+            return np.zeros(c.n)  # "the plate without a lid", no lid in sight: nothing is on any plate
+        if rel.kind == "under" and rel.negated and rel.landmark.phrase is not None:
+            # "the mug without a lid": no lid on it, and no lid as part of it (a lid its description has)
+            carries = self.scorer.match([rel.landmark.phrase])[0]
+            return 1.0 - (1.0 - self._on_top(rel, landmark)) * (1.0 - carries)
         if rel.kind == "between":
             second = landmark if rel.second is None else self.posterior(rel.second, antecedent)
             return between(c.planar, landmark, second)
@@ -246,10 +255,20 @@ class Grounder:
             related = c.relation[:, :, RELATIONS.index(rel.kind)]
         if _names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or
             return 1.0 - np.prod(1.0 - related, axis=1)
+        if rel.kind == "under":
+            return self._on_top(rel, landmark)
         fit = related @ landmark
         if rel.landmark.other:  # "the mug right of the other mug": the landmark is not x itself
             fit = fit / np.maximum(1.0 - landmark, 1e-9)
         return np.clip(fit, 0.0, 1.0)
+
+    def _on_top(self, rel: RelationTerm, landmark: np.ndarray) -> np.ndarray:
+        """P(something the landmark names is on x): "with a banana on it" holds when any banana is."""
+        related = self.concepts.on.T
+        if _names_anything(rel.landmark):
+            return 1.0 - np.prod(1.0 - related, axis=1)
+        member = landmark / max(float(landmark.max()), 1e-12)
+        return 1.0 - np.prod(1.0 - related * member[None, :], axis=1)
 
     # -- superlatives and ordinals ------------------------------------------------------------------
 

@@ -232,3 +232,33 @@ def test_a_repeated_colour_question_offers_the_colours_of_the_likely_objects(des
     again = agent.answer("pardon?")
     offered = set(again.text.replace(",", " ").replace("?", " ").split())
     assert {"red", "black", "blue"} <= offered and "orange" not in offered  # the notebook is orange
+
+
+@pytest.mark.parametrize(
+    "hedge", ["I think so but not sure", "yes but I'm not sure", "i think so, not sure though"]
+)
+def test_a_hedged_yes_is_a_weaker_yes(desk, hedge):
+    """ "I think so but not sure" moves the belief the same way as "yes", but less far."""
+    moved = {}
+    for reply in ("yes", hedge):
+        agent = seeask.Agent(desk)
+        agent.listen("I need a marker")
+        red = desk.index("marker-red")
+        ask_matching(agent, "do_you_mean", target=red)
+        before = agent.belief["marker-red"]
+        agent.answer(reply)
+        moved[reply] = agent.belief["marker-red"]
+    assert before < moved[hedge] < moved["yes"]
+    assert seeask.parse_answer(hedge).description is None  # "not sure" describes no object
+
+
+def test_a_hedged_no_is_a_weaker_no(desk):
+    left = {}
+    for reply in ("no", "no but not sure"):
+        agent = seeask.Agent(desk)
+        agent.listen("I need a marker")
+        ask_matching(agent, "do_you_mean", target=desk.index("marker-red"))
+        before = agent.belief["marker-red"]
+        agent.answer(reply)
+        left[reply] = agent.belief["marker-red"]
+    assert left["no"] < left["no but not sure"] < before

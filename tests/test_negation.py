@@ -167,3 +167,21 @@ def test_do_you_mean_the_red_cup_no_not_the_red_one_the_green_one():
     assert agent.belief["cup-red"] < 0.01 and agent.belief["cup-green"] > 10 * agent.belief["bottle"]
     grasped, transcript = finish_dialogue(agent, action, SpokenUser(scene, "cup-green"))
     assert grasped == "cup-green", transcript
+
+
+@pytest.mark.parametrize(
+    ("text", "meant", "ruled_out"),
+    [
+        ("the glass that isn't clear", "glass-2", "glass-1"),  # a negated look
+        ("the can that is not soup", "can-1", "can-2"),  # a negated noun said of the head
+        ("the plate without a banana", "plate-2", "plate-1"),  # "without": nothing of that kind on it
+        ("the plate without anything", "plate-2", "plate-1"),
+    ],
+)
+def test_what_a_relative_clause_or_without_denies_is_ruled_out(text, meant, ruled_out):
+    from pathlib import Path
+
+    folder = Path(__file__).parent / "human_phrasing" / "scenes"
+    name = "plate_banana" if "plate" in text else "described_kitchen"
+    probs = seeask.ground(seeask.Scene.load(folder / f"{name}.json"), text)
+    assert max(probs, key=probs.get) == meant and probs[ruled_out] < 0.5 * probs[meant], probs

@@ -30,6 +30,12 @@ UNSURE = re.compile(
     r"\b(not sure|unsure|don'?t know|do not know|dunno|no idea|can'?t tell|cannot tell|can'?t say|"
     r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b|^(?:maybe|perhaps|possibly)$"
 )
+# "but not sure", "though I'm not certain": a hedge after the yes or no, removed from the description
+HEDGE_TAIL = re.compile(
+    r"(?:\b(?:but|though|although|tho)\b[\s,]*)?(?:\b(?:i'?m|i am)\s+)?"
+    + UNSURE.pattern.split("|^")[0]
+    + r"(?:\s+(?:though|tho|really))?"
+)
 # the whole answer asks for the question again
 CLARIFY = re.compile(
     r"^(?:what|what\?|what was that|what did you say|what do you mean|what was the question|say what|"
@@ -123,7 +129,8 @@ class Answer:
     """A parsed answer. ``response`` is "yes", "no", one of the question's options, or None.
 
     ``description`` keeps the answer's own negation ("not blue"); ``clarify`` is True when the user asked
-    for the question again ("what?"), ``unsure`` when they cannot say.
+    for the question again ("what?"), ``unsure`` when they cannot say, ``hedged`` when they answer but
+    say they are not sure ("I think so but not sure"): a weaker observation than a plain yes.
     """
 
     text: str
@@ -131,6 +138,7 @@ class Answer:
     description: str | None
     unsure: bool = False
     clarify: bool = False
+    hedged: bool = False
 
     @property
     def is_empty(self) -> bool:
@@ -152,6 +160,9 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
         return Answer(raw, None, None, unsure=True)
 
     response, rest = _yes_no(cleaned)
+    hedged = response is not None and bool(UNSURE.search(rest))
+    if hedged:  # "i think so but not sure": the yes stands, said with less confidence
+        rest = HEDGE_TAIL.sub("", rest)
     if options and response == "yes" and _description(rest) is None:
         # a word that is both a yes and an option ("right" to "where relative to X?") is the option
         option, option_rest = _option(cleaned, options)
@@ -166,7 +177,7 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
             response = "itself"  # "yes, that one" to "where is it relative to the bowl?": the bowl itself
         else:
             response = None  # a bare yes or no does not answer "what colour?" or "where?"
-    return Answer(raw, response, _description(rest))
+    return Answer(raw, response, _description(rest), hedged=hedged and response is not None)
 
 
 def _normalise(raw: str) -> str:

@@ -265,6 +265,8 @@ class _Scanner:
         return False
 
     def _negation(self) -> bool:
+        if self.word() == "without" and self.current.words:
+            return self._without()
         if (self.word(), self.word(1)) in NEGATION_PHRASES:
             self.negate_next = True
             self.i += 2
@@ -347,6 +349,20 @@ class _Scanner:
                         self.current = landmark
                         return True
         return False
+
+    def _without(self) -> bool:
+        """ "the plate without a banana", "the tray without anything (on it)": nothing of that kind on it."""
+        for start in range(1, 6):
+            for tail in WITH_TAILS:
+                if tuple(self.word(start + j) for j in range(len(tail))) == tail:
+                    del self.t[self.i + start : self.i + start + len(tail)]
+                    break
+        self.i += 1
+        self.negate_next = True
+        landmark = Entity()
+        self._attach_relation("under", landmark)
+        self.current = landmark
+        return True
 
     def _attach_relation(self, kind: str, landmark: Entity) -> None:
         term = RelationTerm(kind, landmark, negated=self._take_negation())
@@ -552,8 +568,14 @@ class _Scanner:
             if tok.pos == "ADV" and tok.text in _ADVERB_FILLER:
                 self.i += 1
                 return True
-            if self.negate_next and tok.pos in ("NOUN", "PROPN") and not self._negation_reaches_on():
-                # "the red thing that isn't the mug", "not the hammer, the other one": not that kind
+            said_of_the_head = tok.pos == "ADJ" and bool(self.current.words)  # "the glass that isn't clear"
+            if (
+                self.negate_next
+                and (tok.pos in ("NOUN", "PROPN") or said_of_the_head)
+                and not self._negation_reaches_on()
+            ):
+                # "the red thing that isn't the mug", "not the hammer, the other one": not that kind;
+                # "the can that is not soup": not what the words say of it
                 self.current.excluded = " ".join(filter(None, [self.current.excluded, tok.lemma]))
                 self._take_negation()
                 self.i += 1

@@ -13,7 +13,7 @@ the same cosine scale so the scorer's one calibration applies:
   too weak to stand in for a household object named outright, but a lead for a noun the household list
   lacks;
 * NEAR_SYNONYM (0.8): the curated pairs of vocabulary.NOUN_SYNONYMS that WordNet lacks ("bin"/basket);
-* STAND_IN (0.45): the curated pairs of vocabulary.NOUN_STAND_INS, kinds people take for one another on
+* STAND_IN (0.55): the curated pairs of vocabulary.NOUN_STAND_INS, kinds people take for one another on
   a table that WordNet puts further apart than siblings ("tumbler"/cup, "bin"/bowl; WordNet's three-step
   cousins would also make a wallet a can, both being containers).
 
@@ -42,7 +42,7 @@ KIND_OF = 0.8
 TYPO = 0.8
 NEAR_SYNONYM = 0.8
 SIBLING = 0.5
-STAND_IN = 0.45
+STAND_IN = 0.55  # above a sibling: a person judged these pairs, WordNet only files siblings together
 KIN_COSINE = 0.45  # MiniLM cosine at which a WordNet sibling is also close enough to stand in
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
 KIND_DEPTH = (
