@@ -124,6 +124,10 @@ class ReferringExpressionGenerator:
                 return expression
             if best is None or posterior[target] > best[0]:
                 best = (float(posterior[target]), expression)
+        if best is None:  # the grounder reads none of them (its scorer finds nothing like the name)
+            name = self._names[target]
+            fit = np.clip(self.grounder.scorer.match([name])[0], 0.0, 1.0)
+            return ReferringExpression(target, f"the {name}", fit)
         return best[1]
 
     def _grounding(self, text: str) -> tuple[np.ndarray, np.ndarray] | None:
