@@ -25,13 +25,20 @@ from functools import cached_property
 import numpy as np
 
 from seeask.errors import InstructionError
-from seeask.language.expression import Entity, LocationTerm, RelationTerm, Superlative, parse_expression
+from seeask.language.expression import (
+    ColorTerm,
+    Entity,
+    LocationTerm,
+    RelationTerm,
+    Superlative,
+    parse_expression,
+)
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.probability import normalize
 from seeask.scene import Scene
-from seeask.vocabulary import COLORS, RELATIONS
+from seeask.vocabulary import COLORS, RELATIONS, SHADE_SHIFT
 
 NOTHING_MATCHES = 0.1  # best match below which a phrase names nothing in the scene
 RANK_SOFTNESS = 0.03  # superlative comparisons soften over this fraction of the scene's extent
@@ -106,7 +113,7 @@ class Grounder:
         kind = self._kind_fit(entity, antecedent)
         evidence = np.ones(c.n)
         for term in entity.colors:
-            evidence *= _maybe_not(c.color_yes[:, COLORS.index(term.color)], term.negated)
+            evidence *= _maybe_not(self._color_fit(term), term.negated)
         if entity.excluded is not None:
             evidence *= 1.0 - self.scorer.match([entity.excluded])[0]
         if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
@@ -123,6 +130,18 @@ class Grounder:
                 self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent), sup.negated
             )
         return kind, evidence
+
+    def _color_fit(self, term: ColorTerm) -> np.ndarray:
+        """P(x has the colour): the hue, and for "light blue" or "navy" how far x leans to white or
+        black beyond its hue (vocabulary.shaded): a light blue object fits "light blue" fully, a plain
+        blue one half, a navy one hardly."""
+        c = self.concepts
+        fit = c.color_yes[:, COLORS.index(term.color)]
+        if term.shade == 0 or term.color in ("white", "black", "gray"):
+            return fit
+        tone, opposite = ("white", "black") if term.shade > 0 else ("black", "white")
+        lean = np.clip(c.color[:, [COLORS.index(tone), COLORS.index(opposite)]] / SHADE_SHIFT, 0.0, 1.0)
+        return fit * (1.0 + lean[:, 0] - lean[:, 1]) / 2.0
 
     def _kind_fit(self, entity: Entity, antecedent: int | None) -> np.ndarray:
         """How well each object is of the kind the entity names (ones when it names none).
@@ -211,7 +230,16 @@ class Grounder:
     def _relation_fit(self, rel: RelationTerm, antecedent: int | None) -> np.ndarray:
         """P(x stands in the relation to the landmark), the landmark summed out."""
         c = self.concepts
-        landmark = self.posterior(rel.landmark, antecedent)
+        try:
+            landmark = self.posterior(rel.landmark, antecedent)
+        except NothingMatchesError:
+            if not rel.negated:
+                raise
+            return np.zeros(c.n)  # "the plate without a lid", no lid in sight: nothing is on any plate
+        if rel.kind == "under" and rel.negated and rel.landmark.phrase is not None:
+            # "the mug without a lid": no lid on it, and no lid as part of it (a lid its description has)
+            carries = self.scorer.match([rel.landmark.phrase])[0]
+            return 1.0 - (1.0 - self._on_top(rel, landmark)) * (1.0 - carries)
         if rel.kind == "between":
             second = landmark if rel.second is None else self.posterior(rel.second, antecedent)
             return between(c.planar, landmark, second)
@@ -227,10 +255,20 @@ class Grounder:
             related = c.relation[:, :, RELATIONS.index(rel.kind)]
         if _names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or
             return 1.0 - np.prod(1.0 - related, axis=1)
+        if rel.kind == "under":
+            return self._on_top(rel, landmark)
         fit = related @ landmark
         if rel.landmark.other:  # "the mug right of the other mug": the landmark is not x itself
             fit = fit / np.maximum(1.0 - landmark, 1e-9)
         return np.clip(fit, 0.0, 1.0)
+
+    def _on_top(self, rel: RelationTerm, landmark: np.ndarray) -> np.ndarray:
+        """P(something the landmark names is on x): "with a banana on it" holds when any banana is."""
+        related = self.concepts.on.T
+        if _names_anything(rel.landmark):
+            return 1.0 - np.prod(1.0 - related, axis=1)
+        member = landmark / max(float(landmark.max()), 1e-12)
+        return 1.0 - np.prod(1.0 - related * member[None, :], axis=1)
 
     # -- superlatives and ordinals ------------------------------------------------------------------
 

@@ -129,3 +129,11 @@ def test_execution_success_needs_the_right_choice_and_the_lift():
     assert report["execution_success"] == 0.5
     assert report["lifted_when_right"] == 1.0
     assert report["failures"] == {"wrong object chosen": 1}
+
+
+def test_every_catalogue_category_has_a_mass_on_the_physics_table():
+    """A world may hold any category (a tray, since worlds are stacked): none may be missing a mass."""
+    from seeask.sim.catalogue import CATALOGUE
+    from seeask.sim.physics import MASS_KG
+
+    assert {c.name for c in CATALOGUE} <= set(MASS_KG)

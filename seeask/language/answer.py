@@ -22,13 +22,19 @@ from dataclasses import dataclass
 
 from seeask.errors import InstructionError
 from seeask.language.correction import corrected
-from seeask.language.expression import parse_expression
+from seeask.language.expression import Entity, parse_expression
 from seeask.language.lexicon import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS
 from seeask.vocabulary import REGIONS, canonical_color
 
 UNSURE = re.compile(
     r"\b(not sure|unsure|don'?t know|do not know|dunno|no idea|can'?t tell|cannot tell|can'?t say|"
     r"not certain|hard to say|i forget|no clue|either|whichever|any of them)\b|^(?:maybe|perhaps|possibly)$"
+)
+# "but not sure", "though I'm not certain": a hedge after the yes or no, removed from the description
+HEDGE_TAIL = re.compile(
+    r"(?:\b(?:but|though|although|tho)\b[\s,]*)?(?:\b(?:i'?m|i am)\s+)?"
+    + UNSURE.pattern.split("|^")[0]
+    + r"(?:\s+(?:though|tho|really))?"
 )
 # the whole answer asks for the question again
 CLARIFY = re.compile(
@@ -123,7 +129,8 @@ class Answer:
     """A parsed answer. ``response`` is "yes", "no", one of the question's options, or None.
 
     ``description`` keeps the answer's own negation ("not blue"); ``clarify`` is True when the user asked
-    for the question again ("what?"), ``unsure`` when they cannot say.
+    for the question again ("what?"), ``unsure`` when they cannot say, ``hedged`` when they answer but
+    say they are not sure ("I think so but not sure"): a weaker observation than a plain yes.
     """
 
     text: str
@@ -131,6 +138,7 @@ class Answer:
     description: str | None
     unsure: bool = False
     clarify: bool = False
+    hedged: bool = False
 
     @property
     def is_empty(self) -> bool:
@@ -152,6 +160,9 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
         return Answer(raw, None, None, unsure=True)
 
     response, rest = _yes_no(cleaned)
+    hedged = response is not None and bool(UNSURE.search(rest))
+    if hedged:  # "i think so but not sure": the yes stands, said with less confidence
+        rest = HEDGE_TAIL.sub("", rest)
     if options and response == "yes" and _description(rest) is None:
         # a word that is both a yes and an option ("right" to "where relative to X?") is the option
         option, option_rest = _option(cleaned, options)
@@ -166,7 +177,7 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
             response = "itself"  # "yes, that one" to "where is it relative to the bowl?": the bowl itself
         else:
             response = None  # a bare yes or no does not answer "what colour?" or "where?"
-    return Answer(raw, response, _description(rest))
+    return Answer(raw, response, _description(rest), hedged=hedged and response is not None)
 
 
 def _normalise(raw: str) -> str:
@@ -237,19 +248,27 @@ def _option(text: str, options: Sequence[str]) -> tuple[str | None, str]:
     tokens = text.replace(",", " , ").replace(";", " ; ").split()
     negated = _negated_tokens(tokens)
     view = [f"\x00{i}" if neg else w for i, (w, neg) in enumerate(zip(tokens, negated, strict=True))]
-    option, rest = _positive_option(" ".join(view), view, options)
+    option, rest = _positive_option(" ".join(view), view, options, _landmark_view(text))
     if option is None:
         return None, text
     restored = re.sub(r"\x00(\d+)", lambda m: tokens[int(m.group(1))], rest)
     return option, " ".join(restored.split()).replace(" ,", ",").replace(" ;", ";")
 
 
-def _positive_option(text: str, words: list[str], options: Sequence[str]) -> tuple[str | None, str]:
+def _positive_option(
+    text: str, words: list[str], options: Sequence[str], landmarked: Entity | None
+) -> tuple[str | None, str]:
+    """The option the words name; ``landmarked`` is the answer's parse when it places the object by a
+    named landmark, whose words then answer nothing themselves: "in front of the red bowl" says no colour
+    and no side of the table, and "behind the bowl" is no answer to "Where is it relative to the cup?"."""
     if all(canonical_color(o) == o for o in options):
+        own = None if landmarked is None else {t.color for t in landmarked.colors if not t.negated}
         for i, w in enumerate(words):
             color = canonical_color(w.strip(".,!?"))
-            if color in options:
+            if color in options and (own is None or color in own):
                 return color, " ".join(words[:i] + words[i + 1 :])
+    if landmarked is not None:
+        return None, text
     if set(options) <= set(RELATIVE_WORDS.values()):
         m = RELATIVE_PHRASE.search(text)
         if m and RELATIVE_WORDS[m.group("word")] in options:
@@ -259,6 +278,20 @@ def _positive_option(text: str, words: list[str], options: Sequence[str]) -> tup
         if region is not None:
             return region, rest
     return None, text
+
+
+def _landmark_view(text: str) -> Entity | None:
+    """The parse of an answer that places the object by a landmark it names ("the one behind the bowl",
+    "nearest the fork"), else None ("behind it" names no landmark: "it" is the object asked about)."""
+    try:
+        entity = parse_expression(text, allow_anaphora=True)
+    except InstructionError:
+        return None
+    landmarks = [r.landmark for r in entity.relations] + [
+        s.landmark for s in entity.superlatives if s.landmark
+    ]
+    named = any(lm.phrase is not None or lm.colors for lm in landmarks)
+    return entity if named else None
 
 
 def _region(words: list[str]) -> tuple[str | None, str]:

@@ -63,7 +63,7 @@ from seeask.language.lexicon import (
     WITH_TAILS,
 )
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import canonical_color
+from seeask.vocabulary import SHADES, canonical_color, shade
 
 __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 
@@ -81,6 +81,7 @@ _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
 class ColorTerm:
     color: str
     negated: bool = False
+    shade: float = 0.0  # lighter (+) or darker (-) than the hue: "light blue" +1, "navy" -1
 
 
 @dataclass
@@ -264,6 +265,8 @@ class _Scanner:
         return False
 
     def _negation(self) -> bool:
+        if self.word() == "without" and self.current.words:
+            return self._without()
         if (self.word(), self.word(1)) in NEGATION_PHRASES:
             self.negate_next = True
             self.i += 2
@@ -347,6 +350,20 @@ class _Scanner:
                         return True
         return False
 
+    def _without(self) -> bool:
+        """ "the plate without a banana", "the tray without anything (on it)": nothing of that kind on it."""
+        for start in range(1, 6):
+            for tail in WITH_TAILS:
+                if tuple(self.word(start + j) for j in range(len(tail))) == tail:
+                    del self.t[self.i + start : self.i + start + len(tail)]
+                    break
+        self.i += 1
+        self.negate_next = True
+        landmark = Entity()
+        self._attach_relation("under", landmark)
+        self.current = landmark
+        return True
+
     def _attach_relation(self, kind: str, landmark: Entity) -> None:
         term = RelationTerm(kind, landmark, negated=self._take_negation())
         self.current.relations.append(term)
@@ -383,8 +400,8 @@ class _Scanner:
             while self.word(j) in ("to", "the", "on", "at", "from"):
                 j += 1
             target = self.word(j)
-            if target in DIRECTION_MEASURE and w0 in EXTREME_WORDS:
-                measure = DIRECTION_MEASURE[target]
+            if target in DIRECTION_MEASURE and (w0 in EXTREME_WORDS or target not in ("near", "far")):
+                measure = DIRECTION_MEASURE[target]  # "furthest to the left", "nearest the front"
                 self.i += j + 1
             elif target in VIEWER_WORDS or target == "" or j == 1:
                 # "closest to me", "the nearest cup": nearest the viewer; "furthest from you": away
@@ -473,14 +490,20 @@ class _Scanner:
         return True
 
     def _color(self) -> bool:
-        color = canonical_color(self.word())
+        lighter = SHADES.get(self.word(), 0.0)  # "light blue", "dark-blue": a shade word before the hue
+        k = (2 if self.word(1) == "-" else 1) if lighter else 0
+        word = self.word(k)
+        color = canonical_color(word)
         if color is None:
             return False
-        if self.word() in NOUN_COLORS and not self._noun_follows():
+        self.i += k
+        if word in NOUN_COLORS and not self._noun_follows():
+            self.i -= k
             return False  # "the orange to the right of ...": the fruit, not the colour
         self.i += 1
         self._skip("-", "colored", "coloured", "ish", "ish-")
-        self.current.colors.append(ColorTerm(color, negated=self._take_negation()))
+        term = ColorTerm(color, negated=self._take_negation(), shade=lighter or shade(word))
+        self.current.colors.append(term)
         return True
 
     def _noun_follows(self) -> bool:
@@ -545,8 +568,14 @@ class _Scanner:
             if tok.pos == "ADV" and tok.text in _ADVERB_FILLER:
                 self.i += 1
                 return True
-            if self.negate_next and tok.pos in ("NOUN", "PROPN") and not self._negation_reaches_on():
-                # "the red thing that isn't the mug", "not the hammer, the other one": not that kind
+            said_of_the_head = tok.pos == "ADJ" and bool(self.current.words)  # "the glass that isn't clear"
+            if (
+                self.negate_next
+                and (tok.pos in ("NOUN", "PROPN") or said_of_the_head)
+                and not self._negation_reaches_on()
+            ):
+                # "the red thing that isn't the mug", "not the hammer, the other one": not that kind;
+                # "the can that is not soup": not what the words say of it
                 self.current.excluded = " ".join(filter(None, [self.current.excluded, tok.lemma]))
                 self._take_negation()
                 self.i += 1

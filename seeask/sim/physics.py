@@ -59,6 +59,7 @@ MASS_KG = {
     "toothbrush": 0.02,
     "vase": 0.4,
     "clock": 0.3,
+    "tray": 0.35,
 }
 COM_HEIGHT = 1 / 3  # centre of mass as a fraction of height: weight sits low (bases, contents)
 OBJECT_FRICTION = 0.9  # rubber fingertips on plastic, ceramic, fruit skin
