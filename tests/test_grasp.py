@@ -63,9 +63,9 @@ def test_a_mug_is_taken_by_its_rim_and_a_thing_on_a_plate_from_where_it_stands()
 
 
 def test_what_the_hand_cannot_span_or_reach_is_reported_untried():
-    world = table(("teddy-bear-1", "teddy bear", 0.0, 0.5), ("can-1", "can", 0.48, 0.89))
+    world = table(("book-1", "book", 0.0, 0.5), ("can-1", "can", 0.48, 0.89))
     executor = PandaExecutor(world)
-    wide = executor.execute(world.scene(), "teddy-bear-1")
+    wide = executor.execute(world.scene(), "book-1")  # 15 cm across at its narrowest: the hand spans 8
     assert (wide.success, wide.reason, wide.picked_id, wide.lifted_m) == (False, "too_wide", None, 0.0)
     far = executor.execute(world.scene(), "can-1")
     assert (far.success, far.reason) == (False, "unreachable")

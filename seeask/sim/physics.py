@@ -16,12 +16,11 @@ import numpy as np
 
 from seeask.sim.catalogue import Category
 from seeask.sim.render import TORUS_TUBE, _pybullet, mesh_placement, table_body, visual_shape
+from seeask.sim.shapes import shape_mesh
 from seeask.sim.world import World
 
 TIME_STEP = 1 / 240
 VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
-# shapes of their own in the picture (seeask.sim.shapes) that the arm touches as a cylinder
-CYLINDERS = frozenset({"carrot", "clock"})
 RINGS = frozenset({"donut"})  # open right through: a finger goes into the hole
 WALL_SEGMENTS = 16
 WALL_THICKNESS = 0.005  # metres; a ceramic mug's wall is 4-6 mm
@@ -128,7 +127,7 @@ def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
 
 
 def collision_shape(pb, category: Category, client: int) -> int:
-    """The solid the arm touches: a vessel's wall ring, a mesh's convex hull, or a cylinder or box."""
+    """The solid the arm touches: a vessel's wall ring, a mesh's or a shape's convex hull, or a box."""
     w, d, h = category.size
     if category.name in VESSELS:
         return _ring(pb, min(w, d) / 2, h, WALL_THICKNESS, client, base=True)
@@ -144,14 +143,11 @@ def collision_shape(pb, category: Category, client: int) -> int:
             collisionFrameOrientation=mesh.orientation,
             physicsClientId=client,
         )
-    if category.name in CYLINDERS:
-        return pb.createCollisionShape(
-            pb.GEOM_CYLINDER,
-            radius=min(w, d) / 2,
-            height=h,
-            collisionFramePosition=[0, 0, h / 2],
-            physicsClientId=client,
-        )
+    shape = shape_mesh(category.name, category.size)
+    if (
+        shape is not None
+    ):  # the convex hull of the very shape the camera sees (a carrot lies, a bear has a head)
+        return pb.createCollisionShape(pb.GEOM_MESH, vertices=shape.vertices.tolist(), physicsClientId=client)
     return pb.createCollisionShape(
         pb.GEOM_BOX,
         halfExtents=[w / 2, d / 2, h / 2],
