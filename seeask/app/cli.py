@@ -48,7 +48,9 @@ DetectorOpt = Annotated[
 ]
 ClipOpt = Annotated[str | None, typer.Option(help="CLIP id or folder (default $SEEASK_CLIP or ViT-B/32).")]
 DeviceOpt = Annotated[str, typer.Option(help="cpu, cuda or auto.")]
-ThresholdOpt = Annotated[float, typer.Option(help="Detection score threshold.")]
+ThresholdOpt = Annotated[
+    float | None, typer.Option(help="Detection score threshold (default 0.1 for OWLv2, 0.2 packaged).")
+]
 
 
 def _perceive(
@@ -57,6 +59,7 @@ def _perceive(
     from seeask.perception.pipeline import Perceiver
 
     perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
+    err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
     return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)
 
 
@@ -78,7 +81,7 @@ def ground(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
     """Print P(object | instruction): `ground SCENE "text"` or `ground --image photo.jpg "text"`."""
     from seeask.grounding import ground as ground_text
@@ -118,9 +121,9 @@ def perceive(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
-    """Detect the objects of a photo (OWLv2 + CLIP) and save the scene for later."""
+    """Detect the objects of a photo (OWLv2 + CLIP, else the packaged detector) and save the scene."""
     k = None
     if intrinsics is not None:
         try:
@@ -151,7 +154,7 @@ def chat(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
     """A dialogue on the terminal: type the instruction, then answer the robot until it grasps."""
     from seeask.config import AgentConfig

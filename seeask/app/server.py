@@ -1,7 +1,7 @@
 """The HTTP API for robot stacks, and the page of `seeask demo`, as one FastAPI app.
 
     POST /api/sessions                 {"example": "three_cups"} | {"scene": {...}} | {"seed": 7} | {}
-    POST /api/sessions/photo           multipart "image" (real perception; needs OWLv2 and CLIP weights)
+    POST /api/sessions/photo           multipart "image" (OWLv2 + CLIP if present, else the packaged detector)
     POST /api/sessions/{id}/instruct   {"text": "give me the cup"}          -> {"action": ..., "belief": ...}
     POST /api/sessions/{id}/answer     {"text": "no, the one behind it"}    -> {"action": ..., "belief": ...}
     GET  /api/sessions/{id}            the scene, belief, last action and dialogue
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import json
+import sys
 import threading
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -212,11 +213,13 @@ def create_app(store: SessionStore | None = None) -> FastAPI:
         with perceiver_lock:
             if app.state.perceiver is None:
                 app.state.perceiver = Perceiver()
+                print(app.state.perceiver.tier.summary, file=sys.stderr)
             perception = app.state.perceiver.perceive(picture)
         buffer = io.BytesIO()
         picture.save(buffer, format="PNG")
         agent = Agent(perception.scene, scorer=perception.scorer)
-        return _session_out(app.state.store.create(agent, buffer.getvalue(), "photo"))
+        source = f"photo, {app.state.perceiver.tier.label}"  # the page's status line names the tier
+        return _session_out(app.state.store.create(agent, buffer.getvalue(), source))
 
     @app.get("/api/sessions/{session_id}", response_model=SessionOut)
     def get_session(session_id: str) -> SessionOut:

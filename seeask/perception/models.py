@@ -1,4 +1,4 @@
-"""Vision models by id or local folder, loaded lazily, with one clear error when weights are absent.
+"""Vision models by Hugging Face id or local folder, loaded the way transformers users expect.
 
 Which model: an explicit argument (CLI flag), else an environment variable, else the default:
 
@@ -7,25 +7,48 @@ Which model: an explicit argument (CLI flag), else an environment variable, else
 | open-vocabulary detector | ``SEEASK_DETECTOR`` | ``google/owlv2-base-patch16-ensemble`` |
 | vision-language scorer | ``SEEASK_CLIP`` | ``openai/clip-vit-base-patch32`` |
 
-A name that is an existing folder loads from that folder; any other name is looked up in the local
-Hugging Face cache only (``local_files_only``), so an offline machine fails at once with a message
-saying what is missing and how to provide it, instead of hanging on the network. Set
-``SEEASK_ALLOW_DOWNLOAD=1`` to let transformers download.
+A name that is an existing folder loads from that folder. Any other name is a hub id: taken from the
+local Hugging Face cache when it is there, else downloaded on first use by transformers, with its
+progress bar. ``HF_HUB_OFFLINE=1`` (or ``TRANSFORMERS_OFFLINE=1``) forbids the download, as everywhere
+in the Hugging Face world. A hub that cannot be reached counts as offline: one short HTTP probe (at
+most ``HUB_PROBE_TIMEOUT`` seconds) decides, so a machine without network fails in seconds instead of
+sitting through the hub client's retries.
 """
 
 from __future__ import annotations
 
 import os
+import threading
+from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 from seeask.errors import ModelNotFoundError
 
 DEFAULT_DETECTOR = "google/owlv2-base-patch16-ensemble"
 DEFAULT_CLIP = "openai/clip-vit-base-patch32"
+HUB_PROBE_TIMEOUT = 3.0  # seconds the hub has to answer before it counts as unreachable
+_TRUE = {"1", "true", "yes", "on"}
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    """Which weights fill one role, and whether the user named them (flag or variable) or took the default."""
+
+    name: str
+    explicit: bool
+
+
+def model_choice(explicit: str | os.PathLike | None, variable: str, default: str) -> ModelChoice:
+    if explicit:
+        return ModelChoice(str(explicit), True)
+    if os.environ.get(variable):
+        return ModelChoice(os.environ[variable], True)
+    return ModelChoice(default, False)
 
 
 def model_name(explicit: str | os.PathLike | None, variable: str, default: str) -> str:
-    return str(explicit) if explicit else os.environ.get(variable) or default
+    return model_choice(explicit, variable, default).name
 
 
 def resolve_device(device: str = "auto") -> str:
@@ -40,19 +63,97 @@ def resolve_device(device: str = "auto") -> str:
     return device
 
 
-def load_pretrained(name: str, role: str, variable: str, flag: str, *loaders):
-    """``from_pretrained`` of each loader class on ``name`` (a folder or a cached model id)."""
-    local_folder = Path(name).is_dir()
-    allow_download = os.environ.get("SEEASK_ALLOW_DOWNLOAD") == "1"
+def hub_offline() -> bool:
+    """True when the user forbade downloads the Hugging Face way (HF_HUB_OFFLINE / TRANSFORMERS_OFFLINE)."""
+    return any(
+        os.environ.get(v, "").strip().lower() in _TRUE for v in ("HF_HUB_OFFLINE", "TRANSFORMERS_OFFLINE")
+    )
+
+
+def hub_reachable(timeout: float = HUB_PROBE_TIMEOUT) -> bool:
+    """Whether the hub ($HF_ENDPOINT or huggingface.co) answers an HTTP request within ``timeout``.
+
+    Any answer below 500 counts (even 404): something that speaks the hub's HTTP is there. A proxy that
+    accepts the connection but cannot reach the hub answers 5xx or nothing. Name resolution cannot be
+    given a timeout, so the probe runs in a daemon thread and an answer that does not come in time
+    counts as unreachable.
+    """
+    return _probe(os.environ.get("HF_ENDPOINT", "https://huggingface.co").rstrip("/"), timeout)
+
+
+@lru_cache(maxsize=8)
+def _probe(endpoint: str, timeout: float) -> bool:
+    import urllib.error
+    import urllib.request
+
+    result: list[bool] = []
+
+    def ask():
+        request = urllib.request.Request(f"{endpoint}/api/models/{DEFAULT_CLIP}", method="HEAD")
+        try:
+            with urllib.request.urlopen(request, timeout=timeout) as response:
+                result.append(response.status < 500)
+        except urllib.error.HTTPError as exc:
+            result.append(exc.code < 500)
+        except (OSError, ValueError):
+            result.append(False)
+
+    worker = threading.Thread(target=ask, daemon=True)
+    worker.start()
+    worker.join(timeout)
+    return bool(result and result[0])
+
+
+def looks_like_path(name: str) -> bool:
+    """A name written as a file-system path (./x, /x, ~/x, x\\y or an existing entry), not a hub id."""
+    return name.startswith((".", "/", "~")) or os.sep in name.replace("/", "") or Path(name).exists()
+
+
+def why_unloadable(name: str) -> str | None:
+    """Why ``name`` cannot be loaded without trying (no such folder, not cached while offline), or None."""
+    if looks_like_path(name):
+        return None if Path(name).expanduser().is_dir() else "no such folder"
+    if _cached(name):
+        return None
+    if hub_offline():
+        return "not in the local Hugging Face cache and HF_HUB_OFFLINE forbids downloading"
+    if not hub_reachable():
+        return "not in the local Hugging Face cache and the Hugging Face hub cannot be reached"
+    return None
+
+
+def _cached(name: str) -> bool:
     try:
-        return tuple(
-            loader.from_pretrained(name, local_files_only=not (allow_download or local_folder))
-            for loader in loaders
-        )
+        from huggingface_hub import try_to_load_from_cache
+    except ImportError:
+        return False
+    return isinstance(try_to_load_from_cache(name, "config.json"), str)
+
+
+def missing_message(missing: list[tuple[str, str, str, str, str]]) -> str:
+    """One line naming every (role, name, reason, flag, variable) that cannot be loaded and how to fix it."""
+    parts = [f"{role} weights {name!r}: {reason}" for role, name, reason, _, _ in missing]
+    ids = [name for _, name, reason, _, _ in missing if reason != "no such folder"]
+    fixes = []
+    if ids:
+        fixes.append(f"download them on a machine with internet (`hf download {' '.join(ids)}`)")
+    flags = "/".join(flag for *_, flag, _ in missing)
+    variables = "/".join(var for *_, var in missing)
+    fixes.append(f"point {flags} or {variables} at a folder saved with save_pretrained()")
+    return "; ".join(parts) + "; " + " or ".join(fixes)
+
+
+def load_pretrained(name: str, role: str, variable: str, flag: str, *loaders):
+    """``from_pretrained`` of each loader class on ``name``: a folder, a cached id, or an id to download."""
+    reason = why_unloadable(name)
+    if reason is not None:
+        raise ModelNotFoundError(missing_message([(role, name, reason, flag, variable)]))
+    local_only = looks_like_path(name) or (_cached(name) and (hub_offline() or not hub_reachable()))
+    path = str(Path(name).expanduser()) if looks_like_path(name) else name
+    try:
+        return tuple(loader.from_pretrained(path, local_files_only=local_only) for loader in loaders)
     except (OSError, ValueError, KeyError) as exc:
-        where = "the folder" if local_folder else "the local Hugging Face cache"
+        where = "the folder holds no loadable model" if looks_like_path(name) else "cannot be loaded"
         raise ModelNotFoundError(
-            f"{role} weights {name!r} are not in {where} ({type(exc).__name__}); "
-            f"download them once on a machine with internet (`huggingface-cli download {name}`) and copy "
-            f"the cache, or point {flag} or {variable} at a folder saved with save_pretrained()"
+            missing_message([(role, name, f"{where} ({type(exc).__name__})", flag, variable)])
         ) from None

@@ -1,4 +1,11 @@
-"""perceive(image) -> Scene: detection, CLIP scoring and (optionally) depth, as the paper's See step.
+"""perceive(image) -> Scene: detection, colours, a scorer and (optionally) depth, as the paper's See step.
+
+Two tiers behind the one Scorer interface (``seeask.perception.tiers`` picks):
+
+* open vocabulary: OWLv2 detections and the CLIP scorer, when their weights are cached or can be
+  downloaded;
+* packaged: the COCO CenterNet that ships with SeeAsk, colours read from pixels, and the annotation
+  scorer (``SimulatedScorer``) over the detections' labels and colours.
 
 The query vocabulary is the built-in household list plus the nouns of the current instruction, added on
 the fly, so an object the list lacks is still found when the user names it. The Scene carries each
@@ -17,9 +24,12 @@ from PIL import Image
 
 from seeask.errors import ImageError, InstructionError
 from seeask.language.expression import parse_expression, walk
-from seeask.perception.clip_scorer import ClipModel, ClipScorer
-from seeask.perception.detector import OpenVocabularyDetector
+from seeask.perception.clip_scorer import ClipScorer
 from seeask.perception.images import load_image
+from seeask.perception.pixel_colors import color_distributions
+from seeask.perception.scorer import Scorer
+from seeask.perception.simulated import SimulatedScorer
+from seeask.perception.tiers import PACKAGED, choose_tier
 from seeask.scene import Scene
 from seeask.vocabulary import COLORS, HOUSEHOLD_OBJECTS
 
@@ -29,7 +39,7 @@ COLORS_KEPT = 3
 @dataclass(frozen=True)
 class Perception:
     scene: Scene
-    scorer: ClipScorer
+    scorer: Scorer
 
 
 def instruction_nouns(instruction: str | None) -> list[str]:
@@ -44,18 +54,22 @@ def instruction_nouns(instruction: str | None) -> list[str]:
 
 
 class Perceiver:
-    """Loads the detector and CLIP once and perceives any number of images."""
+    """Picks the tier and loads its models once, then perceives any number of images.
+
+    ``tier.summary`` is the one line saying which tier is in use (and why, after a fallback).
+    """
 
     def __init__(
         self,
         detector: str | None = None,
         clip: str | None = None,
         device: str = "auto",
-        threshold: float = 0.1,
+        threshold: float | None = None,
         vocabulary: list[str] | None = None,
     ):
-        self.detector = OpenVocabularyDetector(detector, device=device, threshold=threshold)
-        self.clip = ClipModel(clip, device=device)
+        self.tier = choose_tier(detector, clip, device, threshold)
+        self.detector = self.tier.detector
+        self.clip = self.tier.clip
         self.vocabulary = list(vocabulary or HOUSEHOLD_OBJECTS)
 
     def perceive(self, image, instruction: str | None = None, depth=None, intrinsics=None) -> Perception:
@@ -86,11 +100,15 @@ class Perceiver:
                 "image": image_info,
                 "objects": objects,
                 "detector": self.detector.name,
-                "scorer": self.clip.name,
+                "scorer": self.clip.name if self.clip is not None else "pixel colours + annotation scorer",
             }
         )
-        scorer = ClipScorer(scene, img, self.clip, vocabulary=queries)
-        colors = scorer.attribute_distribution("color", COLORS)
+        if self.tier.name == PACKAGED:
+            scorer = None
+            colors = color_distributions(img, scene.boxes)
+        else:
+            scorer = ClipScorer(scene, img, self.clip, vocabulary=queries)
+            colors = scorer.attribute_distribution("color", COLORS)
         for obj, row in zip(objects, colors, strict=True):
             best = np.argsort(-row)[:COLORS_KEPT]
             obj["attributes"] = {"color": {COLORS[c]: round(float(row[c]), 4) for c in best}}
@@ -98,7 +116,7 @@ class Perceiver:
             for obj, position in zip(objects, table_positions(depth, intrinsics, scene.boxes), strict=True):
                 obj["position"] = [round(float(v), 4) for v in position]
         scene = Scene.from_dict({**scene.to_dict(), "objects": objects})
-        return Perception(scene, scorer.for_scene(scene))
+        return Perception(scene, SimulatedScorer(scene) if scorer is None else scorer.for_scene(scene))
 
 
 def perceive(
@@ -108,11 +126,11 @@ def perceive(
     detector: str | None = None,
     clip: str | None = None,
     device: str = "auto",
-    threshold: float = 0.1,
+    threshold: float | None = None,
     depth=None,
     intrinsics=None,
 ) -> Scene:
-    """The Scene of a photo: OWLv2 detections with label distributions, CLIP colours, optional 3D."""
+    """The Scene of a photo: detections with label distributions, colour distributions, optional 3D."""
     perceiver = Perceiver(detector, clip, device, threshold)
     return perceiver.perceive(image, instruction, depth, intrinsics).scene
 

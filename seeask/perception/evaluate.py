@@ -1,0 +1,139 @@
+"""How well the packaged tier sees rendered simulated worlds, where the truth is known.
+
+* Detection: recall and precision at IoU 0.5 for the categories whose COCO name the detector knows
+  (``Category.coco``); a detection counts when its top label is that COCO name and it overlaps an
+  unmatched true box of it by IoU >= 0.5 (greedy, best score first). Objects COCO has no name for are
+  left out of both counts, and so are detections of classes absent from the catalogue's COCO names.
+  "Boxed, any label" is the share of objects some detection overlaps by IoU >= 0.5 whatever its label.
+* Colour: top-1 of the pixel colour distribution on the true visible box of every object with at least
+  MIN_PIXELS visible pixels, per true colour (the colour the generator painted).
+* Time: seconds per 640x480 frame for detection plus colours (``perception_seconds``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+from PIL import Image
+
+from seeask.perception.centernet import PackagedDetector
+from seeask.perception.detector import _iou
+from seeask.perception.pixel_colors import color_distributions
+from seeask.sim.catalogue import CATALOGUE
+from seeask.vocabulary import COLORS
+
+MIN_PIXELS = 150  # objects this hidden are not scored for colour (a person could not tell either)
+IOU = 0.5
+
+
+@dataclass
+class Tally:
+    detection: dict[str, Counter] = field(default_factory=dict)  # coco name -> tp, fn, fp
+    colour: dict[str, Counter] = field(default_factory=dict)  # true colour -> right, total, named as X
+
+    def count(self, table: dict[str, Counter], key: str, what: str) -> None:
+        table.setdefault(key, Counter())[what] += 1
+
+
+def _frame(seed: int, style: str):
+    from seeask.sim.render import render
+    from seeask.sim.world import generate_world
+
+    world = generate_world(seed, style=style)
+    frame = render(world)
+    truth = []
+    for obj in world.objects:
+        mask = frame.masks[obj.id]
+        if mask.any():
+            ys, xs = np.nonzero(mask)
+            box = np.array([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1], float)
+            truth.append((obj, box, int(mask.sum())))
+    return frame.rgb, truth
+
+
+def evaluate(seeds, style: str = "easy", detector: PackagedDetector | None = None) -> Tally:
+    detector = detector or PackagedDetector()
+    known = {c.coco for c in CATALOGUE if c.coco}
+    tally = Tally()
+    for seed in seeds:
+        rgb, truth = _frame(seed, style)
+        image = Image.fromarray(rgb)
+        found = detector.detect(image)
+        labels = [max(found.labels(k), key=found.labels(k).get) for k in range(len(found))]
+        used = np.zeros(len(found), bool)
+        for obj, box, _ in sorted(truth, key=lambda t: -t[2]):
+            name = obj.category.coco
+            if not name:
+                continue
+            if len(found) and _iou(box, found.boxes).max() >= IOU:
+                tally.count(tally.detection, name, "located")
+            candidates = [k for k in range(len(found)) if not used[k] and labels[k] == name]
+            overlaps = _iou(box, found.boxes[candidates]) if candidates else np.zeros(0)
+            if len(overlaps) and overlaps.max() >= IOU:
+                used[candidates[int(np.argmax(overlaps))]] = True
+                tally.count(tally.detection, name, "tp")
+            else:
+                tally.count(tally.detection, name, "fn")
+        for k in np.flatnonzero(~used):
+            if labels[k] in known:
+                tally.count(tally.detection, labels[k], "fp")
+        seen = [(obj, box) for obj, box, pixels in truth if pixels >= MIN_PIXELS]
+        if seen:
+            named = color_distributions(image, np.stack([b for _, b in seen])).argmax(axis=1)
+            for (obj, _), c in zip(seen, named, strict=True):
+                tally.count(tally.colour, obj.color, "total")
+                tally.count(tally.colour, obj.color, "right" if COLORS[c] == obj.color else COLORS[c])
+    return tally
+
+
+def perception_seconds(repeats: int = 5, seed: int = 0) -> float:
+    """Median seconds to detect and name the colours of one rendered 640x480 frame (after a warm-up)."""
+    rgb, _ = _frame(seed, "easy")
+    image = Image.fromarray(rgb)
+    detector = PackagedDetector()
+    detector.detect(image)
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        found = detector.detect(image)
+        color_distributions(image, found.boxes)
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def markdown(tally: Tally) -> str:
+    """The two tables of docs/perception.md."""
+    lines = [
+        "| COCO class | objects | recall | precision | boxed, any label |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    total = Counter()
+    for name in sorted(tally.detection):
+        c = tally.detection[name]
+        total.update(c)
+        lines.append(_detection_row(name, c))
+    lines.append(_detection_row("**all**", total))
+    lines += ["", "| true colour | objects | top-1 | most often named instead |", "|---|---:|---:|---|"]
+    right = seen = 0
+    for color in COLORS:
+        c = tally.colour.get(color)
+        if not c:
+            continue
+        right, seen = right + c["right"], seen + c["total"]
+        wrong = [(n, k) for k, n in c.items() if k not in ("right", "total")]
+        instead = max(wrong)[1] if wrong else "-"
+        lines.append(f"| {color} | {c['total']} | {c['right'] / c['total']:.2f} | {instead} |")
+    if seen:
+        lines.append(f"| **all** | {seen} | {right / seen:.2f} | |")
+    return "\n".join(lines)
+
+
+def _detection_row(name: str, c: Counter) -> str:
+    objects = c["tp"] + c["fn"]
+    recall = f"{c['tp'] / objects:.2f}" if objects else "-"
+    precision = f"{c['tp'] / (c['tp'] + c['fp']):.2f}" if c["tp"] + c["fp"] else "-"
+    located = f"{c['located'] / objects:.2f}" if objects else "-"
+    return f"| {name} | {objects} | {recall} | {precision} | {located} |"
