@@ -19,9 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 from PIL import Image
 
-from seeask.perception.centernet import COCO_CLASSES, PackagedDetector, decode, run_network
+from seeask.perception.centernet import COCO_CLASSES, SCENERY, PackagedDetector, decode, run_network
 from seeask.perception.detector import _iou
 from seeask.perception.pixel_colors import color_distributions
 from seeask.vocabulary import COLOR_RGB, COLORS
@@ -101,9 +103,10 @@ def test_the_tfjs_reference_finds_the_same_boxes(coffee, tmp_path):
         env={**os.environ, "NODE_PATH": str(modules)},
     )
     assert proc.returncode == 0, proc.stderr
-    reference = json.loads(proc.stdout)
+    # SeeAsk never reports COCO's scenery (the dining table under the cup); the rest must agree
+    reference = [r for r in json.loads(proc.stdout) if COCO_CLASSES[r["class"]] not in SCENERY]
     ours = PackagedDetector(threshold=0.05, nms_iou=0.4).detect(Image.fromarray(pixels))
-    assert len(reference) >= 2
+    assert len(reference) >= 2 and len(ours) == len(reference)
     for ref in reference:
         k = int(np.argmax(_iou(np.array(ref["box"]), ours.boxes)))
         assert _iou(np.array(ref["box"]), ours.boxes[k : k + 1])[0] > 0.9
@@ -198,7 +201,7 @@ def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_spoo
 
     child = pexpect.spawn(
         sys.executable,
-        ["-m", "seeask.app.cli", "chat", "--image", str(coffee), "--threshold", "0.05"],
+        ["-m", "seeask.app.cli", "chat", "--image", str(coffee)],
         encoding="utf-8",
         timeout=180,
         env=env,
@@ -226,3 +229,54 @@ def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_spoo
     transcript = child.logfile_read.getvalue()
     assert "Traceback" not in transcript
     assert len(re.findall(r"perception: packaged COCO detector", transcript)) == 1
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
+def test_a_photo_uploaded_to_the_page_shows_its_boxes_the_tier_and_the_belief(coffee, tmp_path, monkeypatch):
+    """The demo page with the coffee photo: the tier on the status line, a bar per object, a grasp."""
+    from live_server import live_server
+    from playwright.sync_api import sync_playwright
+
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")  # never a download from a test, whatever the network
+    monkeypatch.setenv("HF_HOME", str(tmp_path / "hf-home"))
+    with live_server() as url, sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"),
+            headless=True,
+            args=["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--no-first-run"],
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(url)
+        page.set_input_files("#photo", str(coffee))
+        page.wait_for_function(
+            "document.getElementById('status').textContent.includes('photo')", timeout=120_000
+        )
+        assert "packaged COCO detector" in page.text_content("#status")
+        bars = page.eval_on_selector_all(".bar", "els => els.map(e => e.dataset.object)")
+        assert any(b.startswith("cup") for b in bars)
+        page.fill("#text", "give me the cup")
+        page.click("#send")
+        grasped = page.wait_for_selector("#grasped", timeout=120_000)
+        assert grasped.get_attribute("data-object").startswith("cup")
+        shot = tmp_path / "photo-demo.png"
+        page.screenshot(path=str(shot))
+        browser.close()
+    assert shot.stat().st_size > 10_000
+    Path("test-artifacts").mkdir(exist_ok=True)
+    shutil.copy(shot, Path("test-artifacts") / "photo-demo.png")
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    color=st.sampled_from(COLORS),
+    table=st.sampled_from(COLORS),
+    box=st.tuples(st.integers(10, 60), st.integers(10, 60), st.integers(20, 90), st.integers(20, 90)),
+)
+def test_a_flat_coloured_object_is_named_its_colour_on_any_other_table(color, table, box):
+    assume(color != table)
+    x0, y0, w, h = box
+    pixels = np.tile(np.array(COLOR_RGB[table], np.uint8), (160, 160, 1))
+    pixels[y0 : y0 + h, x0 : x0 + w] = COLOR_RGB[color]
+    p = color_distributions(Image.fromarray(pixels), np.array([[x0, y0, x0 + w, y0 + h]], float))[0]
+    assert COLORS[int(p.argmax())] == color
+    assert p.min() > 0 and p.sum() == pytest.approx(1.0)

@@ -49,7 +49,7 @@ DetectorOpt = Annotated[
 ClipOpt = Annotated[str | None, typer.Option(help="CLIP id or folder (default $SEEASK_CLIP or ViT-B/32).")]
 DeviceOpt = Annotated[str, typer.Option(help="cpu, cuda or auto.")]
 ThresholdOpt = Annotated[
-    float | None, typer.Option(help="Detection score threshold (default 0.1 for OWLv2, 0.2 packaged).")
+    float | None, typer.Option(help="Detection score threshold (default 0.1 for OWLv2, 0.08 packaged).")
 ]
 
 
@@ -366,6 +366,24 @@ def bench_robustness(
     if not values or any(not 0 <= r < 0.5 for r in values):
         raise SeeAskError("--rates must lie in [0, 0.5)")
     run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
+
+
+@bench_app.command("perception")
+def bench_perception(
+    worlds: Annotated[int, typer.Option(min=1, help="Rendered worlds to score.")] = 20,
+    style: Annotated[str, typer.Option(help="World style: easy or severe.")] = "easy",
+    time_it: Annotated[bool, typer.Option("--time", help="Also time one 640x480 frame.")] = False,
+    seed: int = 0,
+) -> None:
+    """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
+    from seeask.perception.evaluate import evaluate, markdown, perception_seconds
+    from seeask.sim.world import WORLD_STYLES
+
+    if style not in WORLD_STYLES:
+        raise SeeAskError(f"--style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
+    console.print(markdown(evaluate(range(seed, seed + worlds), style=style)), markup=False)
+    if time_it:
+        console.print(f"perception (detection + colours), 640x480: {perception_seconds():.3f} s a frame")
 
 
 @bench_app.command("planner")

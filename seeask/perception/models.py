@@ -106,7 +106,7 @@ def _probe(endpoint: str, timeout: float) -> bool:
 
 def looks_like_path(name: str) -> bool:
     """A name written as a file-system path (./x, /x, ~/x, x\\y or an existing entry), not a hub id."""
-    return name.startswith((".", "/", "~")) or os.sep in name.replace("/", "") or Path(name).exists()
+    return name.startswith((".", "/", "~")) or "\\" in name or Path(name).exists()
 
 
 def why_unloadable(name: str) -> str | None:
