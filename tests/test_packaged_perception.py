@@ -219,8 +219,8 @@ def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_spoo
             break
         if "pointing" in child.after:
             child.sendline("yes" if on_spoon(child.match.group(1)) else "no, the spoon")
-        else:
-            child.sendline("the spoon")
+        else:  # a question in words: yes when it names the spoon
+            child.sendline("yes" if "spoon" in child.match.group(1) else "the spoon")
     else:
         pytest.fail("no grasp after six turns")
     assert on_spoon(grasped)
@@ -254,10 +254,20 @@ def test_a_photo_uploaded_to_the_page_shows_its_boxes_the_tier_and_the_belief(co
         assert "packaged COCO detector" in page.text_content("#status")
         bars = page.eval_on_selector_all(".bar", "els => els.map(e => e.dataset.object)")
         assert any(b.startswith("cup") for b in bars)
-        page.fill("#text", "give me the cup")
+        assert any(b.startswith("spoon") for b in bars)
+        page.fill("#text", "give me the silver one")
         page.click("#send")
-        grasped = page.wait_for_selector("#grasped", timeout=120_000)
-        assert grasped.get_attribute("data-object").startswith("cup")
+        for _ in range(5):
+            count = page.eval_on_selector_all("#log .robot", "els => els.length")
+            page.wait_for_function(
+                f"document.querySelectorAll('#log .robot').length > {count}", timeout=120_000
+            )
+            if page.query_selector("#grasped"):
+                break
+            last = page.eval_on_selector_all("#log .robot", "els => els[els.length - 1].textContent")
+            page.fill("#text", "yes" if "spoon" in last else "no, the spoon")  # named or pointed at
+            page.click("#send")
+        assert page.get_attribute("#grasped", "data-object").startswith("spoon")
         shot = tmp_path / "photo-demo.png"
         page.screenshot(path=str(shot))
         browser.close()
