@@ -255,18 +255,17 @@ def test_a_photo_uploaded_to_the_page_shows_its_boxes_the_tier_and_the_belief(co
         bars = page.eval_on_selector_all(".bar", "els => els.map(e => e.dataset.object)")
         assert any(b.startswith("cup") for b in bars)
         assert any(b.startswith("spoon") for b in bars)
-        page.fill("#text", "give me the silver one")
-        page.click("#send")
+        robot_lines = "document.querySelectorAll('#log .robot').length"
+        said, count = "give me the silver one", page.evaluate(robot_lines)
         for _ in range(5):
-            count = page.eval_on_selector_all("#log .robot", "els => els.length")
-            page.wait_for_function(
-                f"document.querySelectorAll('#log .robot').length > {count}", timeout=120_000
-            )
+            page.fill("#text", said)
+            page.click("#send")  # counted before sending, so a fast reply is not missed
+            page.wait_for_function(f"{robot_lines} > {count}", timeout=120_000)
             if page.query_selector("#grasped"):
                 break
             last = page.eval_on_selector_all("#log .robot", "els => els[els.length - 1].textContent")
-            page.fill("#text", "yes" if "spoon" in last else "no, the spoon")  # named or pointed at
-            page.click("#send")
+            said = "yes" if "spoon" in last else "no, the spoon"  # named or pointed at
+            count = page.evaluate(robot_lines)
         assert page.get_attribute("#grasped", "data-object").startswith("spoon")
         shot = tmp_path / "photo-demo.png"
         page.screenshot(path=str(shot))
