@@ -53,7 +53,9 @@ DetectorOpt = Annotated[
 ]
 ClipOpt = Annotated[str | None, typer.Option(help="CLIP id or folder (default $SEEASK_CLIP or ViT-B/32).")]
 DeviceOpt = Annotated[str, typer.Option(help="cpu, cuda or auto.")]
-ThresholdOpt = Annotated[float, typer.Option(help="Detection score threshold.")]
+ThresholdOpt = Annotated[
+    float | None, typer.Option(help="Detection score threshold (default 0.1 for OWLv2, 0.08 packaged).")
+]
 StoreOpt = Annotated[
     str, typer.Option(help="Session store: sqlite (a file in --data-dir), memory, redis://...")
 ]
@@ -68,6 +70,7 @@ def _perceive(
     from seeask.perception.pipeline import Perceiver
 
     perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
+    err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
     return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)
 
 
@@ -89,7 +92,7 @@ def ground(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
     """Print P(object | instruction): `ground SCENE "text"` or `ground --image photo.jpg "text"`."""
     from seeask.grounding import ground as ground_text
@@ -129,9 +132,9 @@ def perceive(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
-    """Detect the objects of a photo (OWLv2 + CLIP) and save the scene for later."""
+    """Detect the objects of a photo (OWLv2 + CLIP, else the packaged detector) and save the scene."""
     k = None
     if intrinsics is not None:
         try:
@@ -164,7 +167,7 @@ def chat(
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
-    threshold: ThresholdOpt = 0.1,
+    threshold: ThresholdOpt = None,
 ) -> None:
     """A dialogue on the terminal: type the instruction, then answer the robot until it grasps."""
     from seeask.config import AgentConfig
@@ -520,6 +523,24 @@ def bench_sessions(
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(report + "\n", encoding="utf-8")
         console.print(f"wrote {out}")
+
+
+@bench_app.command("perception")
+def bench_perception(
+    worlds: Annotated[int, typer.Option(min=1, help="Rendered worlds to score.")] = 20,
+    style: Annotated[str, typer.Option(help="World style: easy or severe.")] = "easy",
+    time_it: Annotated[bool, typer.Option("--time", help="Also time one 640x480 frame.")] = False,
+    seed: int = 0,
+) -> None:
+    """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
+    from seeask.perception.evaluate import evaluate, markdown, perception_seconds
+    from seeask.sim.world import WORLD_STYLES
+
+    if style not in WORLD_STYLES:
+        raise SeeAskError(f"--style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
+    console.print(markdown(evaluate(range(seed, seed + worlds), style=style)), markup=False)
+    if time_it:
+        console.print(f"perception (detection + colours), 640x480: {perception_seconds():.3f} s a frame")
 
 
 @bench_app.command("planner")
