@@ -75,8 +75,23 @@ def test_a_corrected_instruction_grounds_the_correction(desk, instruction):
     assert top(seeask.ground(desk, instruction)) == "marker-red"
 
 
+def test_a_dash_corrected_instruction_grounds_the_correction(desk):
+    instruction = "the blue\u2014no, the red marker"
+    assert top(seeask.ground(desk, instruction)) == "marker-red"
+
+
 @pytest.mark.parametrize(
-    "reply", ["the blue one - no, the red one", "blue, sorry I mean red", "blue... actually no, red"]
+    "reply",
+    [
+        "the blue one - no, the red one",
+        "blue, sorry I mean red",
+        "blue... actually no, red",
+        # a full stop, a question mark or a dash is a pause too (a fresh tester's wrong grasps)
+        "blue. no wait, red",
+        "uh blue. wait no. red",
+        "blue? no, red",
+        "blue—no, red",
+    ],
 )
 def test_a_corrected_answer_moves_the_belief_to_the_correction(cups, reply):
     agent = seeask.Agent(cups)
@@ -98,6 +113,20 @@ def test_non_and_neither_rule_out_what_they_name(desk, instruction, ruled_out):
     probs = seeask.ground(desk, instruction)
     assert top(probs) not in ruled_out
     assert all(probs[x] < 0.1 for x in ruled_out)
+
+
+@pytest.mark.parametrize(
+    "reply", ["neither red nor green", "neither the red nor the green one", "not red or green"]
+)
+def test_neither_as_an_answer_rules_out_both_and_never_grasps_them(cups, reply):
+    """To "What colour is it?", "neither red nor green" once grasped the red cup at 0.99."""
+    agent = seeask.Agent(cups)
+    assert agent.instruct("give me the cup").question == "what_color"
+    action = agent.answer(reply)
+    belief = agent.belief
+    assert top(belief) == "cup-blue"
+    assert belief["cup-red"] < 0.2 and belief["cup-green"] < 0.2
+    assert action.target not in ("cup-red", "cup-green")
 
 
 @pytest.mark.parametrize("instruction", ["give me the fork off the tray", "the fork outside the tray"])

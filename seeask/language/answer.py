@@ -215,6 +215,8 @@ def _yes_no(text: str) -> tuple[str | None, str]:
             and not m.group(0).rstrip().endswith(tuple(",.!;:-"))
         ):
             return "no", f"not {text}"  # "definitely not red": the no goes on to negate red
+        if text and m.group(0).startswith("neither"):
+            return "no", f"neither {text}"  # "neither red nor green": both stay negated, neither is answered
 
 
 def _negated_tokens(tokens: list[str]) -> list[bool]:

@@ -2,8 +2,9 @@
 
 "the blue one - no, the red one", "blue, sorry I mean red", "the black, I mean the red marker",
 "blue... actually no, red": the words before the last correction are withdrawn, not added as evidence.
-A correction marker counts only after a pause (a comma, a dash, dots), so "the cup with no lid" keeps
-its "no", and only after words that describe something, so "no, sorry, the red one" stays a "no".
+A correction marker counts only after a pause (a comma, a dash, a full stop or a question mark), so
+"the cup with no lid" keeps its "no", and only after words that describe something, so "no, sorry, the
+red one" stays a "no".
 """
 
 from __future__ import annotations
@@ -12,8 +13,8 @@ import re
 from collections.abc import Callable
 
 CORRECTION = re.compile(
-    r"(?:\s*(?:,|;|\.{2,}|\s-+)\s*)"
-    r"(?:no,?\s+sorry|sorry,?\s+i\s+meant?|i\s+meant?|actually,?\s+no|actually|wait,?\s+no|wait|"
+    r"(?:\s*(?:,|;|[.?!]|\.{2,}|\s-+|[—–]+)\s*)"
+    r"(?:no,?\s+sorry|sorry,?\s+i\s+meant?|i\s+meant?|actually,?\s+no|actually|wait,?\s+no|no,?\s+wait|wait|"
     r"or\s+rather|sorry|no(?:\s+no)*)"
     r"(?=[\s,;:!.-]|$)[\s,;:!.-]*",
     re.IGNORECASE,
