@@ -254,6 +254,7 @@ class HeldPerceiver:
 
     def __init__(self, perceiver: Perceiver):
         self.perceiver, self.started, self.gate = perceiver, threading.Event(), threading.Event()
+        self.tier = perceiver.tier  # the session's source names it
 
     def perceive(self, image):
         self.started.set()

@@ -29,8 +29,11 @@ def test_rendered_masks_sit_where_the_world_says():
         ys, xs = np.nonzero(mask)
         overlaps.append(iou([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1], world.box(i)))
         # the object's pixels carry its tint: its colour is among the closest prototypes (shading greys
-        # a white object towards silver), and the closest of all for most objects
-        ranked = np.argsort(np.linalg.norm(prototypes - frame.rgb[mask].mean(axis=0), axis=1))
+        # a white object towards silver), and the closest of all for most objects. The lit half of its
+        # pixels, as a person judges a colour: a vase's dark mouth or a bowl's shadowed inside is not it
+        pixels = frame.rgb[mask].astype(float)
+        lit = pixels[pixels.sum(axis=1) >= np.median(pixels.sum(axis=1))]
+        ranked = np.argsort(np.linalg.norm(prototypes - lit.mean(axis=0), axis=1))
         rank = list(ranked).index(COLORS.index(obj.color))
         assert rank < 4, obj
         nearest.append(rank == 0)

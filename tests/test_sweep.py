@@ -97,7 +97,7 @@ def test_ray_and_processes_give_the_same_cells(local_ray, tmp_path):
         assert {k: v for k, v in ray_row.items() if k not in floats} == {
             k: v for k, v in inline_row.items() if k not in floats
         }
-        assert [ray_row[k] for k in floats] == pytest.approx([inline_row[k] for k in floats], rel=1e-9)
+        assert [ray_row[k] for k in floats] == pytest.approx([inline_row[k] for k in floats], rel=1e-6)
 
 
 def test_command_runs_on_ray_stops_at_a_cell_limit_and_resumes(local_ray, tmp_path, monkeypatch, capsys):

@@ -67,11 +67,13 @@ DataDirOpt = Annotated[
 def _perceive(
     image: Path, instruction: str | None, detector, clip, device, threshold, depth=None, intrinsics=None
 ):
+    from seeask.perception.images import load_image
     from seeask.perception.pipeline import Perceiver
 
+    picture = load_image(image)  # a bad file is its one error line, before any model loads
     perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
     err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
-    return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)
+    return perceiver.perceive(picture, instruction, depth=depth, intrinsics=intrinsics)
 
 
 @app.command()

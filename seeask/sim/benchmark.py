@@ -16,6 +16,7 @@ import signal
 import time
 from collections import Counter, defaultdict
 from collections.abc import Sequence
+from contextlib import contextmanager
 from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
@@ -46,6 +47,20 @@ from seeask.sim.metrics import (
 from seeask.sim.strict_json import write_json
 
 AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's first belief
+
+
+@contextmanager
+def _pool_deaf_to_ctrl_c(workers: int):
+    """A spawned pool whose workers ignore Ctrl-C from their first instruction: they inherit SIGINT
+    ignored (Python then installs no KeyboardInterrupt handler), so a Ctrl-C while they still import
+    spaCy and torch prints no traceback of theirs. Leaving the block terminates and joins them."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        pool = get_context("spawn").Pool(workers, initializer=_worker_init)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    with pool:
+        yield pool
 
 
 def _worker_init() -> None:
@@ -119,7 +134,7 @@ def run_benchmark(
                 log=log,
             )
             # leaving the block (finished, failed or interrupted) terminates and joins the workers
-            with get_context("spawn").Pool(workers, initializer=_worker_init) as pool:
+            with _pool_deaf_to_ctrl_c(workers) as pool:
                 for rs in pool.imap_unordered(run, specs):
                     done(rs)
     for rs in results.values():
