@@ -20,6 +20,7 @@ import httpx
 from live_server import free_port
 
 import seeask
+from seeask.dialogue_log import Dialogue
 from seeask.sim.episode import gesture_of, perceived_scene, run_episode, world_of
 from seeask.sim.methods import BY_NAME
 from seeask.sim.protocol import protocol_episodes
@@ -28,6 +29,15 @@ from seeask.sim.users import PROFILES, SimulatedUser
 ROOT = Path(__file__).resolve().parent.parent
 STARTUP_S = 600  # importing the models' libraries in each worker is slow on a busy 2-core machine
 FRESH = httpx.Limits(max_keepalive_connections=0)  # a new connection per request: any worker may take it
+INSTRUCTION = "give me the cup"
+
+
+def reference(*said: str) -> list[dict]:
+    """What one in-process agent on three_cups does given the instruction and then the answers ``said``
+    in this order: the sequential run that sessions served by several workers must reproduce, whichever
+    questions the agent chooses to ask."""
+    live = Dialogue(seeask.Scene.load(ROOT / "examples" / "three_cups.json"))
+    return [live.say("instruct", INSTRUCTION).to_dict()] + [live.say("answer", a).to_dict() for a in said]
 
 
 @contextmanager
@@ -78,20 +88,25 @@ def answers(client: httpx.Client, sid: str, text: str) -> dict:
 
 def started(client: httpx.Client) -> str:
     sid = client.post("/api/sessions", json={"example": "three_cups"}).json()["session_id"]
-    step = client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"}).json()
-    assert step["action"]["text"] == "What colour is it?"
+    step = client.post(f"/api/sessions/{sid}/instruct", json={"text": INSTRUCTION}).json()
+    assert step["action"] == reference()[0] and step["action"]["kind"] == "ask"
     return sid
 
 
 def test_two_servers_on_one_store_share_sessions_and_serialise_answers(tmp_path):
     with demo_server(tmp_path) as (url_a, _), demo_server(tmp_path) as (url_b, _):
         a, b = httpx.Client(base_url=url_a, timeout=120), httpx.Client(base_url=url_b, timeout=120)
+        expected = reference("the one on the left", "yes")
+        assert expected[2]["kind"] == "grasp" and expected[2]["target"] == "cup-red"  # the left cup is red
         sid = started(a)  # created on one worker...
-        point = answers(b, sid, "the one on the left")  # ...answered on the other
-        assert point["action"]["kind"] == "point" and point["action"]["target"] == "cup-red"
-        assert a.get(f"/api/sessions/{sid}").json()["action"] == point["action"]
-        assert answers(a, sid, "yes")["action"]["target"] == "cup-red"
+        moved = answers(b, sid, "the one on the left")  # ...answered on the other
+        assert moved["action"] == expected[1] != expected[0]  # it moved on from the colour question
+        assert a.get(f"/api/sessions/{sid}").json()["action"] == moved["action"]
+        assert answers(a, sid, "yes")["action"] == expected[2]
 
+        unsure = ("I'm not sure", "I don't know")
+        in_turn = {order: reference(*order) for order in (unsure, unsure[::-1])}
+        lost_update = {text: reference(text)[1] for text in unsure}  # an answer to the colour question
         for _ in range(3):  # two answers at once, one through each server, to a fresh session each time
             sid = started(a)
             barrier, replies = threading.Barrier(2), {}
@@ -101,8 +116,8 @@ def test_two_servers_on_one_store_share_sessions_and_serialise_answers(tmp_path)
                 replies[text] = answers(client, sid, text)
 
             threads = [
-                threading.Thread(target=send, args=(a, "I'm not sure")),
-                threading.Thread(target=send, args=(b, "I don't know")),
+                threading.Thread(target=send, args=(a, unsure[0])),
+                threading.Thread(target=send, args=(b, unsure[1])),
             ]
             for t in threads:
                 t.start()
@@ -111,9 +126,12 @@ def test_two_servers_on_one_store_share_sessions_and_serialise_answers(tmp_path)
             turns = a.get(f"/api/sessions/{sid}/transcript").json()["turns"]
             assert [t["kind"] for t in turns] == ["instruct", "answer", "answer"]  # both applied
             first, second = turns[1], turns[2]
-            assert {first["user"], second["user"]} == {"I'm not sure", "I don't know"}
+            assert {first["user"], second["user"]} == set(unsure)
             # in turn: the second answer met the question the first one led to, never the colour question
-            assert first["robot"] == "Where is it on the table?" and second["robot"] == "Is it this one?"
+            expected = in_turn[first["user"], second["user"]]
+            assert [first["action"], second["action"]] == expected[1:]
+            assert [first["robot"], second["robot"]] == [expected[1]["text"], expected[2]["text"]]
+            assert second["action"] != lost_update[second["user"]]
             for turn in (first, second):
                 assert replies[turn["user"]]["action"] == turn["action"]
 
@@ -123,19 +141,21 @@ def test_demo_with_two_workers_serves_one_session_from_either(tmp_path):
         demo_server(tmp_path, workers=2) as (url, _),
         httpx.Client(base_url=url, limits=FRESH, timeout=120) as c,
     ):
+        expected = reference("the one on the left", "yes")
+        assert expected[2]["kind"] == "grasp" and expected[2]["target"] == "cup-red"
         crossed = None
         for _ in range(30):
             created = c.post("/api/sessions", json={"example": "three_cups"})
             sid = created.json()["session_id"]
-            c.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"})
+            c.post(f"/api/sessions/{sid}/instruct", json={"text": INSTRUCTION})
             answered = c.post(f"/api/sessions/{sid}/answer", json={"text": "the one on the left"})
-            assert answered.status_code == 200 and answered.json()["action"]["kind"] == "point"
+            assert answered.status_code == 200 and answered.json()["action"] == expected[1]
             if answered.headers["x-seeask-worker"] != created.headers["x-seeask-worker"]:
                 crossed = sid
                 break
         assert crossed is not None, "thirty sessions were all created and answered by one worker"
         done = c.post(f"/api/sessions/{crossed}/answer", json={"text": "yes"}).json()
-        assert done["finished"] and done["action"]["target"] == "cup-red"
+        assert done["finished"] and done["action"] == expected[2]
 
 
 def _dialogues_worth_interrupting(count: int) -> list:

@@ -158,17 +158,20 @@ def test_two_workers_answering_at_once_apply_both_answers_in_turn(three_cups, tm
     turns = worker_a.transcript(sid).turns
     assert [t.user for t in turns] == ["give me the cup", "the one on the left", "red"]  # b's, then a's
     assert worker_a.replays == 2  # a rebuilt the session, lost the race, rebuilt it from b's turn
-    # a's answer went to b's question ("Is it this one?"), not to the colour question it first read:
-    # two questions were asked before its grasp (against one, had it answered the colour question)
-    assert replies["b"].action.kind == "point" and replies["a"].action.kind == "grasp"
-    assert turns[2].questions_asked == 2 and turns[2].action == replies["a"].action.to_dict()
-    live = Dialogue(three_cups)
-    for text in ("give me the cup", "the one on the left", "red"):
-        live.say("instruct" if text.startswith("give") else "answer", text)
+    live, stale = Dialogue(three_cups), Dialogue(three_cups)  # b's turn then a's, and a's alone
+    live.say("instruct", "give me the cup")
+    stale.say("instruct", "give me the cup")
+    assert replies["b"].action == live.say("answer", "the one on the left")
+    assert replies["a"].action == live.say("answer", "red") and replies["a"].action.kind == "grasp"
+    stale.say("answer", "red")
+    # a's answer went to the question b's answer led to, not to the colour question it first read:
+    # one more question was asked before its grasp than had it answered the colour question
+    assert turns[2].questions_asked == live.agent.questions_asked == stale.agent.questions_asked + 1
+    assert turns[2].action == replies["a"].action.to_dict()
     assert worker_a.get(sid).agent.belief == live.agent.belief == replies["a"].belief
 
 
-def test_idempotency_keys_apply_a_retried_turn_once(tmp_path):
+def test_idempotency_keys_apply_a_retried_turn_once(three_cups, tmp_path):
     client = TestClient(create_app(open_store("sqlite", tmp_path)))
     sid = client.post("/api/sessions", json={"example": "three_cups"}).json()["session_id"]
     client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"})
@@ -177,13 +180,19 @@ def test_idempotency_keys_apply_a_retried_turn_once(tmp_path):
     first = client.post(f"/api/sessions/{sid}/answer", json=said, headers=key)
     retry = client.post(f"/api/sessions/{sid}/answer", json=said, headers=key)
     assert first.status_code == retry.status_code == 200 and first.json() == retry.json()
-    assert first.json()["action"]["kind"] == "point"  # the retry did not answer the pointing question
+    once, twice = Dialogue(three_cups), Dialogue(three_cups)  # the answer applied once, and twice
+    for dialogue in (once, twice):
+        dialogue.say("instruct", "give me the cup")
+        applied = dialogue.say("answer", said["text"])
+    # the retry did not answer the question the first answer led to
+    assert first.json()["action"] == applied.to_dict() != twice.say("answer", said["text"]).to_dict()
     transcript = client.get(f"/api/sessions/{sid}/transcript").json()
     assert [t["user"] for t in transcript["turns"]] == ["give me the cup", "the one on the left"]
     reused = client.post(f"/api/sessions/{sid}/answer", json={"text": "yes"}, headers=key)
     assert reused.status_code == 422 and "answer-1" in reused.json()["error"]
     fresh = client.post(f"/api/sessions/{sid}/answer", json={"text": "yes"}, headers={"Idempotency-Key": "2"})
-    assert fresh.status_code == 200 and fresh.json()["action"]["kind"] == "grasp"
+    assert fresh.status_code == 200 and fresh.json()["action"] == once.say("answer", "yes").to_dict()
+    assert fresh.json()["action"]["kind"] == "grasp"
     assert len(client.get(f"/api/sessions/{sid}/transcript").json()["turns"]) == 3
 
 
