@@ -162,6 +162,13 @@ def test_cli_perceive_ground_and_chat_on_an_image(tiny, photo, tmp_path, monkeyp
     code, stdout, stderr = run_main(monkeypatch, capsys, "chat", "--image", str(photo), "--threshold", "0")
     assert code == 0, stderr
     assert "Scene:" in stdout and "grasped" in stdout
+    # without -o, stdout is the scene JSON alone (the summary is on stderr): `> scene.json` works
+    code, stdout, stderr = run_main(monkeypatch, capsys, "perceive", str(photo), "--threshold", "0")
+    assert code == 0 and "Scene:" in stderr
+    assert seeask.Scene.from_dict(__import__("json").loads(stdout)).ids
+    nowhere = str(tmp_path / "no" / "s.json")
+    code, _, stderr = run_main(monkeypatch, capsys, "perceive", str(photo), "-o", nowhere)
+    assert code == 2 and stderr.startswith("error: --output") and "Traceback" not in stderr
     monkeypatch.setenv("SEEASK_DETECTOR", "no-such-org/no-such-detector")
     code, _, stderr = run_main(monkeypatch, capsys, "perceive", str(photo))
     assert code == 2 and stderr.startswith("error: detector weights 'no-such-org/no-such-detector'")

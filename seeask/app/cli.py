@@ -70,10 +70,10 @@ def _perceive(
     from seeask.perception.images import load_image
     from seeask.perception.pipeline import Perceiver
 
-    picture = load_image(image)  # a bad file is its one error line, before any model loads
+    load_image(image)  # a bad file is its one error line, before any model loads
     perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
     err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
-    return perceiver.perceive(picture, instruction, depth=depth, intrinsics=intrinsics)
+    return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)  # keeps the path
 
 
 @app.command()
@@ -143,13 +143,16 @@ def perceive(
             k = [float(v) for v in intrinsics.split(",")]
         except ValueError:
             raise SeeAskError(f"--intrinsics must be fx,fy,cx,cy, got {intrinsics!r}") from None
+    if output is not None and (output.is_dir() or not output.parent.is_dir()):
+        raise SeeAskError(f"--output {output}: no such folder to write the scene in, or it is a folder")
     perception = _perceive(image, instruction, detector, clip, device, threshold, depth, k)
     from seeask.app.show import scene_summary
 
-    console.print(scene_summary(perception.scene))
+    # the summary goes to stderr, so `seeask perceive photo.jpg > scene.json` is valid JSON
+    err_console.print(scene_summary(perception.scene))
     if output is not None:
         perception.scene.save(output)
-        console.print(f"wrote {output}")
+        err_console.print(f"wrote {output}")
     else:
         print(json.dumps(perception.scene.to_dict(), indent=2))
 
@@ -177,6 +180,10 @@ def chat(
     if (scene is None) == (image is None):
         raise SeeAskError("give a scene file or --image photo.jpg (one of them)")
     config = AgentConfig(viewpoint=_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing)
+    if image is not None:
+        from seeask.perception.images import load_image
+
+        load_image(image)  # an unreadable photo is an error now, not after the instruction is typed
     session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold))
     if scene is not None:
         session.start(_load_scene(scene))
