@@ -39,6 +39,7 @@ from seeask.vocabulary import REGIONS
 
 RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 HEDGED_WEIGHT = 0.5  # share of a response's contrast kept when the user says they are not sure
+MAX_REPEATS = 3  # a question said again on request at most this often, then the robot moves on
 
 
 @dataclass(frozen=True)
@@ -136,11 +137,11 @@ class Agent:
         """Reply to the pending question; returns the next action.
 
         A request to hear the question again ("what?", "sorry?") gets the same question, said more
-        explicitly, with the belief untouched and no question counted; asked for a second repeat, the
-        robot moves on to another question instead of looping.
+        explicitly, with the belief untouched and no question counted, as often as a patient person
+        would (``MAX_REPEATS``); only after that does the robot move on, as after "I'm not sure".
         """
         parsed = self.observe(text)
-        if parsed.clarify and self._repeats == 0:
+        if parsed.clarify and self._repeats < MAX_REPEATS:
             self._repeats += 1
             return self._repeat()
         return self._act()

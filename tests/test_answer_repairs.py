@@ -147,13 +147,17 @@ def test_a_repeated_pointing_points_at_the_same_object_and_names_it(desk):
     assert np.array_equal(agent.belief_vector, belief)
 
 
-def test_a_second_what_moves_on_to_another_question(desk):
+def test_what_again_repeats_again_and_only_a_fourth_moves_on(desk):
+    """A fresh tester's second "what?" once got a pointing at another object: repeats stay the question."""
     agent = seeask.Agent(desk)
     first = agent.instruct("I need a marker")
-    agent.answer("what?")
     belief = agent.belief_vector
-    moved = agent.answer("huh?")
-    assert moved.text != first.text and not moved.text.startswith(first.text.rstrip("?"))
+    for text in ("what?", "huh?", "sorry?"):
+        again = agent.answer(text)
+        assert (again.kind, again.question, again.target) == (first.kind, first.question, first.target)
+        assert again.text.startswith(first.text.rstrip("?"))
+    moved = agent.answer("what?")
+    assert not moved.text.startswith(first.text.rstrip("?"))
     assert np.array_equal(agent.belief_vector, belief)
 
 

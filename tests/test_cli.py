@@ -171,6 +171,7 @@ def run_process(*args: str) -> subprocess.CompletedProcess:
         (("ground", THREE_CUPS), "give a scene file and the instruction"),
         (("chat", THREE_CUPS, "--show-beliefs"), "No such option: --show-beliefs"),
         (("demo", "--port", "abc"), "Invalid value for '--port'"),
+        (("demo", "--port", "99999"), "Invalid value for '--port'"),
         (("chat", THREE_CUPS, "--max-questions", "-1"), "Invalid value for '--max-questions'"),
         (("bench", "nonsense"), "No such command 'nonsense'"),
     ],
@@ -182,6 +183,18 @@ def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):
     assert "Traceback" not in output, output
     assert names in output, output
     assert "Usage:" in output, output
+
+
+def test_a_demo_on_a_port_in_use_is_one_error_line():
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        done = run_process("demo", "--port", str(taken.getsockname()[1]))
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.strip().splitlines() == [done.stderr.strip()]
+    assert done.stderr.startswith("error: cannot listen on 127.0.0.1:")
 
 
 def test_an_unquoted_instruction_is_joined(monkeypatch, capsys):

@@ -273,14 +273,21 @@ class _ChatSession:
 @app.command()
 def demo(
     host: Annotated[str, typer.Option(help="Address to listen on (loopback by default).")] = "127.0.0.1",
-    port: Annotated[int, typer.Option(help="Port.")] = 8000,
+    port: Annotated[int, typer.Option(min=1, max=65535, help="Port.")] = 8000,
     workers: Annotated[int, typer.Option(help="Worker processes, all serving the same sessions.")] = 1,
     store: StoreOpt = "sqlite",
     data_dir: DataDirOpt = None,
 ) -> None:
     """Start the web demo and the HTTP API on http://127.0.0.1:8000 (Ctrl-C stops it)."""
+    import socket
+
     from seeask.app.workers import serve
 
+    with socket.socket() as probe:  # a port in use is one error line, not uvicorn's log and exit 3
+        try:
+            probe.bind((host, port))
+        except OSError as exc:
+            raise SeeAskError(f"cannot listen on {host}:{port}: {exc.strerror or exc}") from None
     console.print(f"SeeAsk demo on http://{host}:{port}/  (API: http://{host}:{port}/openapi.json)")
     serve(host, port, workers, store, data_dir)
 
