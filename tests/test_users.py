@@ -18,10 +18,11 @@ from hypothesis import strategies as st
 
 import seeask
 from seeask.action import Action
+from seeask.sim.catalogue import BY_NAME as CATEGORIES
 from seeask.sim.catalogue import CATALOGUE
 from seeask.sim.user_language import parse_phrase
 from seeask.sim.users import PROFILES, Gesture, SimulatedUser, UserProfile
-from seeask.sim.world import TABLE_X, TABLE_Y, World, generate_world
+from seeask.sim.world import TABLE_X, TABLE_Y, TrueObject, World, generate_world
 
 PACKAGE = Path(seeask.__file__).parent
 FORBIDDEN = ("seeask.language", "seeask.grounding", "seeask.perception", "seeask.pomdp", "seeask.agent")
@@ -731,6 +732,136 @@ def test_users_answer_every_agent_question_from_its_text_alone():
     kinds = {"what_color", "is_color", "where", "is_location", "where_relative", "is_relative", "do_you_mean"}
     assert set(judged) == kinds | {"point"}
     assert all(len(v) >= 10 for v in judged.values()), {k: len(v) for k, v in judged.items()}
+
+
+# -- the robot's referring expressions: ranks, landmarks, ordinals, read on a hand-made table ----------
+
+
+def _table(*things: tuple[str, str, float, float]) -> World:
+    """A hand-made world of (id, colour, x, y); the category is the id's prefix ("cup-2": a cup)."""
+    objects = [
+        TrueObject(oid, CATEGORIES[oid.rsplit("-", 1)[0]], color, (x, y, 0.0), 0.0)
+        for oid, color, x, y in things
+    ]
+    return World(902, tuple(objects))
+
+
+# a row of four cups across the table, the two on the left at the back, a fork and a plate at the front
+_ROW = _table(
+    ("cup-1", "red", -0.36, 0.84),
+    ("cup-2", "blue", -0.14, 0.78),
+    ("cup-3", "red", 0.10, 0.45),
+    ("cup-4", "red", 0.34, 0.30),
+    ("fork-1", "silver", 0.30, 0.22),
+    ("plate-1", "white", -0.30, 0.30),
+)
+
+
+def _answers(world: World, words: str) -> dict[str, str]:
+    """How each object's owner answers "Do you mean <words>?": yes | no | other."""
+    action = Action("ask", f"Do you mean {words}?", "do_you_mean", world.objects[0].id)
+    terse = replace(BY_NAME["terse"], synonym_rate=0.0)
+    return {
+        o.id: classify(SimulatedUser(world, o.id, terse, seed=3, error_rate=0.0).reply(action))
+        for o in world.objects
+    }
+
+
+def _only_yes(world: World, words: str, meant: str) -> None:
+    answers = _answers(world, words)
+    assert answers[meant] == "yes", (words, answers)
+    assert all(a == "no" for oid, a in answers.items() if oid != meant), (words, answers)
+
+
+@pytest.mark.parametrize(
+    ("words", "meant"),
+    [
+        ("the cup furthest to the left", "cup-1"),
+        ("the cup furthest to the right", "cup-4"),
+        ("the cup nearest the front", "cup-4"),
+        ("the cup furthest back", "cup-1"),
+    ],
+)
+def test_the_cup_furthest_to_a_side_is_the_extreme_of_the_cups(words, meant):
+    _only_yes(_ROW, words, meant)
+
+
+def test_the_middle_cup_is_halfway_along_the_line_the_cups_stand_on():
+    row = _table(("cup-1", "red", -0.3, 0.5), ("cup-2", "red", 0.2, 0.52), ("cup-3", "red", 0.3, 0.48))
+    _only_yes(row, "the middle cup", "cup-2")  # not the one nearest the cups' centre (x = 0.07)
+    column = _table(("cup-1", "red", 0.0, 0.3), ("cup-2", "red", 0.02, 0.55), ("cup-3", "red", -0.01, 0.85))
+    _only_yes(column, "the middle cup", "cup-2")
+    pair = _table(("cup-1", "red", -0.2, 0.5), ("cup-2", "red", 0.2, 0.5))
+    assert "yes" not in _answers(pair, "the middle cup").values()  # two cups have no middle one
+
+
+def test_the_cup_nearest_a_landmark_of_another_kind():
+    _only_yes(_ROW, "the cup nearest the fork", "cup-4")
+    _only_yes(_ROW, "the cup closest to the plate", "cup-3")
+    # the failing case of the text-only test: the landmark's name is a colour word too
+    world = _table(
+        ("carrot-1", "orange", -0.25, 0.5),
+        ("carrot-2", "orange", 0.25, 0.5),
+        ("orange-1", "orange", 0.12, 0.7),
+    )
+    _only_yes(world, "the carrot nearest the orange", "carrot-2")
+
+
+def test_the_cup_to_the_left_of_a_landmark():
+    world = _table(("cup-1", "red", -0.2, 0.5), ("cup-2", "red", 0.2, 0.5), ("plate-1", "white", 0.0, 0.5))
+    _only_yes(world, "the cup to the left of the plate", "cup-1")
+    _only_yes(world, "the cup to the right of the plate", "cup-2")
+
+
+@pytest.mark.parametrize(
+    ("words", "meant"),
+    [
+        ("the second cup from the left", "cup-2"),
+        ("the third cup from the left", "cup-3"),
+        ("the second cup from the right", "cup-3"),
+        ("the second cup from the front", "cup-3"),
+    ],
+)
+def test_an_ordinal_counts_the_cups_from_a_side(words, meant):
+    _only_yes(_ROW, words, meant)
+
+
+@pytest.mark.parametrize(
+    ("words", "meant"),
+    [
+        ("the blue cup furthest to the left", "cup-2"),  # among the blue cups, not all the cups
+        ("the red cup furthest back", "cup-1"),
+        ("the second red cup from the left", "cup-3"),  # the blue one is not counted
+        ("the middle red cup", "cup-3"),
+        ("the red cup nearest the fork", "cup-4"),
+        ("the cup at the front furthest to the left", "cup-3"),  # of the cups at the front of the table
+        ("the cup at the back nearest the fork", "cup-2"),
+    ],
+)
+def test_a_pair_of_attributives_ranks_among_what_the_other_words_name(words, meant):
+    _only_yes(_ROW, words, meant)
+
+
+def test_the_robots_ranks_and_landmarks_are_parsed_apart():
+    rank = parse_phrase("the second red cup from the left at the back")
+    assert (rank.noun, rank.color, rank.rank, rank.places, rank.relation) == (
+        "cup",
+        "red",
+        ("left", 2),
+        ("back",),
+        None,
+    )
+    near = parse_phrase("the bottle nearest the brown pear on the left")
+    assert (near.noun, near.places, near.relation) == ("bottle", (), "nearest")
+    assert (near.landmarks[0].noun, near.landmarks[0].color, near.landmarks[0].places) == (
+        "pear",
+        "brown",
+        ("left",),
+    )
+    front = parse_phrase("the cup nearest to the front")  # a side of the table, not a landmark
+    assert (front.rank, front.relation, front.landmarks) == (("front", 1), None, ())
+    assert parse_phrase("the cup in the middle").rank is None  # a place, read as before
+    assert parse_phrase("the middle cup").rank == ("middle", 1)
 
 
 # -- stacked objects: "the cup on the tray", "the apple in the bowl", "the tray under the mug" ---------

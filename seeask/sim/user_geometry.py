@@ -95,12 +95,33 @@ class Layout:
     def extreme(self, members: np.ndarray, places: tuple[str, ...]) -> np.ndarray:
         """(len(members),) how well each member is "the left one", "the back left one", "the middle one"."""
         axis = np.sum([PLACE_AXES[p] for p in places if p in PLACE_AXES], axis=0) if places else 0.0
-        xy = self.xy[members]
         if np.linalg.norm(axis) == 0:  # "the one in the middle": nearest the group's centre
+            xy = self.xy[members]
             v = -np.linalg.norm(xy - xy.mean(axis=0), axis=1)
-        else:
-            v = xy @ (np.asarray(axis) / np.linalg.norm(axis))
-        return np.clip(1.0 - (v.max() - v) / EXTREME_SPREAD, 0.0, 1.0)
+            return _near_value(v, float(v.max()))
+        return self._nth_along(members, np.asarray(axis, dtype=float), 1)
+
+    def counted(self, members: np.ndarray, side: str, nth: int) -> np.ndarray:
+        """(len(members),) how well each member is the ``nth`` counted from a side ("the second one from
+        the left"), or for side "middle" the one halfway along the line the group stretches on (an even
+        group has none: its two middle ones fit equally, and only partly)."""
+        if side != "middle":
+            return self._nth_along(members, np.asarray(PLACE_AXES[side], dtype=float), nth)
+        xy = self.xy[members]
+        v = xy[:, int(np.argmax(np.ptp(xy, axis=0)))]
+        return _near_value(v, float(np.median(v)))
+
+    def _nth_along(self, members: np.ndarray, axis: np.ndarray, nth: int) -> np.ndarray:
+        """How well each member is the ``nth`` furthest along ``axis`` (0 for all when there are fewer)."""
+        if nth > len(members):
+            return np.zeros(len(members))
+        v = self.xy[members] @ (axis / np.linalg.norm(axis))
+        return _near_value(v, float(np.sort(v)[-nth]))
+
+    def nearest(self, members: np.ndarray, landmark: int) -> np.ndarray:
+        """(len(members),) how well each member is the one nearest the landmark (edge to edge)."""
+        gaps = self.gaps(landmark)[members]
+        return _near_value(gaps, float(gaps.min()))
 
     def on_table(self, i: int, place: str, others: tuple[str, ...] = ()) -> bool | None:
         """Whether object ``i`` is in that part of the real table; None on a boundary (cannot tell).
@@ -131,6 +152,11 @@ class Layout:
                 return False
             return None if None in answers else True
         raise ValueError(f"unknown place word {place!r}")
+
+
+def _near_value(v: np.ndarray, chosen: float) -> np.ndarray:
+    """1 at the chosen value, falling to 0 EXTREME_SPREAD metres from it: a person cannot rank closer."""
+    return np.clip(1.0 - np.abs(v - chosen) / EXTREME_SPREAD, 0.0, 1.0)
 
 
 def _side(beyond: float) -> bool | None:

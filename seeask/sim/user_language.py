@@ -1,11 +1,14 @@
 """How a simulated user hears the robot: its own reading of a phrase against the table as it really is.
 
 A phrase ("the red mug on the left", "the bowl", "the blue cup behind the plate", "the one between the
-bowl and the fork") is split by the user's own rules into a noun, a colour, place words and at most one
-relation to a landmark, then matched against the true objects: place words rank an object among the
-things the noun names ("the left cup" is the leftmost cup), relations come from true positions. The
-result says whether the phrase names one object, several comparably (the user will ask "which one?"),
-or nothing on the table.
+bowl and the fork", "the second cup from the left", "the cup nearest the fork") is split by the user's own
+rules into a noun, a colour, place words, a rank and at most one relation to a landmark, then matched
+against the true objects: place words rank an object among the things the noun names ("the left cup" is
+the leftmost cup), relations come from true positions. A rank ("the cup furthest to the left", "the
+middle cup", "the third cup from the right") or "nearest the fork" picks among the things the rest of the
+phrase names, so there the place words are parts of the table ("the cup furthest to the left at the
+back": of the cups at the back of the table, the leftmost). The result says whether the phrase names one
+object, several comparably (the user will ask "which one?"), or nothing on the table.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ _NOT_A_LANDMARK = r"(?! (the )?(left|right|middle|centre|center|front|back|far|t
 _RELATION = re.compile(
     r"\b(to the left of|left of|on the left of|to the right of|right of|on the right of|in front of|"
     r"behind|at the back of|next to|beside|by|near|close to|between|"
+    r"(?:nearest|closest)(?: to)?(?! (to )?(the )?(left|right|middle|centre|center|front|back)\b)|"
     rf"on top of|(?:on|in|inside|under|underneath|beneath){_NOT_A_LANDMARK})\b"
 )
 _RELATION_WORD = {
@@ -45,6 +49,10 @@ _RELATION_WORD = {
     "near": "next to",
     "close to": "next to",
     "between": "between",
+    "nearest": "nearest",
+    "nearest to": "nearest",
+    "closest": "nearest",
+    "closest to": "nearest",
     "on top of": "on",
     "on": "on",
     "in": "on",  # a person does not mind "on the bowl" for "in the bowl"
@@ -64,6 +72,13 @@ _TOWARDS_SPEAKER = (
     (r"\b(nearest|closest|near|close) (to )?(you|me)\b", "front"),
     (r"\b(farthest|furthest) (from )?(you|me)\b", "back"),
 )
+# a rank among the things named: (pattern, side counted from); the count is group "n" when said
+_RANKS = (
+    (r"\b(?P<n>second|third|fourth|fifth)\b(?P<between>.*?)\bfrom the (left|right|front|back)\b", None),
+    (r"\b(furthest|farthest|nearest|closest|most) (to )?(the )?(left|right|front|back)\b", None),
+    (r"(?<!\bin the )\bmiddle\b", "middle"),  # "the middle cup"; "in the middle" is a place
+)
+_COUNT = {"second": 2, "third": 3, "fourth": 4, "fifth": 5}
 _ANY_NOUN = re.compile(r"\b(one|it|that|this|thing|object)\b")
 _QUESTION = re.compile(r"[^.?!]*\?")
 
@@ -75,7 +90,8 @@ class Phrase:
     noun: str | None  # None: "the one", "it" (any object)
     color: str | None = None
     places: tuple[str, ...] = ()
-    relation: str | None = None  # left | right | front | behind | next to | between | on | under
+    rank: tuple[str, int] | None = None  # ("left", 2): second from the left; ("middle", 1): the middle one
+    relation: str | None = None  # left | right | front | behind | next to | between | on | under | nearest
     landmarks: tuple[Phrase, ...] = ()
     unknown: bool = False  # a noun the user has never heard of
 
@@ -171,6 +187,14 @@ def parse_phrase(text: str) -> Phrase:
             landmarks = (parse_phrase(first), parse_phrase(second))
         else:
             landmarks = (parse_phrase(rest),)
+    rank = None
+    for pattern, side in _RANKS:
+        if (found := re.search(pattern, words)) is not None:
+            count = found.groupdict().get("n")
+            rank = (side or found.group(found.lastindex), _COUNT[count] if count else 1)
+            kept = found.groupdict().get("between") or " "
+            words = words[: found.start()] + kept + words[found.end() :]
+            break
     places = []
     for pattern, place in _PLACES:
         if re.search(pattern, words):
@@ -190,7 +214,7 @@ def parse_phrase(text: str) -> Phrase:
     if noun is None and not _ANY_NOUN.search(words):
         content = [w for w in words.split() if w not in _FUNCTION_WORDS and w not in COLOR_WORDS]
         unknown = bool(content)
-    return Phrase(noun, color, tuple(places), relation, landmarks, unknown)
+    return Phrase(noun, color, tuple(places), rank, relation, landmarks, unknown)
 
 
 _FUNCTION_WORDS = frozenset(
@@ -235,10 +259,7 @@ class Reader:
         if isinstance(phrase, str):
             phrase = parse_phrase(phrase)
         fit = self.fit(phrase)
-        best = float(fit.max()) if len(fit) else 0.0
-        if best < FITS:
-            return Reading(fit, ())
-        named = np.flatnonzero(fit >= COMPARABLE * best)
+        named = _comparable(fit)
         return Reading(fit, tuple(int(i) for i in named[np.argsort(-fit[named], kind="stable")]))
 
     def fit(self, phrase: Phrase) -> np.ndarray:
@@ -249,11 +270,40 @@ class Reader:
         fit = np.ones(n) if phrase.noun is None else heard_categories(phrase.noun, self.categories)
         if phrase.color is not None:
             fit = fit * np.where(np.array(self.colors) == phrase.color, 1.0, 0.05)
+        picks = phrase.rank is not None or phrase.relation == "nearest"
         if phrase.places:
-            fit = fit * self._place_fit(fit, phrase.places)
-        if phrase.relation is not None:
+            fit = fit * (self._table_fit(phrase.places) if picks else self._place_fit(fit, phrase.places))
+        if phrase.relation == "nearest":
+            fit = fit * self._nearest_fit(fit, phrase.landmarks)
+        elif phrase.relation is not None:
             fit = fit * self._relation_fit(phrase)
+        if phrase.rank is not None:
+            fit = fit * self._rank_fit(fit, *phrase.rank)
         return fit
+
+    def _table_fit(self, places: tuple[str, ...]) -> np.ndarray:
+        """Each object against the parts of the real table the place words name (a boundary still fits)."""
+        verdicts = [[self.layout.on_table(i, p, places) for p in places] for i in range(len(self.layout))]
+        return np.array([0.2 if False in v else 0.7 if None in v else 1.0 for v in verdicts])
+
+    def _rank_fit(self, fit: np.ndarray, side: str, nth: int) -> np.ndarray:
+        """ "the second one from the left", "the middle one": counted among the things named so far."""
+        members = _comparable(fit)
+        out = np.zeros(len(fit))
+        if len(members):
+            out[members] = self.layout.counted(members, side, nth)
+        return out
+
+    def _nearest_fit(self, fit: np.ndarray, landmarks: tuple[Phrase, ...]) -> np.ndarray:
+        """Of the things named so far, the one nearest the landmark (each landmark the words could be)."""
+        named = self.read(landmarks[0]).named if landmarks else ()
+        fits = [np.zeros(len(fit))]
+        for y in named:
+            members = np.array([i for i in _comparable(fit) if i != y], dtype=int)
+            if len(members):
+                fits.append(np.zeros(len(fit)))
+                fits[-1][members] = self.layout.nearest(members, y)
+        return np.max(fits, axis=0)
 
     def _place_fit(self, fit: np.ndarray, places: tuple[str, ...]) -> np.ndarray:
         """Among the things named so far, the left one; a thing alone is checked against the table."""
@@ -284,3 +334,9 @@ class Reader:
         else:
             fits = [self.layout.direction(phrase.relation, y) for y in readings[0].named]
         return np.max(fits, axis=0) if fits else np.zeros(len(self.categories))
+
+
+def _comparable(fit: np.ndarray) -> np.ndarray:
+    """Indices of the objects a fit names: at least FITS and comparable to the best one."""
+    best = float(fit.max()) if len(fit) else 0.0
+    return np.flatnonzero(fit >= max(FITS, COMPARABLE * best)) if best >= FITS else np.array([], dtype=int)
