@@ -787,8 +787,14 @@ def test_the_cup_furthest_to_a_side_is_the_extreme_of_the_cups(words, meant):
 
 
 def test_the_middle_cup_is_halfway_along_the_line_the_cups_stand_on():
-    row = _table(("cup-1", "red", -0.3, 0.5), ("cup-2", "red", 0.2, 0.52), ("cup-3", "red", 0.3, 0.48))
-    _only_yes(row, "the middle cup", "cup-2")  # not the one nearest the cups' centre (x = 0.07)
+    row = _table(
+        ("cup-1", "red", -0.45, 0.5),
+        ("cup-2", "red", -0.35, 0.5),
+        ("cup-3", "red", -0.25, 0.45),
+        ("cup-4", "red", -0.2, 0.58),
+        ("cup-5", "red", 0.45, 0.5),
+    )
+    _only_yes(row, "the middle cup", "cup-3")  # the third of five, not cup-4 nearest the cups' centre
     column = _table(("cup-1", "red", 0.0, 0.3), ("cup-2", "red", 0.02, 0.55), ("cup-3", "red", -0.01, 0.85))
     _only_yes(column, "the middle cup", "cup-2")
     pair = _table(("cup-1", "red", -0.2, 0.5), ("cup-2", "red", 0.2, 0.5))
