@@ -231,6 +231,12 @@ def test_sessions_export_writes_one_line_per_dialogue(three_cups, tmp_path, monk
     assert set(records) == {f"{two}/0", f"{two}/1", one}
     assert records[f"{two}/0"].outcome.grasped == "cup-red" and records[f"{two}/0"].outcome.finished
     assert not records[one].outcome.finished and records[one].turns[0].user == "give me the cup"
+    # an --out in a folder that does not exist is one error line (a fresh tester got a traceback)
+    nowhere = str(tmp_path / "no" / "dialogues.jsonl")
+    code, _, stderr = run_main(
+        monkeypatch, capsys, "sessions", "export", "--out", nowhere, "--data-dir", str(tmp_path / "data")
+    )
+    assert code == 2 and stderr.startswith("error: --out") and "Traceback" not in stderr
 
 
 def test_a_bad_store_is_one_clear_error(tmp_path):

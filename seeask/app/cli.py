@@ -302,6 +302,8 @@ def sessions_export(
     from seeask.app.sessions import open_store
     from seeask.dialogue_log import write_jsonl
 
+    if out.is_dir() or not out.parent.is_dir():
+        raise SeeAskError(f"--out {out}: no such folder to write the dialogues in, or it is a folder")
     sessions = open_store(store, data_dir).all()
     n = write_jsonl(out, (d for s in sessions for d in s.dialogues()))
     console.print(f"wrote {n} dialogues of {len(sessions)} sessions to {out}")

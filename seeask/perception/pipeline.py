@@ -91,7 +91,10 @@ class Perceiver:
                 }
             )
         if not objects:
-            raise ImageError("the detector found no object in the image (try a lower --threshold)")
+            raise ImageError(
+                "the detector found no object in the image: try a closer, better-lit photo or a lower "
+                "detection threshold"
+            )
         image_info = {"width": img.width, "height": img.height}
         if isinstance(image, str | Path):
             image_info["path"] = str(Path(image).resolve())
