@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from test_cli import run_main
 
-from seeask.app.cli import main
 from seeask.errors import SeeAskError
 from seeask.sim import sweep
 from seeask.sim.sweep import grid_from_dict, load_grid, run_sweep, start_ray
@@ -36,17 +36,6 @@ def local_ray():
     assert start_ray(num_cpus=2)
     yield ray
     ray.shutdown()
-
-
-def run_main(monkeypatch, capsys, *args):
-    monkeypatch.setattr(sys, "argv", ["seeask", *args])
-    code = 0
-    try:
-        main()
-    except SystemExit as exc:
-        code = exc.code or 0
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def test_stopped_sweep_resumes_without_recomputing_and_matches_an_uninterrupted_run(local_ray, tmp_path):
