@@ -369,3 +369,33 @@ def test_an_unknown_scene_key_is_one_warning_line(tmp_path):
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1, done.stderr
     assert lines[0].startswith("warning: ") and "objects[0].colr (did you mean 'color'?)" in lines[0]
+
+
+def test_python_dash_m_seeask_and_version():
+    done = subprocess.run(
+        [sys.executable, "-m", "seeask", "--version"], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0 and done.stdout.startswith("seeask "), done.stderr
+    assert done.stdout.split()[1][0].isdigit()
+
+
+def test_ids_and_words_with_brackets_are_printed_as_typed(tmp_path):
+    """Rich reads [red] as markup; an object called cup[red] must still be shown as cup[red]."""
+    scene = {
+        "objects": [
+            {"id": "cup[red]", "label": "cup", "color": "red", "box": [10, 10, 50, 50]},
+            {"id": "cup[bold]", "label": "cup", "color": "blue", "box": [100, 10, 150, 50]},
+        ]
+    }
+    path = write(tmp_path, json.dumps(scene))
+    done = run_process("ground", path, "the [bold] cup")
+    assert done.returncode == 0, done.stderr
+    assert "cup[red]" in done.stdout and "cup[bold]" in done.stdout and "'the [bold] cup'" in done.stdout
+    chat = subprocess.run(
+        [sys.executable, "-m", "seeask.app.cli", "chat", path],
+        input="the cup\nthe red one\n",
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert "(grasped cup[red])" in chat.stdout, chat.stdout

@@ -36,6 +36,25 @@ app.add_typer(sim_app, name="sim")
 sessions_app = typer.Typer(no_args_is_help=True, help="The HTTP API's stored sessions.")
 app.add_typer(sessions_app, name="sessions")
 
+
+def _print_version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"seeask {version('seeask')}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_print_version, is_eager=True, help="Print the version and exit."),
+    ] = False,
+) -> None:
+    """SeeAsk: ground an ambiguous instruction, ask what is worth asking, grasp."""
+
+
 console = Console(width=max(Console().width, 130))  # benchmark tables stay readable in logs and CI
 err_console = Console(stderr=True)
 
@@ -117,7 +136,7 @@ def ground(
         return
     from seeask.app.show import belief_table
 
-    console.print(belief_table(loaded, probs, title=f"P(object | {text!r})"))
+    console.print(belief_table(loaded, probs, title=escape(f"P(object | {text!r})")))
 
 
 @app.command()
@@ -255,10 +274,10 @@ class _ChatSession:
             if action.kind == "grasp":
                 sure = action.args["confidence"] >= self.config.sure_belief  # else a try, shown in yellow
                 speaker = "[bold green]Robot:[/]" if sure else "[bold yellow]Robot:[/]"
-                console.print(f"{speaker} {escape(action.text)}  [dim](grasped {action.target})[/]")
+                console.print(f"{speaker} {escape(action.text)}  [dim](grasped {escape(action.target)})[/]")
                 console.print("[dim]Say another instruction, or quit.[/]")
                 return
-            pointed = f"  [dim](pointing at {action.target})[/]" if action.kind == "point" else ""
+            pointed = f"  [dim](pointing at {escape(action.target)})[/]" if action.kind == "point" else ""
             console.print(f"[bold cyan]Robot:[/] {escape(action.text)}{pointed}")
             while True:
                 reply = _read("You: ")
@@ -363,7 +382,7 @@ def sim_run(
     from seeask.sim.see_ask_grasp import run
 
     def say(who: str, text: str) -> None:
-        console.print(f"[bold]{who}:[/bold] {text}", highlight=False)
+        console.print(f"[bold]{who}:[/bold] {escape(text)}", highlight=False)
 
     try:
         result = run(seed, out, user, instruction, check_noise(noise), frames, say, _read)

@@ -14,6 +14,7 @@ from typing import Any
 
 from pydantic import ValidationError
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from seeask.config import AgentConfig
@@ -82,5 +83,5 @@ def print_report(total: int, found: list[Divergence], console: Console, as_json:
         table.add_column(col)
     for d in found:
         now = d.replayed["text"] if d.replayed else f"error: {d.error}"
-        table.add_row(d.dialogue, str(d.turn), d.user, d.logged["text"], now)
+        table.add_row(*(escape(cell) for cell in (d.dialogue, str(d.turn), d.user, d.logged["text"], now)))
     console.print(table)

@@ -32,7 +32,7 @@ def belief_table(scene: Scene, probs: dict[str, float], title: str = "belief") -
         color = obj.attributes.get("color")
         color_text = max(color, key=color.get) if isinstance(color, dict) else ""
         bar = "█" * round(p * BAR_WIDTH)
-        table.add_row(obj.id, obj.name, color_text, f"{p:.3f}", f"[green]{bar}[/]")
+        table.add_row(escape(obj.id), escape(obj.name), escape(color_text), f"{p:.3f}", f"[green]{bar}[/]")
     return table
 
 
