@@ -237,6 +237,12 @@ def test_sessions_export_writes_one_line_per_dialogue(three_cups, tmp_path, monk
         monkeypatch, capsys, "sessions", "export", "--out", nowhere, "--data-dir", str(tmp_path / "data")
     )
     assert code == 2 and stderr.startswith("error: --out") and "Traceback" not in stderr
+    # a mistyped --data-dir is an error, and does not leave a new empty store behind
+    typo = tmp_path / "dta"
+    code, _, stderr = run_main(
+        monkeypatch, capsys, "sessions", "export", "--out", str(out), "--data-dir", str(typo)
+    )
+    assert code == 2 and "no session store there" in stderr and not typo.exists()
 
 
 def test_a_bad_store_is_one_clear_error(tmp_path):

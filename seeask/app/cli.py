@@ -323,6 +323,12 @@ def sessions_export(
 
     if out.is_dir() or not out.parent.is_dir():
         raise SeeAskError(f"--out {out}: no such folder to write the dialogues in, or it is a folder")
+    if store == "sqlite":  # exporting reads a store: a mistyped folder must not become a new, empty one
+        from seeask.app.session_sqlite import FILENAME, default_data_dir
+
+        folder = data_dir if data_dir is not None else default_data_dir()
+        if not (folder / FILENAME).is_file():
+            raise SeeAskError(f"--data-dir {folder}: no session store there ({FILENAME} not found)")
     sessions = open_store(store, data_dir).all()
     n = write_jsonl(out, (d for s in sessions for d in s.dialogues()))
     console.print(f"wrote {n} dialogues of {len(sessions)} sessions to {out}")
