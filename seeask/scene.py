@@ -206,9 +206,9 @@ class Scene(BaseModel):
             scene = cls.model_validate(data)
         except ValidationError as exc:
             raise SceneError(f"{source}: {_describe_validation_error(exc)}") from None
-        unknown = _unknown_keys(data)
-        if unknown:
-            warnings.warn(f"{source}: kept but not used: {', '.join(unknown)}", SceneWarning, stacklevel=2)
+        unused = unused_keys_note(data, source)
+        if unused:
+            warnings.warn(unused, SceneWarning, stacklevel=2)
         return scene
 
     @classmethod
@@ -296,6 +296,13 @@ OBJECT_KEYS = frozenset(
     | {"mask_value", "visible_pixels"}
     | COMMENT_KEYS
 )
+
+
+def unused_keys_note(data: dict[str, Any], source: str = "scene") -> str | None:
+    """The SceneWarning's text for a scene dict with keys nothing reads (the HTTP API returns it too,
+    since a client never sees a Python warning), or None."""
+    unknown = _unknown_keys(data)
+    return f"{source}: kept but not used: {', '.join(unknown)}" if unknown else None
 
 
 def _unknown_keys(data: dict[str, Any]) -> list[str]:

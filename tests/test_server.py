@@ -17,6 +17,7 @@ from truthful_user import TruthfulUser
 
 import seeask
 from seeask.app.sessions import SessionStore
+from seeask.errors import SceneWarning
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -74,6 +75,11 @@ def test_a_scene_json_and_a_generated_world(client):
     scene["image"] = {"width": 640, "height": 480, "path": "/etc/passwd"}
     session = new_session(client, scene=scene)
     assert session["image"]["url"] is None  # the path in the request was dropped, never read
+    assert session["warnings"] == []
+    scene["objects"][0]["lable"] = "mug"  # a client never sees a Python warning: the response says it
+    with pytest.warns(SceneWarning):  # the server's own log gets the warning as well
+        warned = new_session(client, scene=scene)
+    assert warned["warnings"] == ["scene: kept but not used: objects[0].lable (did you mean 'label'?)"]
     generated = new_session(client, seed=3)
     assert generated["source"] == "generated world 3"
     image = client.get(generated["image"]["url"])

@@ -54,7 +54,7 @@ from seeask.app.sessions import (
 from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
 from seeask.errors import ModelNotFoundError, SeeAskError
 from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
-from seeask.scene import Scene
+from seeask.scene import Scene, unused_keys_note
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 STATIC = Path(__file__).resolve().parent / "static"
@@ -135,6 +135,9 @@ class ObjectOut(BaseModel):
 class SessionOut(BaseModel):
     session_id: str
     source: str
+    warnings: list[str] = Field(
+        default_factory=list, description="what in the request was kept but not used (e.g. a misspelt key)"
+    )
     image: dict[str, Any] | None
     objects: list[ObjectOut]
     detections: list[Detection2D]
@@ -256,7 +259,7 @@ def create_app(
         given = [k for k in ("example", "scene", "seed") if getattr(body, k) is not None]
         if len(given) > 1:
             raise SeeAskError(f"give one of example, scene or seed, not {' and '.join(given)}")
-        image = None
+        image, notes = None, []
         if body.example is not None:
             if body.example not in _example_names():
                 raise SeeAskError(
@@ -268,12 +271,16 @@ def create_app(
             if isinstance(data.get("image"), dict):
                 data["image"] = {k: v for k, v in data["image"].items() if k != "path"}  # never a server path
             scene, source = Scene.from_dict(data, source="scene"), "uploaded scene"
+            if unused := unused_keys_note(data, source="scene"):
+                notes.append(unused)
         else:
             scene, image, source = _generated(body.seed)
         if len(scene) > MAX_OBJECTS:
             raise SeeAskError(f"a scene may have at most {MAX_OBJECTS} objects, this one has {len(scene)}")
         session = app.state.store.create(scene, image, source)
-        return _session_out(session)
+        out = _session_out(session)
+        out.warnings.extend(notes)
+        return out
 
     @app.post("/api/sessions/photo", response_model=SessionOut, status_code=201)
     async def create_photo_session(
