@@ -196,6 +196,22 @@ def test_a_photo_without_weights_is_a_clear_503(client, monkeypatch):
     assert oversized.status_code == 413 and "the image is over the limit" in oversized.json()["error"]
 
 
+def test_a_photo_sent_as_a_raw_body_is_told_how_to_upload_it(client):
+    raw = client.post("/api/sessions/photo", content=b"\xff\xd8\xff", headers={"content-type": "image/jpeg"})
+    assert raw.status_code == 422
+    assert "multipart/form-data upload in the field 'image'" in raw.json()["error"]
+    assert "'image/jpeg' body" in raw.json()["error"]
+
+
+def test_openapi_names_the_errors_each_route_answers_with(client):
+    paths = client.get("/openapi.json").json()["paths"]
+    photo = paths["/api/sessions/photo"]["post"]["responses"]
+    assert {"201", "400", "413", "415", "429", "503"} <= set(photo)
+    assert photo["415"]["content"]["application/json"]["schema"] == {"$ref": "#/components/schemas/ErrorOut"}
+    assert {"400", "404", "409"} <= set(paths["/api/sessions/{session_id}/answer"]["post"]["responses"])
+    assert "404" in paths["/api/sessions/{session_id}"]["get"]["responses"]
+
+
 def test_idle_sessions_expire_and_the_number_is_bounded():
     store = SessionStore(ttl_s=1.0, max_sessions=2)
     with live_server(store) as url, httpx.Client(base_url=url, timeout=60) as c:

@@ -132,6 +132,27 @@ class ObjectOut(BaseModel):
     color: str | None
 
 
+class ErrorOut(BaseModel):
+    error: str
+
+
+ERROR_MEANINGS = {
+    400: "bad input (a scene, text or option that is wrong, named in the message)",
+    404: "no such session (it may have expired)",
+    409: "the turn lost too many races with other requests on this session",
+    413: "the body or the image is too large",
+    415: "an image format that is not accepted",
+    422: "a malformed request body, or an Idempotency-Key reused for another request",
+    429: "too many live sessions",
+    503: "perception weights missing, or the server busy (then with Retry-After)",
+}
+
+
+def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
+    """OpenAPI entries for the errors a route can answer with, all in the one {"error": ...} shape."""
+    return {code: {"model": ErrorOut, "description": ERROR_MEANINGS[code]} for code in (*codes, 422)}
+
+
 class SessionOut(BaseModel):
     session_id: str
     source: str
@@ -204,7 +225,8 @@ def create_app(
             body = await request.body()
         except RuntimeError:  # a multipart form was parsed from the stream, which cannot be read again
             body = b""
-        return _error(422, _request_problem(request.headers.get("content-type"), body, exc))
+        problem = _request_problem(request.headers.get("content-type"), body, exc, request.url.path)
+        return _error(422, problem)
 
     @app.exception_handler(SeeAskError)
     async def _seeask_error(_, exc: SeeAskError):
@@ -251,7 +273,7 @@ def create_app(
     def examples() -> ExamplesOut:
         return ExamplesOut(examples=_example_names())
 
-    @app.post("/api/sessions", response_model=SessionOut, status_code=201)
+    @app.post("/api/sessions", response_model=SessionOut, status_code=201, responses=_errors(400, 429, 503))
     async def create_session(body: CreateSession) -> SessionOut:
         return await dialogue_pool.run(_create_session, body)
 
@@ -282,7 +304,12 @@ def create_app(
         out.warnings.extend(notes)
         return out
 
-    @app.post("/api/sessions/photo", response_model=SessionOut, status_code=201)
+    @app.post(
+        "/api/sessions/photo",
+        response_model=SessionOut,
+        status_code=201,
+        responses=_errors(400, 413, 415, 429, 503),
+    )
     async def create_photo_session(
         image: Annotated[UploadFile, File(description="a JPEG, PNG or WebP photo, at most 20 MB and 40 MP")],
     ) -> SessionOut:
@@ -307,18 +334,20 @@ def create_app(
         # the stored scene is the perception result (labels, scores, colours): any worker rebuilds it
         return _session_out(app.state.store.create(perception.scene, buffer.getvalue(), source))
 
-    @app.get("/api/sessions/{session_id}", response_model=SessionOut)
+    @app.get("/api/sessions/{session_id}", response_model=SessionOut, responses=_errors(404))
     def get_session(session_id: str) -> SessionOut:
         return _session_out(app.state.store.get(session_id))
 
-    @app.get("/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}})
+    @app.get(
+        "/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}, **_errors(404)}
+    )
     def get_image(session_id: str):
         image = app.state.store.image(session_id)
         if image is None:
             return _error(404, "this session's scene has no image")
         return Response(image, media_type="image/png")
 
-    @app.get("/api/sessions/{session_id}/transcript", response_model=TranscriptOut)
+    @app.get("/api/sessions/{session_id}/transcript", response_model=TranscriptOut, responses=_errors(404))
     def get_transcript(session_id: str) -> TranscriptOut:
         data = app.state.store.transcript(session_id)
         return TranscriptOut(
@@ -330,18 +359,22 @@ def create_app(
             dialogues=[d.model_dump(mode="json", by_alias=True) for d in data.dialogues()],
         )
 
-    @app.delete("/api/sessions/{session_id}", status_code=204)
+    @app.delete("/api/sessions/{session_id}", status_code=204, responses=_errors(404))
     def delete_session(session_id: str) -> Response:
         app.state.store.delete(session_id)
         return Response(status_code=204)
 
-    @app.post("/api/sessions/{session_id}/instruct", response_model=StepOut)
+    @app.post(
+        "/api/sessions/{session_id}/instruct", response_model=StepOut, responses=_errors(400, 404, 409, 503)
+    )
     async def instruct(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
         store = app.state.store
         step = await dialogue_pool.run(store.step, session_id, "instruct", body.text, idempotency_key)
         return _step_out(step)
 
-    @app.post("/api/sessions/{session_id}/answer", response_model=StepOut)
+    @app.post(
+        "/api/sessions/{session_id}/answer", response_model=StepOut, responses=_errors(400, 404, 409, 503)
+    )
     async def answer(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
         store = app.state.store
         step = await dialogue_pool.run(store.step, session_id, "answer", body.text, idempotency_key)
@@ -351,10 +384,16 @@ def create_app(
     return app
 
 
-def _request_problem(content_type: str | None, body: bytes, exc: RequestValidationError) -> str:
+def _request_problem(
+    content_type: str | None, body: bytes, exc: RequestValidationError, path: str = ""
+) -> str:
     """What is wrong with a request body, in words that name it (not pydantic's or FastAPI's jargon)."""
     first = exc.errors()[0]
     kind, loc = first["type"], [p for p in first["loc"] if p != "body"]
+    if path.endswith("/photo") and not (content_type or "").startswith("multipart/form-data"):
+        sent = f"a {content_type!r} body" if content_type else "a body without a content type"
+        how = "send the photo as a multipart/form-data upload in the field 'image' (curl -F image=@photo.jpg)"
+        return f"{how}, not {sent}"
     if body and not content_type:
         return "the request has no content type: send the JSON body with 'content-type: application/json'"
     if body and "json" not in content_type.lower() and not content_type.startswith("multipart/"):
