@@ -138,7 +138,7 @@ def test_two_servers_on_one_store_share_sessions_and_serialise_answers(tmp_path)
 
 def test_demo_with_two_workers_serves_one_session_from_either(tmp_path):
     with (
-        demo_server(tmp_path, workers=2) as (url, _),
+        demo_server(tmp_path, workers=2) as (url, supervisor),
         httpx.Client(base_url=url, limits=FRESH, timeout=120) as c,
     ):
         expected = reference("the one on the left", "yes")
@@ -156,6 +156,22 @@ def test_demo_with_two_workers_serves_one_session_from_either(tmp_path):
         assert crossed is not None, "thirty sessions were all created and answered by one worker"
         done = c.post(f"/api/sessions/{crossed}/answer", json={"text": "yes"}).json()
         assert done["finished"] and done["action"] == expected[2]
+        # the supervisor killed outright (no cleanup runs) takes its workers with it: no orphans
+        workers = {int(created.headers["x-seeask-worker"]), int(answered.headers["x-seeask-worker"])}
+        os.kill(supervisor.pid, signal.SIGKILL)
+        supervisor.wait(timeout=30)
+        deadline = time.monotonic() + 30
+        while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not any(_alive(pid) for pid in workers), f"workers {workers} outlived their supervisor"
+
+
+def _alive(pid: int) -> bool:
+    """Running, and not merely a zombie waiting for whoever adopted it to reap it."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(") ")[1][0] != "Z"
+    except (FileNotFoundError, IndexError):
+        return False
 
 
 def _dialogues_worth_interrupting(count: int) -> list:

@@ -7,7 +7,10 @@ process id in ``X-SeeAsk-Worker``, so an operator (and the tests) can see which 
 
 from __future__ import annotations
 
+import ctypes
 import os
+import signal
+import sys
 from pathlib import Path
 
 from fastapi import FastAPI, Request
@@ -21,10 +24,14 @@ from seeask.errors import SeeAskError
 HEALTHCHECK_S = 120
 STORE_ENV = "SEEASK_STORE"
 DATA_DIR_ENV = "SEEASK_DATA_DIR"
+SUPERVISOR_ENV = "SEEASK_SUPERVISOR_PID"
 WORKER_HEADER = "X-SeeAsk-Worker"
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 def app_from_environment() -> FastAPI:
+    if os.environ.get(SUPERVISOR_ENV):
+        _die_with_supervisor(int(os.environ[SUPERVISOR_ENV]))
     data_dir = os.environ.get(DATA_DIR_ENV)
     app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), Path(data_dir) if data_dir else None))
     pid = str(os.getpid())
@@ -38,6 +45,16 @@ def app_from_environment() -> FastAPI:
     return app
 
 
+def _die_with_supervisor(supervisor_pid: int) -> None:
+    """A worker ends when its supervisor is killed outright: SIGKILL runs no cleanup, and uvicorn's
+    workers would otherwise go on serving the port as orphans. Linux's parent-death signal does it."""
+    if not sys.platform.startswith("linux"):
+        return
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() != supervisor_pid:  # it died before the signal was armed
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
 def serve(host: str, port: int, workers: int, store: str, data_dir: Path | None) -> None:
     """Run the app on ``workers`` processes sharing ``store`` (checked here first, for a clear error)."""
     import uvicorn
@@ -48,6 +65,8 @@ def serve(host: str, port: int, workers: int, store: str, data_dir: Path | None)
         raise SeeAskError("several workers cannot share the memory store: use --store sqlite or redis://...")
     open_store(store, data_dir)
     os.environ[STORE_ENV] = store
+    if workers > 1:
+        os.environ[SUPERVISOR_ENV] = str(os.getpid())
     if data_dir is not None:
         os.environ[DATA_DIR_ENV] = str(Path(data_dir).resolve())
     uvicorn.run(
