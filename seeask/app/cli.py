@@ -141,7 +141,7 @@ def ground(
 
 @app.command()
 def perceive(
-    image: Annotated[Path, typer.Argument(help="The photo.")],
+    image: Annotated[Path, typer.Argument(metavar="IMAGE", help="The photo.")],
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write the scene JSON here.")] = None,
     instruction: Annotated[
         str | None, typer.Option(help="Add this instruction's nouns to the queries.")
@@ -178,7 +178,9 @@ def perceive(
 
 @app.command()
 def chat(
-    scene: Annotated[Path | None, typer.Argument(help="Scene JSON file (or use --image).")] = None,
+    scene: Annotated[
+        Path | None, typer.Argument(metavar="SCENE", help="Scene JSON file (or use --image).")
+    ] = None,
     image: Annotated[
         Path | None, typer.Option(help="Perceive this photo instead of reading a scene.")
     ] = None,
@@ -336,7 +338,9 @@ def sessions_export(
 
 @app.command()
 def replay(
-    log: Annotated[Path, typer.Argument(help="A JSONL dialogue log (sessions export, bench --log).")],
+    log: Annotated[
+        Path, typer.Argument(metavar="LOG", help="A JSONL dialogue log (sessions export, bench --log).")
+    ],
     config: Annotated[
         str | None, typer.Option(help="AgentConfig fields to change, as JSON or a JSON file.")
     ] = None,
