@@ -34,6 +34,7 @@ from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
+from seeask.probability import percent
 from seeask.scene import Scene
 from seeask.vocabulary import REGIONS
 
@@ -239,8 +240,7 @@ class Agent:
             return f"Grasping {expression}."
         spent = self.config.interaction and 0 < self.config.max_questions <= len(self._asked)
         why = "I've used up my questions and " if spent else ""
-        # the percentage is floored, so an unsure grasp never rounds up to look sure
-        return f"{why}I'm not sure; I'll try {expression} ({int(confidence * 100)}%)."
+        return f"{why}I'm not sure; I'll try {expression} ({percent(confidence)})."
 
     def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
         """Likelihood vectors of the response and the description (``described``, parsed); AnswerError

@@ -24,3 +24,10 @@ def normalize(weights: np.ndarray, floor: float = FLOOR) -> np.ndarray:
     p = w / total if total > 0 else np.full(len(w), 1.0 / len(w))
     p = np.maximum(p, floor)
     return p / p.sum()
+
+
+def percent(p: float) -> str:
+    """A probability as a person reads it: whole percent, floored, so an unsure belief never rounds up
+    to look surer than it is (0.996 is "99%", 0.495 "49%"); a little above zero is "<1%"."""
+    whole = int(np.floor(p * 100 + 1e-9))
+    return "<1%" if whole == 0 and p > 0 else f"{whole}%"

@@ -43,3 +43,15 @@ def test_a_wrong_no_is_recoverable():
     for _ in range(3):  # the user then describes the target three times
         b = update(b, description_likelihood(np.array([1.0, 0.0]), user_error=0.05))
     assert b[0] > 0.9
+
+
+@given(st.floats(min_value=0.0, max_value=1.0, allow_nan=False))
+def test_a_shown_percentage_never_looks_surer_than_the_belief(p):
+    from seeask.probability import percent
+
+    shown = percent(p)
+    if shown == "<1%":
+        assert 0 < p < 0.01
+    else:
+        assert int(shown.removesuffix("%")) <= p * 100 + 1e-6 < int(shown.removesuffix("%")) + 1
+    assert percent(0.495) == "49%" and percent(0.996) == "99%" and percent(1.0) == "100%"

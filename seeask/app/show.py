@@ -7,6 +7,7 @@ from collections import Counter
 from rich.markup import escape
 from rich.table import Table
 
+from seeask.probability import percent
 from seeask.scene import Scene
 
 BAR_WIDTH = 24
@@ -52,9 +53,9 @@ def belief_chart(scene: Scene, probs: dict[str, float], top: int = CHART_TOP) ->
         color = obj.attributes.get("color")
         what = f"{max(color, key=color.get)} {obj.name}" if isinstance(color, dict) else obj.name
         bar = f"[green]{'█' * filled}[/][dim]{'░' * (BAR_WIDTH - filled)}[/]"
-        chart.add_row(escape(obj.id), escape(what), bar, f"{p:.0%}")
+        chart.add_row(escape(obj.id), escape(what), bar, percent(p))
     rest = ranked[len(shown) :]
     if rest:
         others = sum(probs[obj.id] for obj in rest)
-        chart.add_row("", f"[dim]{len(rest)} more[/]", "", f"[dim]{others:.0%}[/]")
+        chart.add_row("", f"[dim]{len(rest)} more[/]", "", f"[dim]{percent(others)}[/]")
     return chart
