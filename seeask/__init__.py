@@ -22,6 +22,16 @@ from seeask.scene import Scene, SceneObject
 
 __version__ = "0.1.0"
 
+
+def perceive(image, instruction: str | None = None, **options) -> Scene:
+    """The Scene of a photo (``seeask.perception.pipeline.perceive``): OWLv2 + CLIP when their weights are
+    there, else the packaged COCO detector and colours from pixels. Imported on first use, since the
+    vision models' libraries take seconds to load and the language-only API never needs them."""
+    from seeask.perception.pipeline import perceive as perceive_photo
+
+    return perceive_photo(image, instruction, **options)
+
+
 __all__ = [
     "Action",
     "Agent",
@@ -39,4 +49,5 @@ __all__ = [
     "SeeAskError",
     "ground",
     "parse_answer",
+    "perceive",
 ]

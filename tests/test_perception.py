@@ -117,6 +117,20 @@ def test_missing_weights_are_one_clear_error(photo):
         clip.encode_texts(["a cup"])
 
 
+def test_the_documented_entry_point_and_its_option_checks(photo, monkeypatch):
+    """docs/perception.md calls seeask.perceive(image, ...); nonsense options are named, not run."""
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")  # however the machine's network is
+    coffee = pytest.importorskip("skimage.data").coffee()
+    scene = seeask.perceive(coffee)  # no weights here: the packaged detector
+    assert "cup" in {obj.name for obj in scene.objects}
+    with pytest.raises(seeask.SeeAskError, match=r"--threshold 1\.5: a detection score threshold"):
+        seeask.perceive(photo, threshold=1.5)
+    with pytest.raises(seeask.SeeAskError, match="--threshold -1"):
+        seeask.perceive(photo, threshold=-1)
+    with pytest.raises(seeask.SeeAskError, match="--device 'tpu'"):
+        seeask.perceive(photo, device="tpu")
+
+
 def test_unreadable_images_are_image_errors(tmp_path):
     bad = tmp_path / "not-an-image.jpg"
     bad.write_text("hello")

@@ -18,7 +18,7 @@ CHART_FLOOR = 0.01  # objects less likely than this are left to the summary line
 def scene_summary(scene: Scene) -> str:
     counts = Counter(obj.name for obj in scene.objects)
     kinds = ", ".join(f"{name} x{k}" if k > 1 else name for name, k in counts.most_common())
-    return f"[bold]Scene:[/] {len(scene)} objects ({kinds})"
+    return f"[bold]Scene:[/] {len(scene)} object{'s' if len(scene) != 1 else ''} ({kinds})"
 
 
 def belief_table(scene: Scene, probs: dict[str, float], title: str = "belief") -> Table:

@@ -16,13 +16,14 @@ on the table plane (fitted to the depth pixels outside the boxes), and relations
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from PIL import Image
 
-from seeask.errors import ImageError, InstructionError
+from seeask.errors import ImageError, InstructionError, SeeAskError
 from seeask.language.expression import parse_expression, walk
 from seeask.perception.clip_scorer import ClipScorer
 from seeask.perception.images import load_image
@@ -67,6 +68,12 @@ class Perceiver:
         threshold: float | None = None,
         vocabulary: list[str] | None = None,
     ):
+        if threshold is not None and not 0.0 <= threshold < 1.0:
+            raise SeeAskError(
+                f"--threshold {threshold}: a detection score threshold is at least 0 and below 1"
+            )
+        if not re.fullmatch(r"auto|cpu|mps|cuda(:\d+)?", device):
+            raise SeeAskError(f"--device {device!r}: use cpu, cuda, cuda:N, mps or auto")
         self.tier = choose_tier(detector, clip, device, threshold)
         self.detector = self.tier.detector
         self.clip = self.tier.clip
