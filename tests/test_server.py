@@ -272,6 +272,37 @@ def test_openapi_with_schemathesis(server):
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
+def test_a_table_chosen_while_the_first_still_loads_is_the_one_kept(server):
+    """The page's first table is slow to come; the user picks another meanwhile (or uploads a photo).
+    The late reply must not replace the table the user chose, nor greet twice."""
+    from playwright.sync_api import sync_playwright
+
+    held = []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox"]
+        )
+        page = browser.new_page()
+        page.route(
+            "**/api/sessions",
+            lambda route: held.append(route) if not held else route.continue_(),
+        )
+        page.goto(f"{server}/?scene=three_cups")
+        page.wait_for_function("document.getElementById('scene-picker').options.length > 2")
+        while not held:
+            page.wait_for_timeout(50)
+        page.select_option("#scene-picker", "mugs_and_bowls")
+        page.click("#new-scene")
+        page.wait_for_function("document.getElementById('status').textContent.includes('mugs_and_bowls')")
+        held[0].continue_()  # the first table's reply arrives last
+        page.wait_for_timeout(1500)
+        status = page.text_content("#status")
+        greetings = page.eval_on_selector_all("#log .robot", "els => els.length")
+        browser.close()
+    assert "mugs_and_bowls" in status and greetings == 1
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
 def test_the_page_in_headless_chromium(server, tmp_path):
     from playwright.sync_api import sync_playwright
 
