@@ -174,6 +174,9 @@ def run_process(*args: str) -> subprocess.CompletedProcess:
         (("demo", "--port", "99999"), "Invalid value for '--port'"),
         (("chat", THREE_CUPS, "--max-questions", "-1"), "Invalid value for '--max-questions'"),
         (("bench", "nonsense"), "No such command 'nonsense'"),
+        (("sim", "run", "--seed", "-1"), "Invalid value for '--seed'"),
+        (("sim", "render", "--seed", "-1"), "Invalid value for '--seed'"),
+        (("sim", "run", "--frames", "-5"), "Invalid value for '--frames'"),
     ],
 )
 def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):
@@ -183,6 +186,15 @@ def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):
     assert "Traceback" not in output, output
     assert names in output, output
     assert "Usage:" in output, output
+
+
+@pytest.mark.parametrize("command", ["run", "render"])
+def test_a_sim_out_that_is_a_file_is_one_error_line(tmp_path, command):
+    taken = tmp_path / "result"
+    taken.write_text("keep me")
+    done = run_process("sim", command, "--out", str(taken))  # refused before any world is built
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "is a file, not a folder" in done.stderr and taken.read_text() == "keep me"
 
 
 def test_a_demo_on_a_port_in_use_is_one_error_line():

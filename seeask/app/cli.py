@@ -354,9 +354,17 @@ def replay(
     print_report(total, found, console, as_json)
 
 
+SeedOpt = Annotated[int, typer.Option(min=0, max=2**32 - 1, help="World seed.")]
+
+
+def _check_out_folder(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise SeeAskError(f"--out {out}: is a file, not a folder to write into")
+
+
 @sim_app.command("render")
 def sim_render(
-    seed: Annotated[int, typer.Option(help="World seed.")] = 0,
+    seed: SeedOpt = 0,
     out: Annotated[Path, typer.Option(help="Folder for the image, the masks and the scene JSON.")] = Path(
         "renders"
     ),
@@ -367,6 +375,7 @@ def sim_render(
     from seeask.sim.render import write_rendering
     from seeask.sim.world import generate_world
 
+    _check_out_folder(out)
     start = time.perf_counter()
     paths = write_rendering(generate_world(seed), out)
     for path in paths:
@@ -376,13 +385,16 @@ def sim_render(
 
 @sim_app.command("run")
 def sim_run(
-    seed: Annotated[int, typer.Option(help="World seed.")] = 0,
+    seed: SeedOpt = 0,
     user: Annotated[
         str, typer.Option(help="'terminal' (you answer) or 'scripted' (a simulated user).")
     ] = "terminal",
     instruction: Annotated[str | None, typer.Option(help="The first words (default: the user's).")] = None,
     noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
-    frames: Annotated[int, typer.Option(help="Animation frames of the arm (10 a simulated second).")] = 60,
+    frames: Annotated[
+        int,
+        typer.Option(min=1, help="At most this many animation frames of the arm (10 a simulated second)."),
+    ] = 60,
     out: Annotated[
         Path, typer.Option(help="Folder for the camera image, frames, GIF and result.json.")
     ] = Path("sim-run"),
@@ -394,6 +406,7 @@ def sim_run(
     def say(who: str, text: str) -> None:
         console.print(f"[bold]{who}:[/bold] {escape(text)}", highlight=False)
 
+    _check_out_folder(out)
     try:
         result = run(seed, out, user, instruction, check_noise(noise), frames, say, _read)
     except (_EndChat, _Restart):
