@@ -31,6 +31,11 @@ def test_a_seed_session_executes_its_grasp_and_serves_the_frames(client):
     assert first.status_code == 200 and first.headers["content-type"] == "image/png"
     assert first.content[:8] == b"\x89PNG\r\n\x1a\n"
     assert client.get(f"/api/sessions/{sid}/frames/{len(grasp['frames'])}").status_code == 404
+    assert grasp["execution"] == 0 and grasp["frames"][0].endswith("?execution=0")
+    kept = client.get(f"/api/sessions/{sid}/transcript").json()["executions"]
+    assert [(e["target"], e["reason"], e["simulated"], e["after_turn"]) for e in kept] == [
+        ("mug-1", "lifted", True, 1)
+    ]
     wrong = client.post(f"/api/sessions/{sid}/execute", json={"target": "mug-7"})
     assert wrong.status_code == 400 and "mug-7" in wrong.json()["error"]
 
@@ -43,6 +48,26 @@ def test_a_robot_reports_its_real_grasp_and_a_contradiction_is_refused(client):
     told = client.post(f"/api/sessions/{sid}/execute", json={"target": "cup-red", "report": report})
     assert told.status_code == 200
     assert told.json() == {**told.json(), **report, "simulated": False, "frames": [], "target": "cup-red"}
-    lie = {**report, "success": True}
-    refused = client.post(f"/api/sessions/{sid}/execute", json={"target": "cup-red", "report": lie})
-    assert refused.status_code == 400 and "contradicts" in refused.json()["error"]
+    assert told.json()["execution"] == 0
+    lies = [
+        ({**report, "success": True}, "contradicts"),
+        (
+            {**report, "success": True, "reason": "lifted", "lifted_m": 0.1},
+            "a success holds the target 'cup-red'",
+        ),
+        ({**report, "success": True, "reason": "lifted", "picked_id": "cup-red"}, "at least 0.05 m up"),
+        ({**report, "picked_id": "ghost"}, "'ghost' is not an object of this scene"),
+        ({**report, "picked_id": "cup-red"}, "another object than the target"),
+        ({**report, "disturbed_ids": ["cup-blue", "nope"]}, "'nope' is not an object"),
+    ]
+    for lie, message in lies:
+        refused = client.post(f"/api/sessions/{sid}/execute", json={"target": "cup-red", "report": lie})
+        assert refused.status_code == 400 and message in refused.json()["error"], (lie, refused.text)
+    honest = {"success": True, "lifted_m": 0.1, "picked_id": "cup-red", "reason": "lifted"}
+    kept = client.post(f"/api/sessions/{sid}/execute", json={"target": "cup-red", "report": honest})
+    assert kept.status_code == 200 and kept.json()["execution"] == 1
+    executions = client.get(f"/api/sessions/{sid}/transcript").json()["executions"]
+    assert [(e["picked_id"], e["success"], e["simulated"]) for e in executions] == [
+        ("cup-blue", False, False),
+        ("cup-red", True, False),
+    ]

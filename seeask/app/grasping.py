@@ -1,12 +1,14 @@
 """The HTTP routes that close the loop: execute the chosen grasp, or hear a robot report its own.
 
-    POST /api/sessions/{id}/execute          {} | {"target": "mug-2"} | {"report": {GraspResult fields}}
-    GET  /api/sessions/{id}/frames/{k}       frame k of the last simulated grasp (PNG)
+    POST /api/sessions/{id}/execute                {} | {"target": "mug-2"} | {"report": {GraspResult fields}}
+    GET  /api/sessions/{id}/frames/{k}?execution=n frame k of the session's execution n (PNG)
 
 With no report, a session made from a seed (a simulated table) runs the simulated Panda on its world and
 returns the GraspResult with the URLs of the arm's frames. A robot stack that grasped for real sends what
-happened as ``report`` instead; the session keeps it either way, so the dialogue and its outcome stay
-together. The target is the session's last grasp unless the body names one.
+happened as ``report`` instead, checked against the scene (a success holds the target 5 cm up; the ids it
+names are the scene's). The session keeps every outcome (``executions`` in its transcript), so the
+dialogue and what the arm did stay together. The target is the session's last grasp unless the body names
+one.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from fastapi import FastAPI
 from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
 
+from seeask.app.api_errors import errors
 from seeask.errors import SeeAskError
 from seeask.robot.executor import REASONS, GraspResult
 
@@ -48,6 +51,7 @@ class ExecuteIn(BaseModel):
 
 
 class GraspOut(BaseModel):
+    execution: int = Field(description="this outcome's index in the session's executions")
     target: str
     success: bool
     lifted_m: float
@@ -60,33 +64,43 @@ class GraspOut(BaseModel):
 
 
 class GraspFrames:
-    """The last simulated grasp's frames per session, in this process's memory and bounded in number.
+    """The frames of each session's last few simulated grasps, in this process's memory, bounded.
 
     Frames are a picture of what happened, not dialogue state: they are not written to the session store,
     so they are served by the worker that ran the grasp and are lost with it (the result itself is in the
-    reply); executing again redraws them."""
+    store); executing again redraws them. Each execution's frames have their own URLs, so a client
+    playing one grasp never gets another's frames."""
+
+    PER_SESSION = 3
 
     def __init__(self, max_sessions: int):
         self.max_sessions = max_sessions
-        self._frames: OrderedDict[str, list[bytes]] = OrderedDict()
+        self._frames: OrderedDict[str, dict[int, list[bytes]]] = OrderedDict()
         self._lock = threading.Lock()
 
-    def put(self, session_id: str, frames: list[bytes]) -> None:
+    def put(self, session_id: str, execution: int, frames: list[bytes]) -> None:
         with self._lock:
-            self._frames[session_id] = frames
+            kept = self._frames.setdefault(session_id, {})
+            kept[execution] = frames
+            for old in sorted(kept)[: -self.PER_SESSION]:
+                del kept[old]
             self._frames.move_to_end(session_id)
             while len(self._frames) > self.max_sessions:
                 self._frames.popitem(last=False)
 
-    def get(self, session_id: str) -> list[bytes]:
+    def get(self, session_id: str, execution: int | None) -> tuple[int | None, list[bytes] | None]:
+        """The frames of ``execution`` (default: the latest kept), with its index."""
         with self._lock:
-            return self._frames.get(session_id, [])
+            kept = self._frames.get(session_id, {})
+            if execution is None:
+                execution = max(kept, default=None)
+            return execution, kept.get(execution)
 
 
 def add_grasp_routes(app: FastAPI) -> None:
     frames_kept = GraspFrames(app.state.store.max_sessions)
 
-    @app.post("/api/sessions/{session_id}/execute", response_model=GraspOut)
+    @app.post("/api/sessions/{session_id}/execute", response_model=GraspOut, responses=errors(400, 404, 503))
     async def execute(session_id: str, body: ExecuteIn | None = None) -> GraspOut:
         # a simulated grasp is seconds of physics: it queues with perception, never with the dialogue
         return await app.state.perception_pool.run(_execute, session_id, body or ExecuteIn())
@@ -98,31 +112,55 @@ def add_grasp_routes(app: FastAPI) -> None:
         if target not in scene.ids:
             raise SeeAskError(f"no object {target!r} in this session's scene to grasp")
         if body.report is not None:
-            try:
-                result = GraspResult(**body.report.model_dump())
-            except ValueError as exc:
-                raise SeeAskError(f"report: {exc}") from None
-            frames: list[bytes] = []
+            result, frames = _checked_report(body.report, target, scene.ids), []
         else:
             result, frames = _simulate(scene, target)
-        frames_kept.put(session_id, frames)
+        simulated = body.report is None
         out = result.to_dict()
+        n = app.state.store.record_execution(session_id, {"target": target, "simulated": simulated, **out})
+        frames_kept.put(session_id, n, frames)
         out.pop("success")
         return GraspOut(
+            execution=n,
             target=target,
             success=result.success,
-            simulated=body.report is None,
-            frames=[f"/api/sessions/{session_id}/frames/{k}" for k in range(len(frames))],
+            simulated=simulated,
+            frames=[f"/api/sessions/{session_id}/frames/{k}?execution={n}" for k in range(len(frames))],
             **out,
         )
 
-    @app.get("/api/sessions/{session_id}/frames/{k}", responses={200: {"content": {"image/png": {}}}})
-    def frame(session_id: str, k: int):
+    @app.get(
+        "/api/sessions/{session_id}/frames/{k}",
+        responses={200: {"content": {"image/png": {}}}, **errors(404)},
+    )
+    def frame(session_id: str, k: int, execution: int | None = None):
         app.state.store.get(session_id)  # 404 for a session that is gone
-        frames = frames_kept.get(session_id)
+        execution, frames = frames_kept.get(session_id, execution)
+        if frames is None:
+            message = "no frames of that execution here (a report has none; old ones are dropped)"
+            return JSONResponse({"error": message}, status_code=404)
         if not 0 <= k < len(frames):
-            return JSONResponse({"error": f"no frame {k}: the last grasp has {len(frames)}"}, status_code=404)
+            message = f"no frame {k}: execution {execution} has {len(frames)}"
+            return JSONResponse({"error": message}, status_code=404)
         return Response(frames[k], media_type="image/png")
+
+
+def _checked_report(report: GraspReport, target: str, ids: list[str]) -> GraspResult:
+    """A robot's report as a GraspResult, refused when it contradicts itself or names what is not there."""
+    try:
+        result = GraspResult(**report.model_dump())
+    except ValueError as exc:
+        raise SeeAskError(f"report: {exc}") from None
+    named = [i for i in [result.picked_id, *result.disturbed_ids] if i is not None and i not in ids]
+    if named:
+        raise SeeAskError(f"report: {', '.join(map(repr, named))} is not an object of this scene")
+    if result.success and result.picked_id != target:
+        raise SeeAskError(
+            f"report: a success holds the target {target!r}, but picked_id is {result.picked_id!r}"
+        )
+    if result.reason == "picked_neighbour" and result.picked_id == target:
+        raise SeeAskError("report: 'picked_neighbour' holds another object than the target")
+    return result
 
 
 def _last_grasp(session) -> str:

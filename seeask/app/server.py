@@ -41,6 +41,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from seeask.agent import Action, Agent
+from seeask.app.api_errors import errors
 from seeask.app.grasping import add_grasp_routes
 from seeask.app.sessions import (
     IdempotencyConflict,
@@ -132,27 +133,6 @@ class ObjectOut(BaseModel):
     color: str | None
 
 
-class ErrorOut(BaseModel):
-    error: str
-
-
-ERROR_MEANINGS = {
-    400: "bad input (a scene, text or option that is wrong, named in the message)",
-    404: "no such session (it may have expired)",
-    409: "the turn lost too many races with other requests on this session",
-    413: "the body or the image is too large",
-    415: "an image format that is not accepted",
-    422: "a malformed request body, or an Idempotency-Key reused for another request",
-    429: "too many live sessions",
-    503: "perception weights missing, or the server busy (then with Retry-After)",
-}
-
-
-def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
-    """OpenAPI entries for the errors a route can answer with, all in the one {"error": ...} shape."""
-    return {code: {"model": ErrorOut, "description": ERROR_MEANINGS[code]} for code in (*codes, 422)}
-
-
 class SessionOut(BaseModel):
     session_id: str
     source: str
@@ -180,6 +160,7 @@ class TranscriptOut(BaseModel):
     config: dict[str, Any]
     turns: list[dict[str, Any]]
     dialogues: list[dict[str, Any]]  # the turns split per instruction, in the JSONL schema
+    executions: list[dict[str, Any]]  # each grasp executed or reported, with the turn count it followed
 
 
 class ExamplesOut(BaseModel):
@@ -273,7 +254,7 @@ def create_app(
     def examples() -> ExamplesOut:
         return ExamplesOut(examples=_example_names())
 
-    @app.post("/api/sessions", response_model=SessionOut, status_code=201, responses=_errors(400, 429, 503))
+    @app.post("/api/sessions", response_model=SessionOut, status_code=201, responses=errors(400, 429, 503))
     async def create_session(body: CreateSession) -> SessionOut:
         return await dialogue_pool.run(_create_session, body)
 
@@ -308,7 +289,7 @@ def create_app(
         "/api/sessions/photo",
         response_model=SessionOut,
         status_code=201,
-        responses=_errors(400, 413, 415, 429, 503),
+        responses=errors(400, 413, 415, 429, 503),
     )
     async def create_photo_session(
         image: Annotated[UploadFile, File(description="a JPEG, PNG or WebP photo, at most 20 MB and 40 MP")],
@@ -334,12 +315,12 @@ def create_app(
         # the stored scene is the perception result (labels, scores, colours): any worker rebuilds it
         return _session_out(app.state.store.create(perception.scene, buffer.getvalue(), source))
 
-    @app.get("/api/sessions/{session_id}", response_model=SessionOut, responses=_errors(404))
+    @app.get("/api/sessions/{session_id}", response_model=SessionOut, responses=errors(404))
     def get_session(session_id: str) -> SessionOut:
         return _session_out(app.state.store.get(session_id))
 
     @app.get(
-        "/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}, **_errors(404)}
+        "/api/sessions/{session_id}/image", responses={200: {"content": {"image/png": {}}}, **errors(404)}
     )
     def get_image(session_id: str):
         image = app.state.store.image(session_id)
@@ -347,7 +328,7 @@ def create_app(
             return _error(404, "this session's scene has no image")
         return Response(image, media_type="image/png")
 
-    @app.get("/api/sessions/{session_id}/transcript", response_model=TranscriptOut, responses=_errors(404))
+    @app.get("/api/sessions/{session_id}/transcript", response_model=TranscriptOut, responses=errors(404))
     def get_transcript(session_id: str) -> TranscriptOut:
         data = app.state.store.transcript(session_id)
         return TranscriptOut(
@@ -357,15 +338,16 @@ def create_app(
             config=data.config,
             turns=[t.model_dump(mode="json") for t in data.turns],
             dialogues=[d.model_dump(mode="json", by_alias=True) for d in data.dialogues()],
+            executions=data.executions,
         )
 
-    @app.delete("/api/sessions/{session_id}", status_code=204, responses=_errors(404))
+    @app.delete("/api/sessions/{session_id}", status_code=204, responses=errors(404))
     def delete_session(session_id: str) -> Response:
         app.state.store.delete(session_id)
         return Response(status_code=204)
 
     @app.post(
-        "/api/sessions/{session_id}/instruct", response_model=StepOut, responses=_errors(400, 404, 409, 503)
+        "/api/sessions/{session_id}/instruct", response_model=StepOut, responses=errors(400, 404, 409, 503)
     )
     async def instruct(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
         store = app.state.store
@@ -373,7 +355,7 @@ def create_app(
         return _step_out(step)
 
     @app.post(
-        "/api/sessions/{session_id}/answer", response_model=StepOut, responses=_errors(400, 404, 409, 503)
+        "/api/sessions/{session_id}/answer", response_model=StepOut, responses=errors(400, 404, 409, 503)
     )
     async def answer(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
         store = app.state.store

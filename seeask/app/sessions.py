@@ -74,6 +74,7 @@ class SessionData(BaseModel):
     has_image: bool = False
     turns: list[TurnRecord] = []
     keys: dict[str, KeyUse] = {}
+    executions: list[dict[str, Any]] = []  # grasps executed or reported, with the turn count then
 
     def dialogues(self) -> list[DialogueRecord]:
         return dialogues(self.id, self.source, self.scene, self.config, self.turns)
@@ -234,6 +235,21 @@ class SessionStore:
                     return Step(action, dialogue.agent.belief, dialogue.agent.finished)
                 time.sleep(secrets.randbelow(20) / 1000)  # another worker won: rebuild from its state
         raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; send the turn again")
+
+    def record_execution(self, session_id: str, execution: dict[str, Any]) -> int:
+        """Keep a grasp's outcome with the dialogue that chose it; returns its index in the session."""
+        with self._session_lock(session_id):
+            for _ in range(MAX_TRIES):
+                version, data = self._fetch(session_id)
+                data.executions.append({**execution, "after_turn": len(data.turns)})
+                if self.backend.swap(session_id, version, data.model_dump_json(), time.time()):
+                    with self._lock:  # the dialogue did not change: a cached agent stays valid
+                        kept = self._agents.get(session_id)
+                    if kept is not None and kept[0] == version:
+                        self._keep(session_id, version + 1, kept[1])
+                    return len(data.executions) - 1
+                time.sleep(secrets.randbelow(20) / 1000)
+        raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; send the report again")
 
     def transcript(self, session_id: str) -> SessionData:
         return self._fetch(session_id)[1]

@@ -36,6 +36,13 @@ class GraspResult:
             raise ValueError(f"reason must be one of {', '.join(REASONS)}, got {self.reason!r}")
         if self.success != (self.reason == "lifted"):
             raise ValueError(f"success={self.success} contradicts reason {self.reason!r}")
+        if self.success and (self.picked_id is None or self.lifted_m < LIFT_FOR_SUCCESS_M):
+            raise ValueError(
+                f"a success holds the target at least {LIFT_FOR_SUCCESS_M} m up: got picked_id="
+                f"{self.picked_id!r}, lifted_m={self.lifted_m}"
+            )
+        if self.reason == "picked_neighbour" and self.picked_id is None:
+            raise ValueError("reason 'picked_neighbour' names the neighbour held in picked_id")
 
     def to_dict(self) -> dict[str, Any]:
         """Every field but the frames, which travel as files or URLs."""
