@@ -87,6 +87,10 @@ def test_a_result_cannot_claim_success_for_a_failure():
     with pytest.raises(ValueError, match="reason must be one of"):
         GraspResult(False, 0.0, None, [], "bad luck")
     assert json.dumps(GraspResult(False, 0.0, None, ["a"], "missed").to_dict())
+    with pytest.raises(ValueError, match=r"at least 0\.05 m up"):
+        GraspResult(True, 0.01, "x", [], "lifted")
+    with pytest.raises(ValueError, match="names the neighbour"):
+        GraspResult(False, 0.0, None, [], "picked_neighbour")
 
 
 def test_sim_run_writes_frames_an_animation_and_the_result(tmp_path):
@@ -107,6 +111,10 @@ def test_sim_run_writes_frames_an_animation_and_the_result(tmp_path):
     with Image.open(tmp_path / saved["animation"]) as gif:  # a GIF keeps one copy of frames that repeat
         assert 1 <= gif.n_frames <= len(saved["frames"])
     assert (tmp_path / saved["image"]).is_file()
+    stale = tmp_path / "arm-999.png"  # a longer earlier run's frame: a rerun clears it
+    stale.write_bytes(b"old")
+    again = run(3, tmp_path, user="scripted", frames=2)
+    assert not stale.exists() and sorted(p.name for p in tmp_path.glob("arm-*.png")) == again["frames"]
 
 
 def test_execution_success_needs_the_right_choice_and_the_lift():

@@ -410,12 +410,18 @@ def sim_run(
     try:
         result = run(seed, out, user, instruction, check_noise(noise), frames, say, _read)
     except (_EndChat, _Restart):
+        err_console.print("the dialogue ended before a grasp: nothing was executed", highlight=False)
         raise typer.Exit(1) from None
     grasp = result["grasp"]
     verdict = "held" if grasp["success"] else f"failed ({grasp['reason']})"
     console.print(
         f"grasp {verdict}: lifted {grasp['lifted_m'] * 100:.1f} cm; {grasp['detail']}", highlight=False
     )
+    if result["target"] is not None:
+        chosen = "the object it chose" if result["choice_success"] else f"not {result['grasped']}"
+        console.print(
+            f"the scripted user meant {escape(result['target'])}: {escape(chosen)}", highlight=False
+        )
     console.print(f"wrote {out / 'result.json'}, {len(result['frames'])} frames, {result['animation']}")
 
 

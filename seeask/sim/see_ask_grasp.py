@@ -32,6 +32,8 @@ def write_animation(frames: list[np.ndarray], out: Path, stem: str = "arm") -> t
     import imageio.v3 as iio
     from PIL import Image
 
+    for old in (*out.glob(f"{stem}-[0-9][0-9][0-9].png"), out / f"{stem}.gif"):
+        old.unlink(missing_ok=True)  # a rerun into the same folder leaves no frames of the last run
     names = []
     for k, frame in enumerate(frames):
         name = f"{stem}-{k:03d}.png"
