@@ -518,7 +518,7 @@ def bench_grasping(
     workers: int = 2,
     seed: int = 0,
     out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every trial beside it).")] = Path(
-        "docs/grasping.md"
+        "bench-out/grasping.md"
     ),
 ) -> None:
     """How often the simulated Panda lifts the right object, per category, with failures classified."""
