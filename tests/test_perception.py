@@ -225,3 +225,37 @@ def test_grounding_dino_detections_through_the_same_path(tmp_path, photo):
     assert np.allclose(detections.label_probs.sum(axis=1), 1)
     assert all(0 <= v <= 160 for v in detections.boxes[:, [0, 2]].ravel())
     assert all(label in queries for k in range(len(detections)) for label in detections.labels(k))
+
+
+def test_every_named_model_that_fails_is_in_one_line(tmp_path, photo):
+    """A folder that looks like a model but does not load, for both roles: both named, and a local path
+    is never offered to `hf download`."""
+    from seeask.perception.tiers import choose_tier
+
+    folders = {}
+    for role in ("detector", "clip"):
+        folders[role] = tmp_path / role
+        folders[role].mkdir()
+        (folders[role] / "config.json").write_text("{}")  # valid JSON, no model in it
+    with pytest.raises(seeask.ModelNotFoundError) as info:
+        choose_tier(str(folders["detector"]), str(folders["clip"]), "cpu")
+    message = str(info.value)
+    assert (
+        f"detector weights '{folders['detector']}'" in message
+        and f"CLIP weights '{folders['clip']}'" in message
+    )
+    assert "the folder holds no loadable model" in message and "hf download" not in message
+    assert "\n" not in message
+
+
+def test_a_model_path_that_is_no_model_folder_says_what_it_is(tmp_path):
+    from seeask.perception.models import why_unloadable
+
+    (tmp_path / "photo.png").write_bytes(b"png")
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "config.json").write_text("{garbage")
+    assert why_unloadable(str(tmp_path / "photo.png")) == "a file, not a folder saved with save_pretrained()"
+    assert why_unloadable(str(tmp_path / "missing")) == "no such folder"
+    assert "has no config.json" in why_unloadable(str(tmp_path / "empty"))
+    assert "config.json is not valid JSON" in why_unloadable(str(tmp_path / "broken"))

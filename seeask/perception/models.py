@@ -112,7 +112,10 @@ def looks_like_path(name: str) -> bool:
 def why_unloadable(name: str) -> str | None:
     """Why ``name`` cannot be loaded without trying (no such folder, not cached while offline), or None."""
     if looks_like_path(name):
-        return None if Path(name).expanduser().is_dir() else "no such folder"
+        where = Path(name).expanduser()
+        if not where.is_dir():
+            return "a file, not a folder saved with save_pretrained()" if where.exists() else "no such folder"
+        return _folder_problem(where / "config.json")
     if _cached(name):
         return None
     if hub_offline():
@@ -120,6 +123,25 @@ def why_unloadable(name: str) -> str | None:
     if not hub_reachable():
         return "not in the local Hugging Face cache and the Hugging Face hub cannot be reached"
     return None
+
+
+def _folder_problem(config: Path) -> str | None:
+    """What is plainly wrong with a model folder, seen from its config.json, before loading it."""
+    import json
+
+    if not config.is_file():
+        return "the folder has no config.json (not saved with save_pretrained())"
+    try:
+        json.loads(config.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return f"its config.json is not valid JSON ({exc})"
+    return None
+
+
+def _short(text: str, limit: int = 120) -> str:
+    """An exception's message on one line, cut at a word near ``limit``."""
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[:limit].rsplit(" ", 1)[0] + " ..."
 
 
 def _cached(name: str) -> bool:
@@ -130,10 +152,22 @@ def _cached(name: str) -> bool:
     return isinstance(try_to_load_from_cache(name, "config.json"), str)
 
 
-def missing_message(missing: list[tuple[str, str, str, str, str]]) -> str:
+Missing = tuple[str, str, str, str, str]  # role, name, reason, flag, variable
+
+
+class WeightsNotFound(ModelNotFoundError):
+    """Vision weights that cannot be loaded; ``missing`` says which and why, so that the detector's and
+    CLIP's problems are reported in one line."""
+
+    def __init__(self, missing: list[Missing]):
+        super().__init__(missing_message(missing))
+        self.missing = missing
+
+
+def missing_message(missing: list[Missing]) -> str:
     """One line naming every (role, name, reason, flag, variable) that cannot be loaded and how to fix it."""
     parts = [f"{role} weights {name!r}: {reason}" for role, name, reason, _, _ in missing]
-    ids = [name for _, name, reason, _, _ in missing if reason != "no such folder"]
+    ids = [name for _, name, _, _, _ in missing if not looks_like_path(name)]
     fixes = []
     if ids:
         fixes.append(f"download them on a machine with internet (`hf download {' '.join(ids)}`)")
@@ -147,13 +181,15 @@ def load_pretrained(name: str, role: str, variable: str, flag: str, *loaders):
     """``from_pretrained`` of each loader class on ``name``: a folder, a cached id, or an id to download."""
     reason = why_unloadable(name)
     if reason is not None:
-        raise ModelNotFoundError(missing_message([(role, name, reason, flag, variable)]))
+        raise WeightsNotFound([(role, name, reason, flag, variable)])
     local_only = looks_like_path(name) or (_cached(name) and (hub_offline() or not hub_reachable()))
     path = str(Path(name).expanduser()) if looks_like_path(name) else name
     try:
         return tuple(loader.from_pretrained(path, local_files_only=local_only) for loader in loaders)
     except (OSError, ValueError, KeyError) as exc:
-        where = "the folder holds no loadable model" if looks_like_path(name) else "cannot be loaded"
-        raise ModelNotFoundError(
-            missing_message([(role, name, f"{where} ({type(exc).__name__})", flag, variable)])
-        ) from None
+        where = (
+            "the folder holds no loadable model" if looks_like_path(name) else "the hub did not provide it"
+        )
+        said = _short(str(exc))
+        why = f"{where} ({type(exc).__name__}{': ' + said if said else ''})"
+        raise WeightsNotFound([(role, name, why, flag, variable)]) from None

@@ -11,11 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from seeask.errors import ModelNotFoundError
 from seeask.perception.models import (
     DEFAULT_CLIP,
     DEFAULT_DETECTOR,
-    missing_message,
+    WeightsNotFound,
+    looks_like_path,
     model_choice,
     why_unloadable,
 )
@@ -66,7 +66,7 @@ def choose_tier(
         ]
     explicit = det.explicit or vlm.explicit
     if missing and explicit:
-        raise ModelNotFoundError(missing_message(missing))
+        raise WeightsNotFound(missing)
     if missing:
         return packaged_tier(threshold, _fallback_reason(missing))
     from seeask.perception.clip_scorer import ClipModel
@@ -76,18 +76,24 @@ def choose_tier(
         det.name, device=device, threshold=OWL_THRESHOLD if threshold is None else threshold
     )
     scorer = ClipModel(vlm.name, device=device)
-    try:
-        owl._load()
-        scorer._load()
-    except ModelNotFoundError as exc:
-        if explicit:
-            raise
-        return packaged_tier(threshold, f"the default open-vocabulary models did not load: {exc}")
+    for model in (owl, scorer):  # both tried, so one message names every model that did not load
+        try:
+            model._load()
+        except WeightsNotFound as exc:
+            missing += exc.missing
+    if missing and explicit:
+        raise WeightsNotFound(missing)
+    if missing:
+        return packaged_tier(threshold, _fallback_reason(missing))
     summary = f"perception: open vocabulary, detector {det.name} + CLIP {vlm.name}"
     return Tier(OPEN_VOCABULARY, "open vocabulary: OWLv2 + CLIP", summary, owl, scorer)
 
 
 def _fallback_reason(missing) -> str:
-    ids = " ".join(name for _, name, reason, _, _ in missing if reason != "no such folder")
-    reasons = sorted({reason for _, _, reason, _, _ in missing})
-    return f"OWLv2/CLIP weights unavailable ({'; '.join(reasons)}); `hf download {ids}` for open vocabulary"
+    ids = " ".join(name for _, name, _, _, _ in missing if not looks_like_path(name))
+    reasons = {reason for _, _, reason, _, _ in missing}
+    if len(reasons) == 1:
+        why = reasons.pop()
+    else:
+        why = "; ".join(f"{role}: {reason}" for role, _, reason, _, _ in missing)
+    return f"OWLv2/CLIP weights unavailable ({why}); `hf download {ids}` for open vocabulary"
