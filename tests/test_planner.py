@@ -140,3 +140,25 @@ def test_a_fairly_sure_object_is_grasped_not_confirmed_by_a_place(example_scenes
     belief = np.full(len(desk), 0.3 / (len(desk) - 1))
     belief[desk.index("stapler")] = 0.7
     assert agent.planner.plan(belief).question is not None  # ... while a 70%-sure one is worth asking
+
+
+def test_of_two_equally_good_pointings_the_likelier_object_is_pointed_at():
+    """Two candidates: pointing at either splits them alike, so the values tie; a person confirms their
+    best guess first, and so does the robot."""
+    from seeask.pomdp.questions import YES_NO, Question
+
+    eps = 0.05
+    pointings = [
+        Question("point", "Is it this one?", YES_NO, _yes_no_rows(x, eps), 1.0, target=x) for x in (0, 1)
+    ]
+    for belief in ([0.3, 0.7], [0.7, 0.3]):
+        plan = Planner(pointings, beam=None, depth=1).plan(np.array(belief))
+        assert plan.question is not None
+        assert plan.question_values[0] == pytest.approx(plan.question_values[1])
+        assert pointings[plan.question].target == int(np.argmax(belief))
+
+
+def _yes_no_rows(x: int, eps: float) -> np.ndarray:
+    """P(yes | object), P(no | object) for pointing at object x of two."""
+    yes = np.where(np.arange(2) == x, 1 - eps, eps)
+    return np.stack([yes, 1 - yes])

@@ -115,10 +115,20 @@ class Planner:
         best = float(q[0].max())
         if best <= grasp_value + TIE:
             return Plan(None, grasp, float(grasp_value), float(grasp_value), values)
-        first = int(active[np.flatnonzero(q[0] >= best - TIE)[0]])
+        first = self._tie_break(active[np.flatnonzero(q[0] >= best - TIE)], belief)
         return Plan(first, grasp, best, float(grasp_value), values)
 
     # -- helpers --------------------------------------------------------------------------------------
+
+    def _tie_break(self, tied: np.ndarray, belief: np.ndarray) -> int:
+        """The first of equally good questions; when it is about one object (pointing, "do you mean"),
+        the one of its kind about the likeliest object, as a person confirms their best guess first (with
+        two candidates, pointing at either splits them alike)."""
+        first = self.questions[int(tied[0])]
+        if first.target is None:
+            return int(tied[0])
+        alike = [int(i) for i in tied if self.questions[i].kind == first.kind]
+        return max(alike, key=lambda i: belief[self.questions[i].target])
 
     def _grasp_values(self, beliefs: np.ndarray) -> np.ndarray:
         return (self.reward_correct - self.reward_wrong) * beliefs.max(axis=1) + self.reward_wrong
