@@ -110,19 +110,21 @@ def appearance(phrase: str) -> str | None:
     return _APPEARANCE_OF.get("".join(phrase.lower().replace("-", " ").split()))
 
 
-_SHADE_WORDS = frozenset(
-    ["dark", "light", "pale", "bright", "deep", "vivid", "dull", "pastel", "neon", "soft", "dusty", "hot"]
-)
-_COLOR_JOINERS = frozenset(["and", "or", "with"])
-# How much lighter (+) or darker (-) than its hue a word makes a colour: "light blue", "navy".
+# How much lighter (+) or darker (-) than its hue a word makes a colour: "light blue", "sky blue", "navy".
 SHADES: dict[str, float] = {
     "light": 1.0,
     "pale": 1.0,
     "pastel": 1.0,
+    "sky": 1.0,
+    "baby": 1.0,
+    "powder": 1.0,
     "bright": 0.5,
     "dark": -1.0,
     "deep": -1.0,
+    "midnight": -1.0,
 }
+_SHADE_WORDS = frozenset(SHADES) | frozenset(["vivid", "dull", "neon", "soft", "dusty", "hot"])
+_COLOR_JOINERS = frozenset(["and", "or", "with"])
 SHADED_COLORS: dict[str, float] = {"navy": -1.0, "maroon": -1.0, "burgundy": -1.0, "charcoal": -1.0}
 SHADE_SHIFT = 0.25  # share of a fully light (dark) colour's weight that goes to white (black)
 
@@ -152,6 +154,7 @@ def color_weights(name: str) -> dict[str, float]:
     are no colour give {}.
     """
     text = " ".join(name.lower().replace("-", " ").replace("/", " ").split())
+    text = " ".join(w for word in text.split() for w in split_color_compound(word) or (word,))
     if _HEX.fullmatch(text):
         rgb = np.array([int(text[i : i + 2], 16) for i in (1, 3, 5)])
         nearest = min(COLOR_RGB, key=lambda c: float(np.sum((np.array(COLOR_RGB[c]) - rgb) ** 2)))
@@ -165,6 +168,22 @@ def color_weights(name: str) -> dict[str, float]:
         if not hues:
             hues = tuple(c for w in text.split() for c in APPEARANCE_COLORS.get(w, ()))
     return shaded({h: hues.count(h) / len(hues) for h in hues}, shade(text))
+
+
+def split_color_compound(word: str) -> tuple[str, str] | None:
+    """A colour written as one word, split: "lightblue" -> ("light", "blue"), "navyblue" -> ("navy",
+    "blue"), "bluegreen" -> ("blue", "green"); None when ``word`` is not a shade or colour joined to a
+    colour."""
+    for cut in range(3, len(word) - 2):
+        first, second = word[:cut], word[cut:]
+        if (first in SHADES or canonical_color(first) is not None) and canonical_color(second) is not None:
+            return first, second
+    return None
+
+
+def ish_hue(word: str) -> str | None:
+    """The hue of a colour said loosely with "-ish": "bluish", "blueish", "reddish" -> blue, blue, red."""
+    return _hue(word) if word.endswith("ish") and len(word) > 3 else None
 
 
 def _hue(word: str) -> str | None:

@@ -91,6 +91,8 @@ def test_a_thing_that_is_not_on_the_table_is_still_refused(table, text):
         (["cup", "mug", "plate"], "the scisors"),  # a typo of something absent stays absent
         (["apple", "banana"], "the botle"),
         (["notebook", "pen"], "the bananna"),
+        (["wrench", "hammer", "pliers"], "the cpu"),  # a slip of a cup only where there is a cup
+        (["pen", "book"], "the cap"),  # a real word one letter off a 3-letter name is not a slip of it
     ],
 )
 def test_typos_and_names_of_absent_things_are_refused(labels, text):
@@ -179,6 +181,10 @@ def test_free_colour_words_ground_the_object_that_has_them():
         ("pineapple", "banana", SIBLING, SAME_KIND - 0.01),
         ("bowl", "ball", 0.0, SAME_KIND - 0.01),  # a rare WordNet sense ("bowl", a bowling ball) is ignored
         ("cap", "cup", 0.0, SAME_KIND - 0.01),  # a real word is not a typo of another
+        ("cuo", "cup", SAME_KIND, 0.99),  # three letters are enough for a slip
+        ("mgu", "mug", SAME_KIND, 0.99),
+        ("cpu", "cup", SAME_KIND, 0.99),  # a real word with two neighbouring letters swapped is a slip
+        ("tray", "gray", 0.0, SAME_KIND - 0.01),
         ("wrench", "screwdriver", 0.0, SAME_KIND - 0.01),  # MiniLM's 0.64 is relatedness
     ],
 )

@@ -27,9 +27,11 @@ from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
     CLOSEST_WORDS,
     COL_WORDS,
+    COMPARATIVE_WORDS,
     CORNER_WORDS,
     COUNT_WORDS,
     DETERMINERS,
+    DIRECTION_COMPOUND_TAILS,
     DIRECTION_MEASURE,
     DIRECTION_WORDS,
     DISJUNCTIONS,
@@ -38,6 +40,7 @@ from seeask.language.lexicon import (
     FILLER_WORDS,
     GENERIC_NOUNS,
     HEDGE_PHRASES,
+    ISOLATION_PHRASES,
     LISTENER_WORDS,
     LOCATION_FILLER,
     MIDDLE_WORDS,
@@ -63,7 +66,16 @@ from seeask.language.lexicon import (
     WITH_TAILS,
 )
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import SHADES, canonical_color, shade
+from seeask.language.spelling import is_dropped_or_swapped, is_english, is_slip, is_swap
+from seeask.vocabulary import (
+    COLOR_SYNONYMS,
+    COLORS,
+    SHADES,
+    canonical_color,
+    ish_hue,
+    shade,
+    split_color_compound,
+)
 
 __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 
@@ -72,6 +84,7 @@ __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 Frame = Literal["speaker", "listener"] | None
 
 _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
+_MAX_ISOLATION = max(len(p) for p in ISOLATION_PHRASES)
 
 
 # -- the parsed structure --------------------------------------------------------------------------
@@ -226,6 +239,7 @@ class _Scanner:
                 self._filler,
                 self._negation,
                 self._disjunction,
+                self._isolated,
                 self._with_on_top,
                 self._relation,
                 self._superlative,
@@ -313,6 +327,8 @@ class _Scanner:
                 continue  # no landmark ("the cup in front"), or a count ("in the middle of the three")
             if length == 1 and phrase[0] in NEEDS_LANDMARK and landmark in DIRECTION_WORDS | CORNER_WORDS:
                 continue  # "on the left", "in the corner": a location, not a relation
+            if kind in ("near", "far") and landmark in DIRECTION_WORDS - {"near"}:
+                continue  # "closer to the top": a comparative location, not nearness to an object
             return kind, length, False
         return None
 
@@ -329,6 +345,18 @@ class _Scanner:
         if not anaphoric:
             self.current = landmark
         return True
+
+    def _isolated(self) -> bool:
+        """ "the cup by itself", "the lonely apple": near nothing at all, the negation of "near anything"."""
+        for length in range(_MAX_ISOLATION, 0, -1):
+            if tuple(self.word(j) for j in range(length)) in ISOLATION_PHRASES:
+                self.i += length
+                anything = Entity(generic=True, words=["anything"])
+                self.current.relations.append(
+                    RelationTerm("near", anything, negated=not self._take_negation())
+                )
+                return True
+        return False
 
     def _with_on_top(self) -> bool:
         """ "the book with the cup on top": the landmark sits between the opener and a tail that closes it."""
@@ -453,6 +481,10 @@ class _Scanner:
 
     def _location(self) -> bool:
         j = 0
+        while self.word(j) in COMPARATIVE_WORDS or (j and self.word(j) in ("to", "the")):
+            j += 1  # "closer to the top", "more to the left": the direction after the comparative
+        if j and self.word(j) not in DIRECTION_WORDS:
+            j = 0
         words: list[str] = []
         while (
             self.word(j) in LOCATION_FILLER or self.word(j) in DIRECTION_WORDS or self.word(j) in CORNER_WORDS
@@ -465,9 +497,7 @@ class _Scanner:
         if not spatial or spatial == ["far"]:
             return False
         # trailing fillers ("on the left of") belong to what follows, unless "of the table"
-        while (
-            words and words[-1] not in DIRECTION_WORDS and words[-1] not in ("side", "corner", "end", "edge")
-        ):
+        while words and words[-1] not in DIRECTION_WORDS and words[-1] not in _LOCATION_ENDS:
             words.pop()
             j -= 1
         if self.word(j) == "of" and self.word(j + 1) == "the" and self.word(j + 2) in TABLE_WORDS:
@@ -493,7 +523,7 @@ class _Scanner:
         lighter = SHADES.get(self.word(), 0.0)  # "light blue", "dark-blue": a shade word before the hue
         k = (2 if self.word(1) == "-" else 1) if lighter else 0
         word = self.word(k)
-        color = canonical_color(word)
+        color = canonical_color(word) or ish_hue(word)  # "bluish", "reddish": the hue, said loosely
         if color is None:
             return False
         self.i += k
@@ -587,6 +617,7 @@ class _Scanner:
 
 
 _PLACE_NOUNS = frozenset(["side", "end", "edge"])
+_LOCATION_ENDS = frozenset(["side", "corner", "end", "edge", "hand"])  # "the left hand spoon"
 _NOT_NOUNS_AFTER_ARTICLE = frozenset(
     [
         "it",
@@ -778,9 +809,50 @@ def _other_landmarks_take_the_kind(entity: Entity) -> None:
 
 
 def tokens_of(text: str) -> list[_Token]:
-    """spaCy tokens of ``text``, lower-cased, with punctuation dropped."""
+    """spaCy tokens of ``text``, lower-cased, with punctuation dropped, run-together words split
+    ("lefthand", "lightblue") and slips of the closed word classes respelled ("gren", "rigth")."""
     doc = load_nlp()(text.lower())
-    return [_Token(t.text, t.pos_, t.lemma_) for t in doc if not t.is_punct and not t.is_space]
+    tokens = [_Token(t.text, t.pos_, t.lemma_) for t in doc if not t.is_punct and not t.is_space]
+    tokens = [part for tok in tokens for part in _split(tok)]
+    return [_respelled(tok, tokens[k + 1] if k + 1 < len(tokens) else None) for k, tok in enumerate(tokens)]
+
+
+# the closed word classes a slip is read back onto: colours and directions
+_CLOSED_WORDS = frozenset(COLORS) | frozenset(COLOR_SYNONYMS) | frozenset(ROW_WORDS) | frozenset(COL_WORDS)
+_CLOSED_WORDS |= MIDDLE_WORDS
+
+
+def _split(tok: _Token) -> list[_Token]:
+    """A word that is not English but two closed-class words run together, as those two words."""
+    if is_english(tok.text):
+        return [tok]
+    parts = split_color_compound(tok.text)
+    if parts is None:
+        cuts = [
+            (tok.text[:cut], tok.text[cut:])
+            for cut in range(3, len(tok.text) - 2)
+            if tok.text[:cut] in DIRECTION_WORDS and tok.text[cut:] in DIRECTION_COMPOUND_TAILS
+        ]
+        parts = cuts[0] if cuts else None
+    return [tok] if parts is None else [_Token(w, "ADJ", w) for w in parts]
+
+
+def _respelled(tok: _Token, following: _Token | None) -> _Token:
+    """``tok``, or the one colour or direction word it is a slip of ("gren", "rigth"). An English word is
+    a slip only as a swap of neighbouring letters before a noun ("the bleu toothbrush")."""
+    if tok.text in _CLOSED_WORDS:
+        return tok
+    if not is_english(tok.text):
+        meant = [w for w in _CLOSED_WORDS if is_slip(tok.text, w)]
+        # a dropped letter or a swap is the commoner slip: "gren" is green before it is grey
+        meant = [w for w in meant if is_dropped_or_swapped(tok.text, w)] or meant
+    elif following is not None and following.pos in ("NOUN", "PROPN"):
+        meant = [w for w in _CLOSED_WORDS if canonical_color(w) is not None and is_swap(tok.text, w)]
+    else:
+        meant = []
+    if len({canonical_color(w) or w for w in meant}) != 1:
+        return tok  # no slip, or a slip of two different words ("pnk": pink or punk is no guess)
+    return _Token(meant[0], "ADJ", meant[0])
 
 
 def strip_request(tokens: list[_Token]) -> list[_Token]:

@@ -65,8 +65,18 @@ NEGATION_PHRASES = frozenset(
     [("other", "than"), ("anything", "but"), ("everything", "but"), ("except", "for")]
 )
 # words and phrases that carry nothing about the object, wherever they stand ("the cup pls", "i guess")
-FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly"])
-HEDGE_PHRASES = frozenset([("i", "guess"), ("i", "think"), ("i", "suppose"), ("i", "believe"), ("i", "mean")])
+FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly", "kinda", "sorta"])
+HEDGE_PHRASES = frozenset(
+    [
+        ("i", "guess"),
+        ("i", "think"),
+        ("i", "suppose"),
+        ("i", "believe"),
+        ("i", "mean"),
+        ("kind", "of"),
+        ("sort", "of"),
+    ]
+)
 DISJUNCTIONS = frozenset(["or"])
 DETERMINERS = frozenset(["the", "a", "an", "its", "this", "that", "these", "those", "my", "your", "our"])
 
@@ -89,12 +99,18 @@ ROW_WORDS = {
     "rear": 0,
     "top": 0,
     "upper": 0,
+    "higher": 0,
     "behind": 0,
 }
 COL_WORDS = {"left": 0, "right": 2}
 MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
 CORNER_WORDS = frozenset(["corner", "corners"])
 DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
+# "closer to the top", "more to the left", "nearer the bottom": a comparative before a direction says
+# that direction, ranked among the objects named (the upper of the pens), as "the upper pen" does
+COMPARATIVE_WORDS = frozenset(["closer", "nearer", "more"])
+# what a direction word is written together with ("lefthand", "topleft"), split before reading
+DIRECTION_COMPOUND_TAILS = DIRECTION_WORDS | {"hand", "side"}
 # words that may sit inside a location phrase without changing it ("on the far left hand side of")
 LOCATION_FILLER = frozenset(
     [
@@ -135,6 +151,8 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "uppermost": ("y", +1),
     "bottommost": ("y", -1),
     "lowermost": ("y", -1),
+    "highest": ("y", +1),
+    "lowest": ("y", -1),
     "biggest": ("area", +1),
     "largest": ("area", +1),
     "big": ("area", +1),
@@ -168,6 +186,7 @@ DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
     "rear": ("y", +1),
     "top": ("y", +1),
     "upper": ("y", +1),
+    "higher": ("y", +1),
     "behind": ("y", +1),
     "far": ("y", +1),
 }
@@ -275,6 +294,30 @@ STACKING_PHRASES = {
     ("carrying",): "under",
     **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
+# "the cup by itself", "the lonely apple": near nothing else on the table
+ISOLATION_PHRASES = frozenset(
+    [
+        ("by", "itself"),
+        ("all", "by", "itself"),
+        ("on", "its", "own"),
+        ("all", "on", "its", "own"),
+        ("on", "its", "lonesome"),
+        ("alone",),
+        ("all", "alone"),
+        ("lonely",),
+        ("lonesome",),
+        ("lone",),
+        ("isolated",),
+        ("solitary",),
+        ("apart", "from", "the", "others"),
+        ("away", "from", "the", "others"),
+        ("away", "from", "everything"),
+        ("away", "from", "everything", "else"),
+        ("with", "nothing", "near", "it"),
+        ("with", "nothing", "around", "it"),
+        ("with", "nothing", "next", "to", "it"),
+    ]
+)
 # relations said by their opposite: "the fork off the tray" is the fork that is not on the tray
 OPPOSITE_STACKING_PHRASES = {
     ("off",): "on",

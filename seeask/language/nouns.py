@@ -8,7 +8,8 @@ the same cosine scale so the scorer's one calibration applies:
   "remote control"), or the head of a compound ("coffee mug" is a mug; its modifier is judged apart);
 * KIND_OF (0.8): one is a kind of the other within three WordNet steps (a tumbler is a glass, a notebook a
   book), or the query is what a known household container holds ("soda" -> "soda can" -> can);
-* TYPO (0.8): a word WordNet does not know, one or two edits from a name's word ("scisors", "bananna");
+* TYPO (0.8): a word WordNet does not know, one or two edits from a name's word ("scisors", "bananna",
+  "cuo"), or a word it knows with two neighbouring letters of a name's swapped ("cpu");
 * SIBLING (0.5): both are kinds of one thing (a pineapple and a banana are fruit): not the same kind, and
   too weak to stand in for a household object named outright, but a lead for a noun the household list
   lacks;
@@ -31,9 +32,9 @@ from collections.abc import Sequence
 from functools import lru_cache
 
 import numpy as np
-from rapidfuzz.distance import OSA
 
 from seeask.language.embeddings import TextEmbedder, default_embedder
+from seeask.language.spelling import is_slip, is_swap
 from seeask.language.wordnet import WordNet, default_wordnet
 from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_STAND_INS, NOUN_SYNONYMS, appearance
 
@@ -188,7 +189,7 @@ class NounMatcher:
             return SIBLING, "sibling"
         if any(name in NOUN_STAND_INS.get(form, ()) for form in (query, *q_lemmas)):
             return STAND_IN, "stand-in"
-        if spelling and not q_senses and " " not in query and self._typo(query, name):
+        if spelling and " " not in query and self._typo(query, name, known=bool(q_senses)):
             return TYPO, "typo"
         return 0.0, None
 
@@ -209,12 +210,13 @@ class NounMatcher:
         return any(name in CONTENTS.get(k, ()) for k in stuff)
 
     @staticmethod
-    def _typo(word: str, name: str) -> bool:
-        """True when a word with no table-top sense is a slip of a name's spelling ("bok", "lemmon")."""
-        allowed = 0 if len(word) < 3 else 1 if len(word) < 8 else 2
+    def _typo(word: str, name: str, known: bool) -> bool:
+        """True when ``word`` is a slip of a name's spelling ("bok", "lemmon", "cuo"); a word with a
+        table-top sense of its own only as a swap of neighbouring letters ("cpu" for cup), see
+        seeask.language.spelling."""
         spellings = {name, name.removesuffix("s")}  # the parser may have singularised "scisors" to "scisor"
-        distance = min(OSA.distance(word, s, score_cutoff=allowed + 1) for s in spellings)
-        return distance <= allowed and len(name) >= 4
+        slip = is_swap if known else is_slip
+        return any(slip(word, s) for s in spellings)
 
     def words(self, text: str) -> frozenset[str]:
         """Base forms of every word of ``text``, and the appearances its word pairs name: what an
