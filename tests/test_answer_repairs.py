@@ -21,8 +21,22 @@ YES_PHRASES = [
     "exactly",
     "mm-hmm",
     "uh-huh",
+    "uh huh",
     "I think so",
 ]
+# a yes or no said with little commitment: the same response, flagged hedged (a weaker observation)
+HEDGED_YES = [
+    "probably",
+    "kind of",
+    "sort of",
+    "kinda",
+    "sorta",
+    "yeah I guess",
+    "I guess so",
+    "yeah probably",
+]
+HEDGED_YES += ["probably yes", "sorta yeah", "kind of, yeah", "yeah, sorta", "yes, I guess", "I guess"]
+HEDGED_NO = ["probably not", "I guess not", "nah, probably not", "not really, I guess"]
 NO_PHRASES = ["no", "nope", "nah", "not really", "not quite", "wrong", "that's not it", "I don't think so"]
 FILLERS = ["uh", "um", "er", "erm", "well", "hmm", "oh", "so", "actually", "umm", "well..."]
 CLARIFY = [
@@ -95,6 +109,27 @@ def test_fillers_before_a_yes_or_no_keep_it(fillers, sep, said, repeat, capitali
     text = "".join(f + sep for f in fillers) + phrase + (f", {phrase}" if repeat else "") + end
     text = text.capitalize() if capitalise else text
     assert seeask.parse_answer(text).response == response, text
+
+
+@pytest.mark.parametrize(
+    ("text", "response"), [(t, "yes") for t in HEDGED_YES] + [(t, "no") for t in HEDGED_NO]
+)
+def test_a_hedged_yes_or_no_keeps_its_response_and_says_it_is_hedged(text, response):
+    answer = seeask.parse_answer(text)
+    assert (answer.response, answer.description, answer.hedged) == (response, None, True), answer
+    assert not answer.clarify and not answer.unsure
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.lists(st.sampled_from(FILLERS), max_size=2),
+    st.sampled_from([("yes", p) for p in HEDGED_YES] + [("no", p) for p in HEDGED_NO]),
+    st.sampled_from(["", ".", "!", "..."]),
+)
+def test_fillers_before_a_hedged_answer_keep_it_hedged(fillers, said, end):
+    response, phrase = said
+    answer = seeask.parse_answer("".join(f + ", " for f in fillers) + phrase + end)
+    assert (answer.response, answer.hedged) == (response, True)
 
 
 @settings(max_examples=150, deadline=None)
@@ -239,7 +274,8 @@ def test_a_repeated_colour_question_offers_the_colours_of_the_likely_objects(des
 
 
 @pytest.mark.parametrize(
-    "hedge", ["I think so but not sure", "yes but I'm not sure", "i think so, not sure though"]
+    "hedge",
+    ["I think so but not sure", "yes but I'm not sure", "i think so, not sure though", "probably", "sorta"],
 )
 def test_a_hedged_yes_is_a_weaker_yes(desk, hedge):
     """ "I think so but not sure" moves the belief the same way as "yes", but less far."""

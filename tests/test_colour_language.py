@@ -60,6 +60,45 @@ def test_navy_is_kept_as_written_and_still_answers_blue():
     assert int(color[0].argmax()) == COLORS.index("blue")  # "What colour is it?": blue
 
 
+@pytest.mark.parametrize(
+    ("text", "description"),
+    [
+        ("navy", "navy"),
+        ("it's navy", "navy"),
+        ("sky blue", "sky blue"),
+        ("baby blue", "baby blue"),
+        ("light blue", "light blue"),
+        ("lightblue", "lightblue"),
+        ("dark blue", "dark blue"),
+        ("blue", None),
+        ("bluish", None),
+        ("kind of blue", None),
+    ],
+)
+def test_a_shade_answering_what_colour_is_blue_and_keeps_its_shade(text, description):
+    """The options are the 13 colours: "navy" answers blue, and the shade stays as the description."""
+    answer = seeask.parse_answer(text, COLORS)
+    assert (answer.response, answer.description) == ("blue", description)
+
+
+@pytest.mark.parametrize(
+    ("answer", "meant", "least"),
+    [
+        ("navy", "mug-navy", "mug-light"),
+        ("sky blue", "mug-light", "mug-navy"),
+        ("lightblue", "mug-light", "mug-navy"),
+    ],
+)
+def test_a_shade_as_the_answer_to_what_colour_picks_that_shade(mugs, answer, meant, least):
+    agent = seeask.Agent(mugs)
+    agent.listen("the mug")
+    agent.ask(next(i for i, q in enumerate(agent.questions) if q.outcomes == COLORS))
+    agent.observe(answer)
+    belief = agent.belief
+    assert max(belief, key=belief.get) == meant, belief
+    assert belief[least] < belief["mug-blue"] < belief[meant] and belief["mug-red"] < 0.05, belief
+
+
 @given(
     st.sampled_from([c for c in COLORS if c not in ("white", "black", "gray")]),
     st.sampled_from(sorted(SHADES)),

@@ -24,7 +24,7 @@ from seeask.errors import InstructionError
 from seeask.language.correction import corrected
 from seeask.language.expression import Entity, parse_expression
 from seeask.language.lexicon import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS
-from seeask.vocabulary import REGIONS, canonical_color
+from seeask.vocabulary import REGIONS, canonical_color, ish_hue, shade, split_color_compound
 
 UNSURE = re.compile(
     r"\b(not sure|unsure|don'?t know|do not know|dunno|no idea|can'?t tell|cannot tell|can'?t say|"
@@ -49,8 +49,13 @@ CLARIFY = re.compile(
 )
 # sounds and hedges that carry no answer ("uh", "well...", "I think"); never "mm-hmm" or "uh-huh"
 _FILLER = r"(?:uh+|um+|erm*|er+|ah+|oh+|hmm+|hm+|mm+|well|so|like|actually|sorry|oh wait|wait|okay so|ok so)"
-_HEDGE = r"(?:i think|i guess|i believe|i suppose|i'd say|probably|maybe|perhaps)"
-LEAD_FILLER = re.compile(rf"^(?:(?:{_FILLER}|{_HEDGE}(?! so\b| not\b))(?![\w'-])[\s,.!;:-]*)+")
+_HEDGE = r"(?:i think|i guess|i believe|i suppose|i'd say|probably|maybe|perhaps|kind of|sort of|kinda|sorta)"
+# words that commit to an answer only weakly: "probably", "kind of", "yeah I guess"; alone, a weak yes
+WEAK = re.compile(r"\b(?:probably|kind of|sort of|kinda|sorta|i guess|i suppose|more or less)\b")
+_BACKCHANNEL = r"(?:uh[ -]?huh|mm[ -]?hmm)\b"  # a yes that starts like a filler
+LEAD_FILLER = re.compile(
+    rf"^(?:(?!{_BACKCHANNEL})(?:{_FILLER}|{_HEDGE}(?! so\b| not\b))(?![\w'-])[\s,.!;:-]*)+"
+)
 _END = r"(?=\s*(?:[,.!;:-]|$))"  # the phrase is the whole clause: "right" but not "right side"
 _YES_CORE = r"yes|yeah|yea|yep|yup|ya"
 _NO_CORE = r"no|nope|nah"
@@ -108,7 +113,7 @@ RELATIVE_PHRASE = re.compile(
 )
 HEDGES = re.compile(
     r"[\s,]*\b(?:(?:i think|i guess|i believe|i suppose) so|i'?d say|i think|i guess|i believe|probably|"
-    r"maybe|perhaps|i suppose)\b[\s,]*"
+    r"maybe|perhaps|i suppose|kind of|sort of|kinda|sorta)\b[\s,]*"
 )
 RELATIVE_WORDS = {
     "left": "left",
@@ -160,8 +165,11 @@ def parse_answer(text: str, options: Sequence[str] | None = None) -> Answer:
         return Answer(raw, None, None, unsure=True)
 
     response, rest = _yes_no(cleaned)
-    hedged = response is not None and bool(UNSURE.search(rest))
-    if hedged:  # "i think so but not sure": the yes stands, said with less confidence
+    weak = WEAK.search(cleaned) is not None and not WEAK.search(_description(rest) or "")
+    if response is None and weak and _description(rest) is None:
+        response = "yes"  # "probably", "kind of", "I guess": a yes, said weakly
+    hedged = response is not None and (bool(UNSURE.search(rest)) or weak)
+    if UNSURE.search(rest):  # "i think so but not sure": the yes stands, said with less confidence
         rest = HEDGE_TAIL.sub("", rest)
     if options and response == "yes" and _description(rest) is None:
         # a word that is both a yes and an option ("right" to "where relative to X?") is the option
@@ -266,8 +274,12 @@ def _positive_option(
     if all(canonical_color(o) == o for o in options):
         own = None if landmarked is None else {t.color for t in landmarked.colors if not t.negated}
         for i, w in enumerate(words):
-            color = canonical_color(w.strip(".,!?"))
+            word = w.strip(".,!?")
+            parts = split_color_compound(word) or (word,)  # "lightblue"
+            color = canonical_color(parts[-1]) or ish_hue(word)  # "navy", "bluish"
             if color in options and (own is None or color in own):
+                if shade(" ".join([*words[i - 1 : i], *parts])) != 0:
+                    return color, text  # "navy", "sky blue": the option, and the shade stays said
                 return color, " ".join(words[:i] + words[i + 1 :])
     if landmarked is not None:
         return None, text
