@@ -233,6 +233,8 @@ class Grounder:
         try:
             landmark = self.posterior(rel.landmark, antecedent)
         except NothingMatchesError:
+            if rel.kind == "with":
+                return np.ones(c.n)  # "the box with the handles": a part, not a group on the table
             if not rel.negated:
                 raise
             return np.zeros(c.n)  # "the plate without a lid", no lid in sight: nothing is on any plate
@@ -243,7 +245,7 @@ class Grounder:
         if rel.kind == "between":
             second = landmark if rel.second is None else self.posterior(rel.second, antecedent)
             return between(c.planar, landmark, second)
-        if rel.kind in ("near", "among"):
+        if rel.kind in ("near", "among", "with"):
             related = c.near
         elif rel.kind == "far":
             related = np.where(np.eye(c.n, dtype=bool), 0.0, 1.0 - c.near)

@@ -4,6 +4,7 @@ from hypothesis import strategies as st
 
 from seeask.errors import InstructionError
 from seeask.language.expression import parse_expression
+from seeask.language.lexicon import STRANDED_ENDS, WITH_GROUP_PHRASES
 
 
 @pytest.mark.parametrize(
@@ -119,3 +120,37 @@ def test_arbitrary_text_parses_or_raises_instruction_error(text):
     except InstructionError:
         return
     assert isinstance(entity.describe(), str)
+
+
+# -- a landmark said in a clause or as a group ------------------------------------------------------
+
+LANDMARKS = ["bottle", "mug", "red cup", "banana", "wine glass"]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.sampled_from(LANDMARKS),
+    st.sampled_from(["", "that ", "which "]),
+    st.sampled_from(["is", "'s", "sits", "is standing", "is sitting", "is lying"]),
+    st.sampled_from(sorted(STRANDED_ENDS)),
+)
+def test_a_stranded_preposition_puts_the_landmark_on_the_object(landmark, relative, be, end):
+    """ "the plate the bottle is standing on": the plate is under the bottle."""
+    entity = parse_expression(f"the plate {relative}the {landmark} {be} {' '.join(end)}")
+    (rel,) = entity.relations
+    assert entity.phrase == "plate" and rel.kind == "under" and not rel.negated
+    assert rel.landmark.describe() == parse_expression(f"the {landmark}").describe()
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.sampled_from(sorted(WITH_GROUP_PHRASES)),
+    st.sampled_from(["bowls", "cups", "apples", "two forks", "white plates"]),
+    st.sampled_from(["the cup", "the one", "the red mug"]),
+)
+def test_with_a_group_is_a_relation_to_it_and_with_one_thing_stays_a_description(opener, group, head):
+    entity = parse_expression(f"{head} {' '.join(opener)} the {group}")
+    (rel,) = entity.relations
+    assert rel.kind == "with" and rel.landmark.phrase == group.split()[-1].removesuffix("s")
+    single = parse_expression(f"{head} with the lid")
+    assert not single.relations and single.phrase.endswith("with lid")

@@ -25,6 +25,7 @@ from seeask.errors import InstructionError
 from seeask.language.correction import corrected
 from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
+    BE_WORDS,
     CLOSEST_WORDS,
     COL_WORDS,
     COMPARATIVE_WORDS,
@@ -58,9 +59,11 @@ from seeask.language.lexicon import (
     REQUEST_WORDS,
     ROW_WORDS,
     SPEAKER_WORDS,
+    STRANDED_ENDS,
     SUPERLATIVES,
     TABLE_WORDS,
     VIEWER_WORDS,
+    WITH_GROUP_PHRASES,
     WITH_NEGATIONS,
     WITH_PHRASES,
     WITH_TAILS,
@@ -240,6 +243,7 @@ class _Scanner:
                 self._negation,
                 self._disjunction,
                 self._isolated,
+                self._stranded,
                 self._with_on_top,
                 self._relation,
                 self._superlative,
@@ -358,6 +362,24 @@ class _Scanner:
                 return True
         return False
 
+    def _stranded(self) -> bool:
+        """ "the plate the bottle is standing on": a clause about a landmark that rests on the object, its
+        preposition at the very end; the object is under the landmark."""
+        start = 1 if self.word() in ("that", "which") else 0
+        if not self.current.words or self.current is not self.root or self.word(start) not in DETERMINERS:
+            return False
+        words = [t.text for t in self.t[self.i :]]
+        end = next((len(e) for e in STRANDED_ENDS if tuple(words[-len(e) :]) == e), 0)
+        be = next((k for k in range(start + 2, len(words) - end) if words[k] in BE_WORDS), None)
+        if not end or be is None:
+            return False
+        del self.t[self.i + be :]  # "is standing on": said of the landmark, which the relation now carries
+        self.i += start
+        landmark = Entity()
+        self._attach_relation("under", landmark)
+        self.current = landmark
+        return True
+
     def _with_on_top(self) -> bool:
         """ "the book with the cup on top": the landmark sits between the opener and a tail that closes it."""
         for length in (2, 1):
@@ -376,6 +398,23 @@ class _Scanner:
                         self._attach_relation(kind, landmark)
                         self.current = landmark
                         return True
+        for length in (2, 1):
+            if tuple(self.word(j) for j in range(length)) in WITH_GROUP_PHRASES and self._plural_after(
+                length
+            ):
+                self.i += length
+                landmark = Entity()
+                self._attach_relation("with", landmark)
+                self.current = landmark
+                return True
+        return False
+
+    def _plural_after(self, k: int) -> bool:
+        """True when the first noun from k tokens ahead, past determiners, counts and colours, is plural."""
+        for tok in self.t[self.i + k : self.i + k + 5]:
+            if tok.text in DETERMINERS or tok.text in COUNT_WORDS or tok.pos == "ADJ":
+                continue
+            return tok.pos == "NOUN" and tok.lemma != tok.text
         return False
 
     def _without(self) -> bool:

@@ -328,6 +328,12 @@ OPPOSITE_STACKING_PHRASES = {
 }
 # "the book with the cup on top": the relation word comes first and the tail closes the landmark
 WITH_PHRASES = {("with",): "under", ("that", "has"): "under", ("which", "has"): "under", ("having",): "under"}
+# "the plate the bottle is standing on", "the bowl that the apple is in": the preposition stranded at the end
+STRANDED_ENDS = frozenset([("on",), ("in",), ("inside",), ("upon",), ("on", "top"), ("on", "top", "of")])
+BE_WORDS = frozenset(["is", "'s", "s", "are", "was", "sits", "stands", "lies", "rests"])
+# "the cup with the bowls", "in with the bowls": with a group, no tail: among them where they are in view;
+# a part otherwise ("the box with the handles"), which grounding then leaves alone
+WITH_GROUP_PHRASES = frozenset([("with",), ("in", "with"), ("together", "with"), ("along", "with")])
 # "the tray with no mug on it", "the book with nothing on top": the relation negated
 WITH_NEGATIONS = frozenset(["no", "nothing", "not"])
 WITH_TAILS = (
