@@ -1,9 +1,10 @@
 """Slips of the keyboard: when a written word is a misspelling of a word SeeAsk knows.
 
-One test serves the object names (``nouns``: "scisors" is scissors, "cuo" a cup) and the closed word
-classes of the parser (``expression``: "gren" is green, "rigth" right): a word is a slip of a known
-spelling when it is at most one edit away (two from eight letters on; optimal string alignment, so a
-swap of two neighbouring letters is one edit), both having at least three letters.
+Object names (``nouns``: "scisors" is scissors, "cuo" a cup) take any slip: at most one edit away (two
+from eight letters on; optimal string alignment, so a swap of two neighbouring letters is one edit), both
+having at least three letters. The closed word classes of the parser (``expression``: "gren" is green,
+"rigth" right) take only a dropped letter or a swap, so that a changed letter in a name ("eray" for
+tray) is not read as a colour.
 
 A word that is itself English is a slip only as a swap of neighbouring letters ("cpu" for cup, "bleu"
 for blue): substituting a letter turns "tray" into "gray" and "tight" into "right", which people mean as
