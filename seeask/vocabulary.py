@@ -97,7 +97,7 @@ APPEARANCE_COLORS: dict[str, tuple[str, ...]] = {
 # Appearance words people use for the same look, folded onto the first of each group ("see-through" and
 # "transparent" mean the "clear" of an annotation).
 _APPEARANCE_GROUPS: tuple[tuple[str, ...], ...] = (
-    ("clear", "transparent", "translucent", "see through"),
+    ("clear", "transparent", "translucent", "see through", "see thru"),
     ("multicolored", "multicoloured", "multi colored", "multi coloured", "colorful", "colourful", "rainbow"),
     ("wooden", "wood"),
     ("steel", "stainless", "stainless steel"),

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from seeask.language.expression import ROW_WORDS, parse_expression
-from seeask.language.lexicon import COL_WORDS, COMPARATIVE_WORDS, ISOLATION_PHRASES
+from seeask.language.lexicon import COL_WORDS, COMPARATIVE_WORDS, RELATED_TO_NOTHING
 from seeask.language.spelling import is_dropped_or_swapped, is_english, is_slip, is_swap
 from seeask.vocabulary import COLORS, SHADES, canonical_color
 
@@ -111,8 +111,8 @@ def test_higher_is_a_row_word_like_upper():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.sampled_from(sorted(ISOLATION_PHRASES)), st.sampled_from(["", "that isn't ", "that is not "]))
-def test_an_isolation_phrase_is_near_nothing(phrase, negation):
+@given(st.sampled_from(sorted(RELATED_TO_NOTHING)), st.sampled_from(["", "that isn't ", "that is not "]))
+def test_a_phrase_of_nothing_nearby_or_on_top_is_that_relation_to_nothing(phrase, negation):
     (rel,) = parse_expression(f"the cup {negation}{' '.join(phrase)}").relations
-    assert rel.kind == "near" and rel.landmark.generic and rel.landmark.phrase is None
+    assert rel.kind == RELATED_TO_NOTHING[phrase] and rel.landmark.generic and rel.landmark.phrase is None
     assert rel.negated == (negation == "")  # "by itself": not near anything; "that isn't alone": near one

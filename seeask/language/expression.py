@@ -41,7 +41,6 @@ from seeask.language.lexicon import (
     FILLER_WORDS,
     GENERIC_NOUNS,
     HEDGE_PHRASES,
-    ISOLATION_PHRASES,
     LISTENER_WORDS,
     LOCATION_FILLER,
     MIDDLE_WORDS,
@@ -54,6 +53,7 @@ from seeask.language.lexicon import (
     OTHER_WORDS,
     PLACE_NOUNS,
     POSSESSIVES,
+    RELATED_TO_NOTHING,
     RELATION_PHRASES,
     REQUEST_TAILS,
     REQUEST_WORDS,
@@ -87,7 +87,7 @@ __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 Frame = Literal["speaker", "listener"] | None
 
 _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
-_MAX_ISOLATION = max(len(p) for p in ISOLATION_PHRASES)
+_MAX_NOTHING = max(len(p) for p in RELATED_TO_NOTHING)
 
 
 # -- the parsed structure --------------------------------------------------------------------------
@@ -242,7 +242,7 @@ class _Scanner:
                 self._filler,
                 self._negation,
                 self._disjunction,
-                self._isolated,
+                self._related_to_nothing,
                 self._stranded,
                 self._with_on_top,
                 self._relation,
@@ -350,15 +350,14 @@ class _Scanner:
             self.current = landmark
         return True
 
-    def _isolated(self) -> bool:
-        """ "the cup by itself", "the lonely apple": near nothing at all, the negation of "near anything"."""
-        for length in range(_MAX_ISOLATION, 0, -1):
-            if tuple(self.word(j) for j in range(length)) in ISOLATION_PHRASES:
+    def _related_to_nothing(self) -> bool:
+        """ "the cup by itself", "the empty plate": near (under) nothing, the negation of "near anything"."""
+        for length in range(_MAX_NOTHING, 0, -1):
+            kind = RELATED_TO_NOTHING.get(tuple(self.word(j) for j in range(length)))
+            if kind is not None:
                 self.i += length
                 anything = Entity(generic=True, words=["anything"])
-                self.current.relations.append(
-                    RelationTerm("near", anything, negated=not self._take_negation())
-                )
+                self.current.relations.append(RelationTerm(kind, anything, negated=not self._take_negation()))
                 return True
         return False
 
@@ -793,9 +792,13 @@ def walk(entity: Entity):
 def _finish_phrase(entity: Entity) -> None:
     """Turn the leftover content words into the self-referential phrase (or None when only generic).
 
-    "something to drink from" keeps its clause; "the cup of" loses the dangling preposition.
+    "something to drink from" keeps its clause; "the cup of" loses the dangling preposition; "the cup
+    you can see through" is the cup, a clause about the viewer following its noun.
     """
     words = list(entity.words)
+    viewer = next((k for k, w in enumerate(words) if w in VIEWER_WORDS), None)
+    if viewer and any(w not in GENERIC_NOUNS for w in words[:viewer]):
+        words = words[:viewer]
     if any(w in VIEWER_WORDS for w in words) or any(w in TABLE_WORDS for w in words):
         entity.phrase = None
         return

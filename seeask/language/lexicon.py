@@ -294,30 +294,30 @@ STACKING_PHRASES = {
     ("carrying",): "under",
     **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
-# "the cup by itself", "the lonely apple": near nothing else on the table
-ISOLATION_PHRASES = frozenset(
-    [
-        ("by", "itself"),
-        ("all", "by", "itself"),
-        ("on", "its", "own"),
-        ("all", "on", "its", "own"),
-        ("on", "its", "lonesome"),
-        ("alone",),
-        ("all", "alone"),
-        ("lonely",),
-        ("lonesome",),
-        ("lone",),
-        ("isolated",),
-        ("solitary",),
-        ("apart", "from", "the", "others"),
-        ("away", "from", "the", "others"),
-        ("away", "from", "everything"),
-        ("away", "from", "everything", "else"),
-        ("with", "nothing", "near", "it"),
-        ("with", "nothing", "around", "it"),
-        ("with", "nothing", "next", "to", "it"),
-    ]
-)
+# relations that hold with nothing at all: "the cup by itself", "the lonely apple" are near nothing else
+# on the table, "the empty plate" is under nothing
+RELATED_TO_NOTHING: dict[tuple[str, ...], str] = {
+    ("by", "itself"): "near",
+    ("all", "by", "itself"): "near",
+    ("on", "its", "own"): "near",
+    ("all", "on", "its", "own"): "near",
+    ("on", "its", "lonesome"): "near",
+    ("alone",): "near",
+    ("all", "alone"): "near",
+    ("lonely",): "near",
+    ("lonesome",): "near",
+    ("lone",): "near",
+    ("isolated",): "near",
+    ("solitary",): "near",
+    ("apart", "from", "the", "others"): "near",
+    ("away", "from", "the", "others"): "near",
+    ("away", "from", "everything"): "near",
+    ("away", "from", "everything", "else"): "near",
+    ("with", "nothing", "near", "it"): "near",
+    ("with", "nothing", "around", "it"): "near",
+    ("with", "nothing", "next", "to", "it"): "near",
+    ("empty",): "under",
+}
 # relations said by their opposite: "the fork off the tray" is the fork that is not on the tray
 OPPOSITE_STACKING_PHRASES = {
     ("off",): "on",
