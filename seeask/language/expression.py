@@ -860,8 +860,8 @@ def tokens_of(text: str) -> list[_Token]:
 
 
 # the closed word classes a slip is read back onto: colours and directions
-_CLOSED_WORDS = frozenset(COLORS) | frozenset(COLOR_SYNONYMS) | frozenset(ROW_WORDS) | frozenset(COL_WORDS)
-_CLOSED_WORDS |= MIDDLE_WORDS
+CLOSED_WORDS = frozenset(COLORS) | frozenset(COLOR_SYNONYMS) | frozenset(ROW_WORDS) | frozenset(COL_WORDS)
+CLOSED_WORDS |= MIDDLE_WORDS
 
 
 def _split(tok: _Token) -> list[_Token]:
@@ -884,13 +884,13 @@ def _respelled(tok: _Token, following: _Token | None) -> _Token:
     ("gren", "rigth"; of 28,358 one-letter slips of the household names that are not English, 15 read
     so as another closed word, "bown" as brown). An English word is a slip only as a swap of
     neighbouring letters before a noun ("the bleu toothbrush")."""
-    if tok.text in _CLOSED_WORDS:
+    if tok.text in CLOSED_WORDS:
         return tok
     if not is_english(tok.text):
         # only a dropped letter or a swap: a changed letter makes slips of names too ("bown", "eray")
-        meant = [w for w in _CLOSED_WORDS if is_dropped_or_swapped(tok.text, w)]
+        meant = [w for w in CLOSED_WORDS if is_dropped_or_swapped(tok.text, w)]
     elif following is not None and following.pos in ("NOUN", "PROPN"):
-        meant = [w for w in _CLOSED_WORDS if canonical_color(w) is not None and is_swap(tok.text, w)]
+        meant = [w for w in CLOSED_WORDS if canonical_color(w) is not None and is_swap(tok.text, w)]
     else:
         meant = []
     if len({canonical_color(w) or w for w in meant}) != 1:

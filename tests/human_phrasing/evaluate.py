@@ -7,7 +7,7 @@ user would notice: is the expected object strictly the most probable one, and is
 
 Usage (from any worktree, so a branch can be measured against this data):
 
-    PYTHONPATH=$PWD python3 tests/human_phrasing/evaluate.py [--class negation] [--data DIR]
+    PYTHONPATH=$PWD python3 tests/human_phrasing/evaluate.py [--class negation] [--lines 462-539] [--data DIR]
 """
 
 from __future__ import annotations
@@ -187,14 +187,31 @@ def ground_all(data_dir: Path, expressions: Sequence[Expression]) -> list[Outcom
     return outcomes
 
 
-def evaluate(data_dir: Path = HERE, classes: Iterable[str] | None = None) -> list[Outcome]:
-    """Load the suite under ``data_dir`` and ground it (only ``classes`` when given)."""
+def evaluate(
+    data_dir: Path = HERE, classes: Iterable[str] | None = None, lines: range | None = None
+) -> list[Outcome]:
+    """Load the suite under ``data_dir`` and ground it (only ``classes`` and ``lines`` when given)."""
     scenes = load_scene_dicts(data_dir)
     expressions = load_expressions(data_dir, scenes)
     if classes is not None:
         wanted = set(classes)
         expressions = [e for e in expressions if e.cls in wanted]
+    if lines is not None:
+        expressions = [e for e in expressions if e.line in lines]
     return ground_all(data_dir, expressions)
+
+
+def line_range(text: str) -> range:
+    """ "462-539" (or "462-", to the end) as the range of expressions.jsonl line numbers it names."""
+    first, sep, last = text.partition("-")
+    try:
+        return (
+            range(int(first), int(last) + 1 if last else 1 << 31)
+            if sep
+            else range(int(first), int(first) + 1)
+        )
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a line range like 462-539 or 462-") from None
 
 
 @dataclass(frozen=True)
@@ -259,9 +276,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         choices=list(CLASS_MINIMUM),
         help="only this class (repeatable)",
     )
+    parser.add_argument(
+        "--lines", type=line_range, help="only these lines of expressions.jsonl, e.g. 462-539"
+    )
     args = parser.parse_args(argv)
     try:
-        outcomes = evaluate(args.data, args.classes)
+        outcomes = evaluate(args.data, args.classes, args.lines)
     except SuiteError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
