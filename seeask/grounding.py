@@ -233,7 +233,7 @@ class Grounder:
         try:
             landmark = self.posterior(rel.landmark, antecedent)
         except NothingMatchesError:
-            if rel.kind == "with":
+            if rel.kind in ("with", "has"):
                 return np.ones(c.n)  # "the box with the handles": a part, not a group on the table
             if not rel.negated:
                 raise
@@ -253,6 +253,10 @@ class Grounder:
             related = c.on
         elif rel.kind == "under":
             related = c.on.T
+        elif rel.kind == "has":  # "the plate with the banana": the banana on it or beside it
+            related = 1.0 - (1.0 - c.on.T) * (1.0 - c.near)
+            member = landmark / max(float(landmark.max()), 1e-12)
+            return 1.0 - np.prod(1.0 - related * member[None, :], axis=1)
         else:
             related = c.relation[:, :, RELATIONS.index(rel.kind)]
         if _names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or

@@ -148,9 +148,13 @@ def test_a_stranded_preposition_puts_the_landmark_on_the_object(landmark, relati
     st.sampled_from(["bowls", "cups", "apples", "two forks", "white plates"]),
     st.sampled_from(["the cup", "the one", "the red mug"]),
 )
-def test_with_a_group_is_a_relation_to_it_and_with_one_thing_stays_a_description(opener, group, head):
+def test_with_a_group_is_a_relation_to_it_and_with_one_thing_also_a_description(opener, group, head):
+    """ "the cup with the bowls": among them; "the plate with the banana": it on or beside the plate, and
+    the words stay in the phrase for a part the table does not show ("the mug with the lid")."""
     entity = parse_expression(f"{head} {' '.join(opener)} the {group}")
     (rel,) = entity.relations
     assert rel.kind == "with" and rel.landmark.phrase == group.split()[-1].removesuffix("s")
-    single = parse_expression(f"{head} with the lid")
-    assert not single.relations and single.phrase.endswith("with lid")
+    one = group.split()[-1].removesuffix("s")
+    single = parse_expression(f"{head} with the {one}")
+    (rel,) = single.relations
+    assert rel.kind == "has" and rel.landmark.phrase == one and single.phrase.endswith(f"with {one}")

@@ -117,8 +117,9 @@ class LocationTerm:
 
 @dataclass
 class RelationTerm:
-    """ "x is <kind> of landmark": a direction of vocabulary.RELATIONS, near, far, on, under, among, or
-    between ``landmark`` and ``second`` (None: two different objects that both fit ``landmark``)."""
+    """ "x is <kind> of landmark": a direction of vocabulary.RELATIONS, near, far, on, under, among, with
+    (a group: "with the bowls"), has (on it or beside it: "the plate with the banana"), or between
+    ``landmark`` and ``second`` (None: two different objects that both fit ``landmark``)."""
 
     kind: str
     landmark: Entity
@@ -406,6 +407,13 @@ class _Scanner:
                 self._attach_relation("with", landmark)
                 self.current = landmark
                 return True
+        if self.word() == "with" and self.current is self.root and self.current.words:
+            # "the plate with the banana": the banana on it or beside it; the words stay in the phrase too,
+            # for a part the table does not show as an object ("the mug with the lid")
+            end = next((k for k, t in enumerate(self.t[self.i + 1 :], self.i + 1) if t.pos == "NOUN"), None)
+            if end is not None:
+                landmark = _Scanner(self.t[self.i + 1 : end + 1]).parse()
+                self.root.relations.append(RelationTerm("has", landmark))
         return False
 
     def _plural_after(self, k: int) -> bool:
