@@ -116,3 +116,15 @@ def test_a_phrase_of_nothing_nearby_or_on_top_is_that_relation_to_nothing(phrase
     (rel,) = parse_expression(f"the cup {negation}{' '.join(phrase)}").relations
     assert rel.kind == RELATED_TO_NOTHING[phrase] and rel.landmark.generic and rel.landmark.phrase is None
     assert rel.negated == (negation == "")  # "by itself": not near anything; "that isn't alone": near one
+
+
+def test_a_pipeline_without_lemma_tables_falls_back_to_wordnet_nouns(monkeypatch):
+    import seeask.language.spelling as spelling
+
+    monkeypatch.setattr(spelling, "_lemma_tables", lambda: None)
+    spelling.is_english.cache_clear()
+    try:
+        assert spelling.is_english("tray") and spelling.is_english("the")  # a noun, a stop word
+        assert not spelling.is_english("gren")
+    finally:
+        spelling.is_english.cache_clear()

@@ -20,6 +20,7 @@ from functools import lru_cache
 from rapidfuzz.distance import OSA
 
 from seeask.language.nlp import load_nlp
+from seeask.language.wordnet import default_wordnet
 
 MIN_LETTERS = 3  # "cuo" is a cup; two letters ("cp") are too few to tell a slip from another word
 
@@ -58,12 +59,14 @@ def is_dropped_or_swapped(word: str, spelling: str) -> bool:
 @lru_cache(maxsize=65536)
 def is_english(word: str) -> bool:
     """True when ``word`` is an English word: a stop word, or a noun, verb, adjective or adverb (or an
-    inflection of one) in the spaCy lemmatizer's tables."""
+    inflection of one) in the spaCy lemmatizer's tables; WordNet's nouns where the pipeline has none."""
     nlp = load_nlp()
     if word in nlp.Defaults.stop_words:
         return True
-    lookups = nlp.get_pipe("lemmatizer").lookups
-    index, exceptions, rules = (lookups.get_table(t) for t in ("lemma_index", "lemma_exc", "lemma_rules"))
+    tables = _lemma_tables()
+    if tables is None:
+        return default_wordnet().knows(word)
+    index, exceptions, rules = tables
     for pos in index:
         if word in index[pos] or word in exceptions.get(pos, {}):
             return True
@@ -71,3 +74,13 @@ def is_english(word: str) -> bool:
             if word.endswith(ending) and word[: len(word) - len(ending)] + replacement in index[pos]:
                 return True
     return False
+
+
+@lru_cache(maxsize=1)
+def _lemma_tables() -> tuple | None:
+    """The rule lemmatizer's word index, exceptions and suffix rules; None for a pipeline without them."""
+    try:
+        lookups = load_nlp().get_pipe("lemmatizer").lookups
+        return tuple(lookups.get_table(t) for t in ("lemma_index", "lemma_exc", "lemma_rules"))
+    except (KeyError, AttributeError):
+        return None
