@@ -25,11 +25,14 @@ from seeask.errors import InstructionError
 from seeask.language.correction import corrected
 from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
+    BE_WORDS,
     CLOSEST_WORDS,
     COL_WORDS,
+    COMPARATIVE_WORDS,
     CORNER_WORDS,
     COUNT_WORDS,
     DETERMINERS,
+    DIRECTION_COMPOUND_TAILS,
     DIRECTION_MEASURE,
     DIRECTION_WORDS,
     DISJUNCTIONS,
@@ -50,20 +53,32 @@ from seeask.language.lexicon import (
     OTHER_WORDS,
     PLACE_NOUNS,
     POSSESSIVES,
+    RELATED_TO_NOTHING,
     RELATION_PHRASES,
     REQUEST_TAILS,
     REQUEST_WORDS,
     ROW_WORDS,
     SPEAKER_WORDS,
+    STRANDED_ENDS,
     SUPERLATIVES,
     TABLE_WORDS,
     VIEWER_WORDS,
+    WITH_GROUP_PHRASES,
     WITH_NEGATIONS,
     WITH_PHRASES,
     WITH_TAILS,
 )
 from seeask.language.nlp import load_nlp
-from seeask.vocabulary import SHADES, canonical_color, shade
+from seeask.language.spelling import is_dropped_or_swapped, is_english, is_swap
+from seeask.vocabulary import (
+    COLOR_SYNONYMS,
+    COLORS,
+    SHADES,
+    canonical_color,
+    ish_hue,
+    shade,
+    split_color_compound,
+)
 
 __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 
@@ -72,6 +87,7 @@ __all__ = ["ROW_WORDS", "Entity", "drop_landmarks", "parse_expression", "walk"]
 Frame = Literal["speaker", "listener"] | None
 
 _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
+_MAX_NOTHING = max(len(p) for p in RELATED_TO_NOTHING)
 
 
 # -- the parsed structure --------------------------------------------------------------------------
@@ -101,8 +117,9 @@ class LocationTerm:
 
 @dataclass
 class RelationTerm:
-    """ "x is <kind> of landmark": a direction of vocabulary.RELATIONS, near, far, on, under, among, or
-    between ``landmark`` and ``second`` (None: two different objects that both fit ``landmark``)."""
+    """ "x is <kind> of landmark": a direction of vocabulary.RELATIONS, near, far, on, under, among, with
+    (a group: "with the bowls"), has (on it or beside it: "the plate with the banana"), or between
+    ``landmark`` and ``second`` (None: two different objects that both fit ``landmark``)."""
 
     kind: str
     landmark: Entity
@@ -226,6 +243,8 @@ class _Scanner:
                 self._filler,
                 self._negation,
                 self._disjunction,
+                self._related_to_nothing,
+                self._stranded,
                 self._with_on_top,
                 self._relation,
                 self._superlative,
@@ -313,6 +332,8 @@ class _Scanner:
                 continue  # no landmark ("the cup in front"), or a count ("in the middle of the three")
             if length == 1 and phrase[0] in NEEDS_LANDMARK and landmark in DIRECTION_WORDS | CORNER_WORDS:
                 continue  # "on the left", "in the corner": a location, not a relation
+            if kind in ("near", "far") and landmark in DIRECTION_WORDS - {"near"}:
+                continue  # "closer to the top": a comparative location, not nearness to an object
             return kind, length, False
         return None
 
@@ -328,6 +349,35 @@ class _Scanner:
         self._attach_relation(kind, landmark)
         if not anaphoric:
             self.current = landmark
+        return True
+
+    def _related_to_nothing(self) -> bool:
+        """ "the cup by itself", "the empty plate": near (under) nothing, the negation of "near anything"."""
+        for length in range(_MAX_NOTHING, 0, -1):
+            kind = RELATED_TO_NOTHING.get(tuple(self.word(j) for j in range(length)))
+            if kind is not None:
+                self.i += length
+                anything = Entity(generic=True, words=["anything"])
+                self.current.relations.append(RelationTerm(kind, anything, negated=not self._take_negation()))
+                return True
+        return False
+
+    def _stranded(self) -> bool:
+        """ "the plate the bottle is standing on": a clause about a landmark that rests on the object, its
+        preposition at the very end; the object is under the landmark."""
+        start = 1 if self.word() in ("that", "which") else 0
+        if not self.current.words or self.current is not self.root or self.word(start) not in DETERMINERS:
+            return False
+        words = [t.text for t in self.t[self.i :]]
+        end = next((len(e) for e in STRANDED_ENDS if tuple(words[-len(e) :]) == e), 0)
+        be = next((k for k in range(start + 2, len(words) - end) if words[k] in BE_WORDS), None)
+        if not end or be is None:
+            return False
+        del self.t[self.i + be :]  # "is standing on": said of the landmark, which the relation now carries
+        self.i += start
+        landmark = Entity()
+        self._attach_relation("under", landmark)
+        self.current = landmark
         return True
 
     def _with_on_top(self) -> bool:
@@ -348,6 +398,30 @@ class _Scanner:
                         self._attach_relation(kind, landmark)
                         self.current = landmark
                         return True
+        for length in (2, 1):
+            if tuple(self.word(j) for j in range(length)) in WITH_GROUP_PHRASES and self._plural_after(
+                length
+            ):
+                self.i += length
+                landmark = Entity()
+                self._attach_relation("with", landmark)
+                self.current = landmark
+                return True
+        if self.word() == "with" and self.current is self.root and self.current.words:
+            # "the plate with the banana": the banana on it or beside it; the words stay in the phrase too,
+            # for a part the table does not show as an object ("the mug with the lid")
+            end = next((k for k, t in enumerate(self.t[self.i + 1 :], self.i + 1) if t.pos == "NOUN"), None)
+            if end is not None:
+                landmark = _Scanner(self.t[self.i + 1 : end + 1]).parse()
+                self.root.relations.append(RelationTerm("has", landmark))
+        return False
+
+    def _plural_after(self, k: int) -> bool:
+        """True when the first noun from k tokens ahead, past determiners, counts and colours, is plural."""
+        for tok in self.t[self.i + k : self.i + k + 5]:
+            if tok.text in DETERMINERS or tok.text in COUNT_WORDS or tok.pos == "ADJ":
+                continue
+            return tok.pos == "NOUN" and tok.lemma != tok.text
         return False
 
     def _without(self) -> bool:
@@ -453,6 +527,10 @@ class _Scanner:
 
     def _location(self) -> bool:
         j = 0
+        while self.word(j) in COMPARATIVE_WORDS or (j and self.word(j) in ("to", "the")):
+            j += 1  # "closer to the top", "more to the left": the direction after the comparative
+        if j and self.word(j) not in DIRECTION_WORDS:
+            j = 0
         words: list[str] = []
         while (
             self.word(j) in LOCATION_FILLER or self.word(j) in DIRECTION_WORDS or self.word(j) in CORNER_WORDS
@@ -465,9 +543,7 @@ class _Scanner:
         if not spatial or spatial == ["far"]:
             return False
         # trailing fillers ("on the left of") belong to what follows, unless "of the table"
-        while (
-            words and words[-1] not in DIRECTION_WORDS and words[-1] not in ("side", "corner", "end", "edge")
-        ):
+        while words and words[-1] not in DIRECTION_WORDS and words[-1] not in _LOCATION_ENDS:
             words.pop()
             j -= 1
         if self.word(j) == "of" and self.word(j + 1) == "the" and self.word(j + 2) in TABLE_WORDS:
@@ -493,7 +569,7 @@ class _Scanner:
         lighter = SHADES.get(self.word(), 0.0)  # "light blue", "dark-blue": a shade word before the hue
         k = (2 if self.word(1) == "-" else 1) if lighter else 0
         word = self.word(k)
-        color = canonical_color(word)
+        color = canonical_color(word) or ish_hue(word)  # "bluish", "reddish": the hue, said loosely
         if color is None:
             return False
         self.i += k
@@ -587,6 +663,7 @@ class _Scanner:
 
 
 _PLACE_NOUNS = frozenset(["side", "end", "edge"])
+_LOCATION_ENDS = frozenset(["side", "corner", "end", "edge", "hand"])  # "the left hand spoon"
 _NOT_NOUNS_AFTER_ARTICLE = frozenset(
     [
         "it",
@@ -723,9 +800,13 @@ def walk(entity: Entity):
 def _finish_phrase(entity: Entity) -> None:
     """Turn the leftover content words into the self-referential phrase (or None when only generic).
 
-    "something to drink from" keeps its clause; "the cup of" loses the dangling preposition.
+    "something to drink from" keeps its clause; "the cup of" loses the dangling preposition; "the cup
+    you can see through" is the cup, a clause about the viewer following its noun.
     """
     words = list(entity.words)
+    viewer = next((k for k, w in enumerate(words) if w in VIEWER_WORDS), None)
+    if viewer and any(w not in GENERIC_NOUNS for w in words[:viewer]):
+        words = words[:viewer]
     if any(w in VIEWER_WORDS for w in words) or any(w in TABLE_WORDS for w in words):
         entity.phrase = None
         return
@@ -778,9 +859,51 @@ def _other_landmarks_take_the_kind(entity: Entity) -> None:
 
 
 def tokens_of(text: str) -> list[_Token]:
-    """spaCy tokens of ``text``, lower-cased, with punctuation dropped."""
+    """spaCy tokens of ``text``, lower-cased, with punctuation dropped, run-together words split
+    ("lefthand", "lightblue") and slips of the closed word classes respelled ("gren", "rigth")."""
     doc = load_nlp()(text.lower())
-    return [_Token(t.text, t.pos_, t.lemma_) for t in doc if not t.is_punct and not t.is_space]
+    tokens = [_Token(t.text, t.pos_, t.lemma_) for t in doc if not t.is_punct and not t.is_space]
+    tokens = [part for tok in tokens for part in _split(tok)]
+    return [_respelled(tok, tokens[k + 1] if k + 1 < len(tokens) else None) for k, tok in enumerate(tokens)]
+
+
+# the closed word classes a slip is read back onto: colours and directions
+CLOSED_WORDS = frozenset(COLORS) | frozenset(COLOR_SYNONYMS) | frozenset(ROW_WORDS) | frozenset(COL_WORDS)
+CLOSED_WORDS |= MIDDLE_WORDS
+
+
+def _split(tok: _Token) -> list[_Token]:
+    """A word that is not English but two closed-class words run together, as those two words."""
+    if is_english(tok.text):
+        return [tok]
+    parts = split_color_compound(tok.text)
+    if parts is None:
+        cuts = [
+            (tok.text[:cut], tok.text[cut:])
+            for cut in range(3, len(tok.text) - 2)
+            if tok.text[:cut] in DIRECTION_WORDS and tok.text[cut:] in DIRECTION_COMPOUND_TAILS
+        ]
+        parts = cuts[0] if cuts else None
+    return [tok] if parts is None else [_Token(w, "ADJ", w) for w in parts]
+
+
+def _respelled(tok: _Token, following: _Token | None) -> _Token:
+    """``tok``, or the one colour or direction word it is a slip of: a letter dropped or two swapped
+    ("gren", "rigth"; of 28,358 one-letter slips of the household names that are not English, 15 read
+    so as another closed word, "bown" as brown). An English word is a slip only as a swap of
+    neighbouring letters before a noun ("the bleu toothbrush")."""
+    if tok.text in CLOSED_WORDS:
+        return tok
+    if not is_english(tok.text):
+        # only a dropped letter or a swap: a changed letter makes slips of names too ("bown", "eray")
+        meant = [w for w in CLOSED_WORDS if is_dropped_or_swapped(tok.text, w)]
+    elif following is not None and following.pos in ("NOUN", "PROPN"):
+        meant = [w for w in CLOSED_WORDS if canonical_color(w) is not None and is_swap(tok.text, w)]
+    else:
+        meant = []
+    if len({canonical_color(w) or w for w in meant}) != 1:
+        return tok  # no slip, or a slip of two different words ("pnk": pink or punk is no guess)
+    return _Token(meant[0], "ADJ", meant[0])
 
 
 def strip_request(tokens: list[_Token]) -> list[_Token]:

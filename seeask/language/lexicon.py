@@ -65,8 +65,18 @@ NEGATION_PHRASES = frozenset(
     [("other", "than"), ("anything", "but"), ("everything", "but"), ("except", "for")]
 )
 # words and phrases that carry nothing about the object, wherever they stand ("the cup pls", "i guess")
-FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly"])
-HEDGE_PHRASES = frozenset([("i", "guess"), ("i", "think"), ("i", "suppose"), ("i", "believe"), ("i", "mean")])
+FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly", "kinda", "sorta"])
+HEDGE_PHRASES = frozenset(
+    [
+        ("i", "guess"),
+        ("i", "think"),
+        ("i", "suppose"),
+        ("i", "believe"),
+        ("i", "mean"),
+        ("kind", "of"),
+        ("sort", "of"),
+    ]
+)
 DISJUNCTIONS = frozenset(["or"])
 DETERMINERS = frozenset(["the", "a", "an", "its", "this", "that", "these", "those", "my", "your", "our"])
 
@@ -89,12 +99,18 @@ ROW_WORDS = {
     "rear": 0,
     "top": 0,
     "upper": 0,
+    "higher": 0,
     "behind": 0,
 }
 COL_WORDS = {"left": 0, "right": 2}
 MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
 CORNER_WORDS = frozenset(["corner", "corners"])
 DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
+# "closer to the top", "more to the left", "nearer the bottom": a comparative before a direction says
+# that direction, ranked among the objects named (the upper of the pens), as "the upper pen" does
+COMPARATIVE_WORDS = frozenset(["closer", "nearer", "more"])
+# what a direction word is written together with ("lefthand", "topleft"), split before reading
+DIRECTION_COMPOUND_TAILS = DIRECTION_WORDS | {"hand", "side"}
 # words that may sit inside a location phrase without changing it ("on the far left hand side of")
 LOCATION_FILLER = frozenset(
     [
@@ -135,6 +151,8 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "uppermost": ("y", +1),
     "bottommost": ("y", -1),
     "lowermost": ("y", -1),
+    "highest": ("y", +1),
+    "lowest": ("y", -1),
     "biggest": ("area", +1),
     "largest": ("area", +1),
     "big": ("area", +1),
@@ -168,6 +186,7 @@ DIRECTION_MEASURE: dict[str, tuple[str, int]] = {
     "rear": ("y", +1),
     "top": ("y", +1),
     "upper": ("y", +1),
+    "higher": ("y", +1),
     "behind": ("y", +1),
     "far": ("y", +1),
 }
@@ -275,6 +294,30 @@ STACKING_PHRASES = {
     ("carrying",): "under",
     **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
+# relations that hold with nothing at all: "the cup by itself", "the lonely apple" are near nothing else
+# on the table, "the empty plate" is under nothing
+RELATED_TO_NOTHING: dict[tuple[str, ...], str] = {
+    ("by", "itself"): "near",
+    ("all", "by", "itself"): "near",
+    ("on", "its", "own"): "near",
+    ("all", "on", "its", "own"): "near",
+    ("on", "its", "lonesome"): "near",
+    ("alone",): "near",
+    ("all", "alone"): "near",
+    ("lonely",): "near",
+    ("lonesome",): "near",
+    ("lone",): "near",
+    ("isolated",): "near",
+    ("solitary",): "near",
+    ("apart", "from", "the", "others"): "near",
+    ("away", "from", "the", "others"): "near",
+    ("away", "from", "everything"): "near",
+    ("away", "from", "everything", "else"): "near",
+    ("with", "nothing", "near", "it"): "near",
+    ("with", "nothing", "around", "it"): "near",
+    ("with", "nothing", "next", "to", "it"): "near",
+    ("empty",): "under",
+}
 # relations said by their opposite: "the fork off the tray" is the fork that is not on the tray
 OPPOSITE_STACKING_PHRASES = {
     ("off",): "on",
@@ -285,6 +328,12 @@ OPPOSITE_STACKING_PHRASES = {
 }
 # "the book with the cup on top": the relation word comes first and the tail closes the landmark
 WITH_PHRASES = {("with",): "under", ("that", "has"): "under", ("which", "has"): "under", ("having",): "under"}
+# "the plate the bottle is standing on", "the bowl that the apple is in": the preposition stranded at the end
+STRANDED_ENDS = frozenset([("on",), ("in",), ("inside",), ("upon",), ("on", "top"), ("on", "top", "of")])
+BE_WORDS = frozenset(["is", "'s", "s", "are", "was", "sits", "stands", "lies", "rests"])
+# "the cup with the bowls", "in with the bowls": with a group, no tail: among them where they are in view;
+# a part otherwise ("the box with the handles"), which grounding then leaves alone
+WITH_GROUP_PHRASES = frozenset([("with",), ("in", "with"), ("together", "with"), ("along", "with")])
 # "the tray with no mug on it", "the book with nothing on top": the relation negated
 WITH_NEGATIONS = frozenset(["no", "nothing", "not"])
 WITH_TAILS = (
