@@ -433,6 +433,8 @@ def _read(prompt: str) -> str:
         except (EOFError, KeyboardInterrupt):
             console.print()
             raise _EndChat from None
+        if not sys.stdin.isatty():  # piped lines are not echoed by a terminal: show them, as typed
+            console.print(text, markup=False, highlight=False)
         command = text.strip().lower().rstrip(".!")
         if command in ("quit", "exit", "bye", "goodbye"):
             raise _EndChat

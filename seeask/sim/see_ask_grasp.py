@@ -81,7 +81,8 @@ def run(
         def reply(action):
             return ask("you: ")
 
-    say("user", instruction)
+    if user == "scripted":  # a person's own words are already on their terminal
+        say("user", instruction)
     agent = Agent(scene)
     transcript = [{"who": "user", "text": instruction}]
     action = agent.instruct(instruction)
