@@ -21,6 +21,7 @@ ABOVE_TABLE_M = 0.004  # points higher than this are objects, not the table top
 EDGE_JUMP_M = 0.03  # neighbouring pixels farther apart than this in 3D belong to different surfaces
 MIN_PIXELS = 25
 RIDGE_SLICE_M = 0.02
+SURROUND_PX = 3  # the ring of pixels around an object where the surface it stands on shows
 
 
 @dataclass(frozen=True)
@@ -61,7 +62,7 @@ def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
     edge[:, 1:] |= jump_x
     edge[1:, :] |= jump_y
     labels, n = ndimage.label(solid & ~edge)
-    best, best_score = None, np.inf
+    best, best_score, best_k = None, np.inf, 0
     for k in range(1, n + 1):
         blob = patch[labels == k]
         if len(blob) < MIN_PIXELS:
@@ -69,9 +70,15 @@ def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
         distance = float(np.linalg.norm(np.median(blob[:, :2], axis=0) - np.asarray(near_xy)))
         score = distance - 0.002 * np.log(len(blob))  # among blobs at one place, the bigger one
         if score < best_score:
-            best, best_score = blob, score
+            best, best_score, best_k = blob, score, k
     if best is None:
         return None
+    lowest = float(np.percentile(best[:, 2], 1))
+    mask = labels == best_k
+    around = patch[ndimage.binary_dilation(mask, iterations=SURROUND_PX) & ~mask & ~edge][:, 2]
+    around = around[around < lowest]  # what it stands on, not a taller neighbour
+    # the surface it stands on: seen beside it, else just under its lowest visible point
+    base = float(np.percentile(around, 50)) if len(around) >= MIN_PIXELS else lowest - ABOVE_TABLE_M
     xy = best[:, :2]
     mid = (np.percentile(xy, 2, axis=0) + np.percentile(xy, 98, axis=0)) / 2
     cov = np.cov((xy - mid).T) if len(xy) > 2 else np.eye(2)
@@ -93,7 +100,7 @@ def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
         length=length,
         width=width,
         top=top,
-        base=float(max(np.percentile(best[:, 2], 1) - ABOVE_TABLE_M, 0.0)),
+        base=max(base, 0.0),
         ridge=ridge,
         ridge_top=ridge_top,
     )

@@ -28,6 +28,7 @@ import numpy as np
 from seeask.errors import SceneError
 from seeask.robot.executor import LIFT_FOR_SUCCESS_M, GraspResult
 from seeask.scene import Scene
+from seeask.sim.catalogue import BY_NAME
 from seeask.sim.footprint import Footprint, depth_points, observe
 from seeask.sim.physics import RINGS, TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
 from seeask.sim.render import TORUS_TUBE, camera_image
@@ -48,6 +49,11 @@ TILTS = (0.0, 25.0, 45.0)  # degrees from straight down, tried in turn until one
 LIFT_M = 0.10
 REACH_TOLERANCE_M = 0.01
 IK_ROUNDS = 6  # IK restarts from its own last answer: pybullet's damped least squares creeps
+WAYPOINTS = np.linspace(0.25, 1.0, 4)  # of the descent and of the lift
+IK_SEEDS = 8  # further arm poses to start IK from when the one facing the target finds no solution
+SETTLED_RAD = 0.002  # the hand closes once every joint is this near its target (a robot waits too)
+SETTLE_MAX_S = 0.5
+SIZE_SPREAD = 0.25  # log-normal spread of what depth measures of an object around its category's size
 MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
 TIPPED = 0.35
 CONTACT_EVERY = 4  # physics steps between looks at what the robot touches
@@ -251,10 +257,10 @@ class _Attempt:
             x0, y0, x1, y1 = detected.box
             near_xy = points[int((y0 + y1) / 2), int((x0 + x1) / 2), :2]
         fp = observe(points, detected.box, near_xy)
-        label = detected.label or max(detected.labels, key=detected.labels.get)
         start = {oid: self.table.pose(oid) for oid in self.table.bodies}
         if fp is None:
             return self._verdict(target_id, start, "missed", "nothing above the table inside the box")
+        label = plausible_label(detected.labels or {detected.label: 1.0}, fp)
         grasps = plan_grasps(label, fp)
         if not grasps:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
@@ -268,6 +274,7 @@ class _Attempt:
         self._move(pre, 1.2)
         for q in path:
             self._move(q, 0.8 / len(path), watch=True)
+        self._settle(path[-1])
         self._fingers(0.0)
         self._wait(0.5)
         for q in lift:
@@ -302,27 +309,40 @@ class _Attempt:
         reached = np.array(pb.getLinkState(r, TCP, computeForwardKinematics=True, physicsClientId=twin)[4])
         return np.array(q) if np.linalg.norm(reached - position) < REACH_TOLERANCE_M else None
 
+    def _follow(self, positions, orientation, start, fallbacks) -> list[np.ndarray] | None:
+        """Joint poses along a straight line of hand positions, each solved from the pose before it; where
+        that creeps off, from the nearest of ``fallbacks`` (poses already found near this line: the
+        descent's, for the lift, so the hand can at least go back the way it came)."""
+        poses, last = [], start
+        for position in positions:
+            q = self._solve(position, orientation, last)
+            if q is None:
+                near = sorted(fallbacks, key=lambda f: np.abs(f - last).max())
+                found = (self._solve(position, orientation, f) for f in near)
+                q = next((v for v in found if v is not None), None)
+            if q is None:
+                return None
+            poses.append(q)
+            last = q
+        return poses
+
     def _plan(self, grasp: Grasp):
         orn = grasp.orientation
         standoff = 0.12 if grasp.kind == "side" else 0.10
         pre_pos = grasp.position - grasp.approach * standoff
         offset = pre_pos - np.array(PANDA_BASE)
         facing = float(np.arctan2(-offset[0], offset[1]))  # the base's x axis looks along the table's +y
-        pre = self._solve(pre_pos, orn, (facing, *HOME[1:]))
+        seeds = [(facing, *HOME[1:]), *_ik_seeds(self.limits)]
+        pre = next((q for seed in seeds if (q := self._solve(pre_pos, orn, seed)) is not None), None)
         if pre is None:
             return None
-        path, seed = [], pre
-        for t in np.linspace(0.25, 1.0, 4):
-            seed = self._solve(pre_pos + (grasp.position - pre_pos) * t, orn, seed)
-            if seed is None:
-                return None
-            path.append(seed)
-        lift = []
-        for t in np.linspace(0.25, 1.0, 4):
-            seed = self._solve(grasp.position + np.array([0, 0, LIFT_M * t]), orn, seed)
-            if seed is None:
-                return None
-            lift.append(seed)
+        path = self._follow([pre_pos + (grasp.position - pre_pos) * t for t in WAYPOINTS], orn, pre, [])
+        if path is None:
+            return None
+        up = [grasp.position + np.array([0, 0, LIFT_M * t]) for t in WAYPOINTS]
+        lift = self._follow(up, orn, path[-1], [*reversed(path), pre])
+        if lift is None:
+            return None
         return pre, path, lift
 
     # --- motion ------------------------------------------------------------------------------------------
@@ -357,6 +377,13 @@ class _Attempt:
                 physicsClientId=self.client,
             )
             self._step(watch)
+
+    def _settle(self, target: np.ndarray) -> None:
+        """Hold still until the arm has caught up with its last target (it lags behind a fast move)."""
+        for _ in range(int(SETTLE_MAX_S / TIME_STEP)):
+            if np.abs(self._joints() - target).max() < SETTLED_RAD:
+                return
+            self._step(True)
 
     def _wait(self, seconds: float) -> None:
         for _ in range(int(seconds / TIME_STEP)):
@@ -443,6 +470,30 @@ class _Attempt:
             frames=[self.images[int(k)] for k in keep] if self.images else [],
             detail=detail,
         )
+
+
+def plausible_label(labels: dict[str, float], fp: Footprint) -> str:
+    """The detector's label that best explains what depth shows: each label's probability times how well
+    its category's usual size fits the measured length, width and height (log-normal, SIZE_SPREAD), so a
+    marker the detector calls a vase is grasped as a marker. Labels of no known category keep their
+    probability as it is."""
+    seen = np.log(np.maximum([fp.length, fp.width, fp.top - fp.base], 1e-3))
+
+    def score(label: str) -> float:
+        category = BY_NAME.get(label)
+        if category is None:
+            return labels[label]
+        w, d, h = category.size
+        usual = np.log([max(w, d), min(w, d), h])
+        return labels[label] * float(np.exp(-np.sum((seen - usual) ** 2) / (2 * SIZE_SPREAD**2)))
+
+    return max(labels, key=score)
+
+
+def _ik_seeds(limits) -> list[list[float]]:
+    """IK_SEEDS arm poses spread over the joint ranges, the same every time (a fixed random stream)."""
+    rng = np.random.default_rng(0)
+    return [[float(rng.uniform(lo, hi)) for lo, hi in limits] for _ in range(IK_SEEDS)]
 
 
 STILL_FRAMES = 5

@@ -22,7 +22,7 @@ from seeask.sim.world import World
 TIME_STEP = 1 / 240
 VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
 RINGS = frozenset({"donut"})  # open right through: a finger goes into the hole
-WALL_SEGMENTS = 16
+WALL_SEGMENTS = 15  # with a vessel's base, 16 parts: pybullet keeps at most 16 in one compound shape
 WALL_THICKNESS = 0.005  # metres; a ceramic mug's wall is 4-6 mm
 # kg, roughly the YCB objects' and household things' weights
 MASS_KG = {
