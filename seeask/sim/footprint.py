@@ -21,6 +21,10 @@ ABOVE_TABLE_M = 0.004  # points higher than this are objects, not the table top
 EDGE_JUMP_M = 0.03  # neighbouring pixels farther apart than this in 3D belong to different surfaces
 MIN_PIXELS = 25
 RIDGE_SLICE_M = 0.02
+STACKED_M = 0.01  # a base seen this high stands on something
+TALLER_M = 0.02  # a blob rising this far above its lowest flat level is an object on a support
+PART_MARGIN_M = 0.01
+PART_INSIDE = 0.8  # share of a higher blob's points over the object's own footprint to join it
 SURROUND_PX = 3  # the ring of pixels around an object where the surface it stands on shows
 
 
@@ -47,34 +51,41 @@ def depth_points(depth_buffer: np.ndarray, camera: Camera) -> np.ndarray:
     return camera.position + (rays * z[..., None]) @ camera.rotation
 
 
-def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
-    """The footprint of the object detected in ``box`` near ``near_xy``; None when nothing stands there."""
+def observe(points: np.ndarray, box, near_xy, stands_at: float | None = None) -> Footprint | None:
+    """The footprint of the object detected in ``box`` near ``near_xy``; None when nothing stands there.
+
+    ``stands_at``: the height of its base where perception knows it. Above the table, the box may have
+    caught the top of what it stands on (a tray), joined to it in depth: that flat level is cut away."""
     x0, y0, x1, y1 = (int(np.round(v)) for v in box)
     x0, y0 = max(x0, 0), max(y0, 0)
     x1, y1 = min(x1, IMAGE_W), min(y1, IMAGE_H)
     patch = points[y0:y1, x0:x1]
     if patch.size == 0:
         return None
-    solid = patch[..., 2] > ABOVE_TABLE_M
     jump_x = np.linalg.norm(np.diff(patch, axis=1), axis=-1) > EDGE_JUMP_M
     jump_y = np.linalg.norm(np.diff(patch, axis=0), axis=-1) > EDGE_JUMP_M
-    edge = np.zeros_like(solid)
+    edge = np.zeros(patch.shape[:2], dtype=bool)
     edge[:, 1:] |= jump_x
     edge[1:, :] |= jump_y
-    labels, n = ndimage.label(solid & ~edge)
-    best, best_score, best_k = None, np.inf, 0
-    for k in range(1, n + 1):
-        blob = patch[labels == k]
-        if len(blob) < MIN_PIXELS:
-            continue
-        distance = float(np.linalg.norm(np.median(blob[:, :2], axis=0) - np.asarray(near_xy)))
-        score = distance - 0.002 * np.log(len(blob))  # among blobs at one place, the bigger one
-        if score < best_score:
-            best, best_score, best_k = blob, score, k
-    if best is None:
+    found = _blobs(patch, edge, ABOVE_TABLE_M, near_xy)
+    if found is not None and stands_at is not None and stands_at > STACKED_M:
+        level = float(np.percentile(patch[found[0] == found[1], 2], 2))
+        if level > STACKED_M and np.percentile(patch[found[0] == found[1], 2], 98) > level + TALLER_M:
+            found = _blobs(patch, edge, level + ABOVE_TABLE_M, near_xy) or found
+    if found is None:
         return None
-    lowest = float(np.percentile(best[:, 2], 1))
+    labels, best_k = found
     mask = labels == best_k
+    best = patch[mask]
+    top = float(np.percentile(best[:, 2], 99))
+    lo, hi = best[:, :2].min(axis=0) - PART_MARGIN_M, best[:, :2].max(axis=0) + PART_MARGIN_M
+    for k in range(1, labels.max() + 1):  # parts above it that depth cut off (a wine glass's bowl, its foot)
+        part = patch[labels == k]
+        if k == best_k or len(part) < MIN_PIXELS or np.percentile(part[:, 2], 1) <= top + PART_MARGIN_M:
+            continue
+        if np.mean(np.all((part[:, :2] >= lo) & (part[:, :2] <= hi), axis=1)) > PART_INSIDE:
+            best = np.concatenate([best, part])
+    lowest = float(np.percentile(best[:, 2], 1))
     around = patch[ndimage.binary_dilation(mask, iterations=SURROUND_PX) & ~mask & ~edge][:, 2]
     around = around[around < lowest]  # what it stands on, not a taller neighbour
     # the surface it stands on: seen beside it, else just under its lowest visible point
@@ -104,6 +115,22 @@ def observe(points: np.ndarray, box, near_xy) -> Footprint | None:
         ridge=ridge,
         ridge_top=ridge_top,
     )
+
+
+def _blobs(patch: np.ndarray, edge: np.ndarray, floor: float, near_xy) -> tuple[np.ndarray, int] | None:
+    """The patch's solid pixels (above ``floor``) cut into blobs at depth edges, and the label of the blob
+    nearest ``near_xy`` (among blobs at one place, the bigger one); None when there is none."""
+    labels, n = ndimage.label((patch[..., 2] > floor) & ~edge)
+    best_k, best_score = 0, np.inf
+    for k in range(1, n + 1):
+        blob = patch[labels == k]
+        if len(blob) < MIN_PIXELS:
+            continue
+        distance = float(np.linalg.norm(np.median(blob[:, :2], axis=0) - np.asarray(near_xy)))
+        score = distance - 0.002 * np.log(len(blob))
+        if score < best_score:
+            best_k, best_score = k, score
+    return (labels, best_k) if best_k else None
 
 
 def _ridge(points: np.ndarray, centre, yaw: float, length: float, top: float) -> tuple[float, float]:

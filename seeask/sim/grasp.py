@@ -29,7 +29,7 @@ from seeask.errors import SceneError
 from seeask.robot.executor import LIFT_FOR_SUCCESS_M, GraspResult
 from seeask.scene import Scene
 from seeask.sim.catalogue import BY_NAME
-from seeask.sim.footprint import Footprint, depth_points, observe
+from seeask.sim.footprint import ABOVE_TABLE_M, Footprint, depth_points, observe
 from seeask.sim.physics import RINGS, TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
 from seeask.sim.render import TORUS_TUBE, camera_image
 from seeask.sim.world import World
@@ -44,6 +44,13 @@ FINGER_FRICTION = 1.2  # rubber pads
 FINGERTIP_BELOW_TCP = 0.011  # the pads' lowest point under the grasp frame
 TABLE_CLEARANCE = 0.003
 ROUND = frozenset({"apple", "orange", "ball", "pear"})
+RIM_TURNS = (0, 45, -45, 90, -90)  # degrees round a vessel's rim from the wall nearest the robot
+# the Franka hand as boxes in the grasp frame, for keeping it clear of what depth shows (metres)
+HAND_HALF_LENGTH, HAND_HALF_DEPTH = 0.105, 0.035  # along the closing direction, across it
+FINGER_LENGTH, FINGER_WIDTH, FINGER_HALF_DEPTH = 0.035, 0.012, 0.012  # the hand starts 3.5 cm up
+HAND_REACH = 0.25  # from the grasp back along the approach: the hand's height and the descent's
+HAND_MARGIN_M = 0.01
+MIN_IN_THE_WAY = 5  # depth points inside the hand that make a grasp blocked (fewer: noise)
 SIDE_GRASP_HEIGHT = 0.15  # taller than this and narrow: take it from the side
 TILTS = (0.0, 25.0, 45.0)  # degrees from straight down, tried in turn until one is reachable
 LIFT_M = 0.10
@@ -112,10 +119,15 @@ def plan_grasps(label: str, fp: Footprint) -> list[Grasp]:
     if label in VESSELS or label in RINGS:
         radius = fp.width / 2
         wall = radius * 2 * TORUS_TUBE if label in RINGS else WALL_THICKNESS
-        rim = centre - outward * (radius - wall / 2)
         floor = fp.base + (min(WALL_THICKNESS, height / 3) if label in VESSELS else 0.0)
-        rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
-        return [Grasp("rim", rim, down, outward)]
+        grasps = []
+        for turn in np.radians(RIM_TURNS):  # the wall nearest the robot first, then round the rim
+            c, s = np.cos(turn), np.sin(turn)
+            toward = np.array([c * outward[0] - s * outward[1], s * outward[0] + c * outward[1], 0.0])
+            rim = centre - toward * (radius - wall / 2)
+            rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+            grasps.append(Grasp("rim", rim, down, toward))
+        return grasps
     if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
         return []
     across = np.array([-np.sin(fp.yaw), np.cos(fp.yaw), 0.0])
@@ -179,6 +191,12 @@ class _Rig:
     limits: list[tuple[float, float]]
     points: np.ndarray
     state: int
+
+    @property
+    def obstacles(self) -> np.ndarray:
+        """(N, 3) the depth points above the table: what the hand must keep clear of."""
+        flat = self.points.reshape(-1, 3)
+        return flat[flat[:, 2] > ABOVE_TABLE_M]
 
     @classmethod
     def build(cls, world: World) -> _Rig:
@@ -244,6 +262,7 @@ class _Attempt:
         self.table, self.pb, self.client = rig.table, rig.table.pb, rig.table.client
         self.robot, self.twin, self.twin_robot, self.limits = rig.robot, rig.twin, rig.twin_robot, rig.limits
         self.points = rig.points
+        self.obstacles = rig.obstacles
         self.executor = executor
         self.images: list[np.ndarray] = []
         self.arm_hit: set[str] = set()
@@ -256,7 +275,8 @@ class _Attempt:
         if near_xy is None:  # a photo's box with no position: the middle of the box, on the depth map
             x0, y0, x1, y1 = detected.box
             near_xy = points[int((y0 + y1) / 2), int((x0 + x1) / 2), :2]
-        fp = observe(points, detected.box, near_xy)
+        stands_at = detected.position[2] if detected.position is not None else None
+        fp = observe(points, detected.box, near_xy, stands_at)
         start = {oid: self.table.pose(oid) for oid in self.table.bodies}
         if fp is None:
             return self._verdict(target_id, start, "missed", "nothing above the table inside the box")
@@ -265,8 +285,12 @@ class _Attempt:
         if not grasps:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
             return self._verdict(target_id, start, "too_wide", detail)
-        tries = (v for g in grasps for v in g.variants())
-        chosen = next(((g, plan) for g in tries if (plan := self._plan(g))), None)
+        # grasps whose hand would meet something depth shows first; the others only if none of those works
+        tries = [v for g in grasps for v in g.variants()]
+        clear = [hand_is_clear(v, fp, self.obstacles) for v in tries]
+        ordered = [v for v, ok in zip(tries, clear, strict=True) if ok]
+        ordered += [v for v, ok in zip(tries, clear, strict=True) if not ok]
+        chosen = next(((g, plan) for g in ordered if (plan := self._plan(g))), None)
         if chosen is None:
             return self._verdict(target_id, start, "unreachable", grasps[0].describe(fp))
         grasp, (pre, path, lift) = chosen
@@ -488,6 +512,33 @@ def plausible_label(labels: dict[str, float], fp: Footprint) -> str:
         return labels[label] * float(np.exp(-np.sum((seen - usual) ** 2) / (2 * SIZE_SPREAD**2)))
 
     return max(labels, key=score)
+
+
+def hand_is_clear(grasp: Grasp, fp: Footprint, points: np.ndarray) -> bool:
+    """Whether the hand, at the grasp and on its way down to it, keeps clear of every depth point but the
+    target's own (those over its footprint, up to its top): a can beside a mug is in the way of the hand
+    whose long side points at it."""
+    rel = points[:, :2] - fp.centre
+    along = rel @ np.array([np.cos(fp.yaw), np.sin(fp.yaw)])
+    across = rel @ np.array([-np.sin(fp.yaw), np.cos(fp.yaw)])
+    own = (
+        (np.abs(along) < fp.length / 2 + HAND_MARGIN_M)
+        & (np.abs(across) < fp.width / 2 + HAND_MARGIN_M)
+        & (points[:, 2] < fp.top + HAND_MARGIN_M)
+    )
+    m = np.array(_rotation(grasp.orientation))
+    local = (points[~own] - grasp.position) @ m  # x: the hand's thickness, y: closing, z: approach
+    x, y, z = np.abs(local[:, 0]), np.abs(local[:, 1]), local[:, 2]
+    fingers = (x < FINGER_HALF_DEPTH) & (y < STROKE / 2 + FINGER_WIDTH) & (z > -FINGER_LENGTH)
+    fingers &= z < FINGERTIP_BELOW_TCP
+    hand = (x < HAND_HALF_DEPTH) & (y < HAND_HALF_LENGTH) & (z <= -FINGER_LENGTH) & (z > -HAND_REACH)
+    return int(np.count_nonzero(fingers | hand)) < MIN_IN_THE_WAY
+
+
+def _rotation(quaternion) -> list:
+    import pybullet as pb
+
+    return np.array(pb.getMatrixFromQuaternion(list(quaternion))).reshape(3, 3)
 
 
 def _ik_seeds(limits) -> list[list[float]]:
