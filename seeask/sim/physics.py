@@ -3,8 +3,9 @@
 Collision shapes follow what the renderer draws (``seeask.sim.render``): a YCB mesh's convex hull at the
 same scale and placement, or the same cylinder or box. Vessels (cup, mug, bowl, plate, wine glass, vase)
 are hollow: a convex hull would fill them, and a parallel gripper takes such things by the rim, so their
-collision shape is a ring of thin wall segments on a base. Objects start where the world puts them,
-their z included (a thing standing on a plate starts on the plate), and settle under gravity.
+collision shape is a ring of thin wall segments, as wide as the rim, on a base as wide as the foot.
+Objects start where the world puts them, their z included (a thing standing on a plate starts on the
+plate), and settle under gravity.
 Headless (DIRECT mode), CPU only.
 """
 
@@ -130,9 +131,9 @@ def collision_shape(pb, category: Category, client: int) -> int:
     """The solid the arm touches: a vessel's wall ring, a mesh's or a shape's convex hull, or a box."""
     w, d, h = category.size
     if category.name in VESSELS:
-        return _ring(pb, min(w, d) / 2, h, WALL_THICKNESS, client, base=True)
+        return _ring(pb, opening_radius(category), h, WALL_THICKNESS, client, base=min(w, d) / 2)
     if category.name in RINGS:
-        return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=False)  # the tube
+        return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=None)  # the tube
     mesh = mesh_placement(pb, category)
     if mesh is not None:
         return pb.createCollisionShape(
@@ -156,19 +157,31 @@ def collision_shape(pb, category: Category, client: int) -> int:
     )
 
 
-def _ring(pb, radius: float, height: float, wall: float, client: int, base: bool) -> int:
-    """A ring of WALL_SEGMENTS boxes (on a base disc for a vessel): open at the top, held by the rim."""
-    floor = min(WALL_THICKNESS, height / 3) if base else 0.0
+def opening_radius(category: Category) -> float:
+    """Where a vessel's wall is taken, its rim: a shape of its own says how wide it is at the top (a
+    vase's neck opens narrower than its belly), else the footprint's round."""
+    w, d, h = category.size
+    shape = shape_mesh(category.name, category.size)
+    if shape is None:
+        return min(w, d) / 2
+    rim = shape.vertices[shape.vertices[:, 2] > 0.98 * h]
+    return float(np.linalg.norm(rim[:, :2], axis=1).max())
+
+
+def _ring(pb, radius: float, height: float, wall: float, client: int, base: float | None) -> int:
+    """A ring of WALL_SEGMENTS boxes, open at the top and held by the rim; a vessel's stands on a base
+    disc of radius ``base``."""
+    floor = min(WALL_THICKNESS, height / 3) if base is not None else 0.0
     angles = np.arange(WALL_SEGMENTS) * 2 * np.pi / WALL_SEGMENTS
     r = radius - wall / 2
     chord = r * np.tan(np.pi / WALL_SEGMENTS) + wall / 2
     walls = [[wall / 2, chord, height / 2]] * WALL_SEGMENTS
     positions = [[r * np.cos(a), r * np.sin(a), height / 2] for a in angles]
     turns = [list(pb.getQuaternionFromEuler([0, 0, a])) for a in angles]
-    if base:
+    if base is not None:
         return pb.createCollisionShapeArray(
             shapeTypes=[pb.GEOM_CYLINDER] + [pb.GEOM_BOX] * WALL_SEGMENTS,
-            radii=[radius] + [0.0] * WALL_SEGMENTS,
+            radii=[base] + [0.0] * WALL_SEGMENTS,
             lengths=[floor] + [0.0] * WALL_SEGMENTS,
             halfExtents=[[0, 0, 0], *walls],
             collisionFramePositions=[[0, 0, floor / 2], *positions],
