@@ -1,6 +1,7 @@
 """The simulated Panda: it lifts what it was told to, and says so honestly when it does not."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -137,3 +138,70 @@ def test_every_catalogue_category_has_a_mass_on_the_physics_table():
     from seeask.sim.physics import MASS_KG
 
     assert {c.name for c in CATALOGUE} <= set(MASS_KG)
+
+
+def test_a_flat_knife_is_pinched_at_its_handle_and_lifted():
+    """A knife is 1.4 cm thick: the hand must close low, once the arm has stopped, on the handle."""
+    world = table(("knife-1", "knife", 0.05, 0.55), ("spoon-1", "spoon", -0.15, 0.5))
+    result = PandaExecutor(world).execute(world.scene(), "knife-1")
+    assert result.success, result.detail
+
+
+def test_every_wall_of_a_vessel_is_solid():
+    """pybullet keeps 16 parts of a compound shape: a plate's rim must have no gap a finger falls through."""
+    from seeask.sim.physics import build_table
+
+    world = table(("plate-1", "plate", 0.0, 0.5))
+    physics = build_table(world)
+    pb, client = physics.pb, physics.client
+    radius = BY_NAME["plate"].size[0] / 2 - 0.002
+    try:
+        heights = []
+        for angle in np.radians(np.arange(0, 360, 5)):
+            xy = [radius * np.cos(angle), 0.5 + radius * np.sin(angle)]
+            heights.append(pb.rayTest([*xy, 0.3], [*xy, 0.0], physicsClientId=client)[0][3][2])
+    finally:
+        physics.close()
+    assert min(heights) > 0.015, heights  # the rim's top, 2 cm up, all the way round
+
+
+def test_the_label_grasped_as_is_the_likeliest_one_that_fits_the_measured_size():
+    from seeask.sim.footprint import Footprint
+    from seeask.sim.grasp import plausible_label
+
+    marker = Footprint(np.zeros(2), 0.0, length=0.125, width=0.017, top=0.021, base=0.0)
+    assert plausible_label({"vase": 0.62, "marker": 0.38}, marker) == "marker"
+    vase = Footprint(np.zeros(2), 0.0, length=0.09, width=0.08, top=0.22, base=0.0)
+    assert plausible_label({"vase": 0.62, "marker": 0.38}, vase) == "vase"
+    assert plausible_label({"gizmo": 0.6, "marker": 0.4}, marker) == "gizmo"  # no size known: as detected
+
+
+def test_regenerating_the_grasping_tables_keeps_what_other_commands_measured(tmp_path):
+    from seeask.app.bench_grasping import KEPT_MARKER, write_keeping
+
+    out = tmp_path / "grasping.md"
+    write_keeping(out, "# tables v1\n")
+    assert out.read_text() == "# tables v1\n"
+    out.write_text(f"# tables v1\n{KEPT_MARKER}\n## one grasp: 4.2 s\n")
+    write_keeping(out, "# tables v2\n")
+    assert out.read_text() == f"# tables v2\n\n{KEPT_MARKER}\n## one grasp: 4.2 s\n"
+
+
+def test_what_depth_cuts_apart_or_joins_is_still_grasped_as_one_object():
+    """A wine glass's bowl and foot are separate in depth; a mug on a tray is joined to the tray; a can
+    stands between the robot and a mug, in the way of the hand at the mug's near rim."""
+    world = table(
+        ("wine-glass-1", "wine glass", 0.25, 0.45),
+        ("tray-1", "tray", -0.05, 0.6),
+        ("mug-1", "mug", -0.05, 0.6, 0.02),
+        ("mug-2", "mug", -0.3, 0.55),
+        ("can-1", "can", -0.24, 0.44),
+    )
+    executor = PandaExecutor(world)
+    heights = {}
+    for target in ("wine-glass-1", "mug-1", "mug-2"):
+        result = executor.execute(world.scene(), target)
+        assert result.success, (target, result.reason, result.detail)
+        heights[target] = float(re.search(r"rim grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1))
+    assert heights["wine-glass-1"] > 0.14  # by the rim of its bowl, 18 cm up, not by its foot
+    assert heights["mug-1"] > heights["mug-2"] + 0.015  # the tray lifts it 2 cm

@@ -52,12 +52,19 @@ def grasping_report(
             f"## {style} worlds {seed}-{seed + worlds - 1}: lifted {100 * stats['lifted_rate']:.1f}% of "
             f"{stats['attempts']} grasps of the right object\n\n{table}\n"
         )
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(
-        GRASPING_DOC.format(command=command_line(), sections="\n".join(sections)), encoding="utf-8"
-    )
+    write_keeping(out, GRASPING_DOC.format(command=command_line(), sections="\n".join(sections)))
     out.with_suffix(".json").write_text(json.dumps({"command": command_line(), **data}, indent=2) + "\n")
     console.print(f"wrote {out} and {out.with_suffix('.json')}")
+
+
+def write_keeping(out: Path, doc: str) -> None:
+    """Write ``doc`` to ``out``, keeping what the old file held from KEPT_MARKER on: what other commands
+    measured (one grasp's wall time, execution in the benchmark) outlives regenerating the tables."""
+    kept = ""
+    if out.exists() and KEPT_MARKER in (old := out.read_text(encoding="utf-8")):
+        kept = "\n" + old[old.index(KEPT_MARKER) :]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(doc + kept, encoding="utf-8")
 
 
 def grasp_timing(seed: int, repeats: int, console: Console) -> None:
@@ -83,9 +90,13 @@ plan with IK, approach, descend, close, lift 10 cm, hold 1 s. Success: the targe
 where it stood after the hold, touching both fingers.
 
 Failures, by cause: *picked neighbour* (another object in the hand), *slipped* (touched, not held),
-*missed* (nothing held), *collision* (the arm or hand hit an object on the way down), *unreachable* (no
-IK solution within 1 cm, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's
-8 cm stroke across its narrow side: untried).
+*missed* (nothing held), *collision* (the arm or hand hit an object on the way down; grasps whose hand
+would meet what depth shows are tried last), *unreachable* (no IK solution within 1 cm from 9 starting
+poses, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's 8 cm stroke
+across its narrow side: untried).
 
 {sections}
 """
+KEPT_MARKER = (
+    "<!-- measured by other commands (named in each section); kept when the tables are regenerated -->"
+)
