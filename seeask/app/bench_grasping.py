@@ -4,9 +4,11 @@ and the wall time of one grasp."""
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 
+import numpy as np
 from rich.console import Console
 
 from seeask.app.bench_sim import command_line
@@ -69,12 +71,14 @@ def write_keeping(out: Path, doc: str) -> None:
 
 def grasp_timing(seed: int, repeats: int, console: Console) -> None:
     times = time_grasps(seed, repeats)
-    for target, reason, seconds in times:
-        console.print(f"{target}: {reason} in {seconds:.2f} s")
-    moved = sorted(s for _, r, s in times if r not in ("too_wide",))
+    for target, reason, wall, cpu in times:
+        console.print(f"{target}: {reason} in {wall:.2f} s ({cpu:.2f} s of CPU)")
+    moved = [(wall, cpu) for _, reason, wall, cpu in times if reason != "too_wide"]
     if moved:
+        wall, cpu = np.median(moved, axis=0)
         console.print(
-            f"median {moved[len(moved) // 2]:.2f} s, max {moved[-1]:.2f} s over {len(moved)} grasps"
+            f"median {wall:.2f} s wall, {cpu:.2f} s CPU; max {max(w for w, _ in moved):.2f} s wall over "
+            f"{len(moved)} grasps; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
         )
 
 

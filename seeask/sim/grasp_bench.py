@@ -89,18 +89,20 @@ def summary(rows: list[dict]) -> dict:
     }
 
 
-def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float]]:
-    """Wall time of single grasps, one process, no frames: (target, reason, seconds) for the first
-    ``repeats`` look-alike targets, each on a fresh executor, so every time includes building and
-    settling the physics table and looking at it, then planning, approach, lift and hold."""
+def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float, float]]:
+    """Wall and CPU time of single grasps, one process, no frames: (target, reason, wall seconds, CPU
+    seconds) for the first ``repeats`` look-alike targets, each on a fresh executor, so every time
+    includes building and settling the physics table and looking at it, then planning, approach, lift
+    and hold. The CPU time is what the grasp costs when the machine is shared; the wall time, what it
+    took."""
     world = generate_world(seed)
     scene = perceive(world, "paper", seed=seed)
     out = []
     for target in [t for t in world.ambiguous_ids if t in scene.ids][:repeats]:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         with PandaExecutor(world) as executor:
             result = executor.execute(scene, target)
-        out.append((target, result.reason, time.perf_counter() - start))
+        out.append((target, result.reason, time.perf_counter() - start, time.process_time() - cpu))
     return out
 
 

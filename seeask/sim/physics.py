@@ -12,6 +12,7 @@ Headless (DIRECT mode), CPU only.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -61,6 +62,7 @@ MASS_KG = {
     "clock": 0.3,
     "tray": 0.35,
 }
+HULL_DIRECTIONS = 128
 COM_HEIGHT = 1 / 3  # centre of mass as a fraction of height: weight sits low (bases, contents)
 OBJECT_FRICTION = 0.9  # rubber fingertips on plastic, ceramic, fruit skin
 
@@ -134,27 +136,46 @@ def collision_shape(pb, category: Category, client: int) -> int:
         return _ring(pb, opening_radius(category), h, WALL_THICKNESS, client, base=min(w, d) / 2)
     if category.name in RINGS:
         return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=None)  # the tube
-    mesh = mesh_placement(pb, category)
-    if mesh is not None:
-        return pb.createCollisionShape(
-            pb.GEOM_MESH,
-            fileName=mesh.path,
-            meshScale=mesh.scale,
-            collisionFramePosition=mesh.offset,
-            collisionFrameOrientation=mesh.orientation,
-            physicsClientId=client,
-        )
-    shape = shape_mesh(category.name, category.size)
-    if (
-        shape is not None
-    ):  # the convex hull of the very shape the camera sees (a carrot lies, a bear has a head)
-        return pb.createCollisionShape(pb.GEOM_MESH, vertices=shape.vertices.tolist(), physicsClientId=client)
+    hull = _hull(pb, category)
+    if hull is not None:
+        return pb.createCollisionShape(pb.GEOM_MESH, vertices=hull.tolist(), physicsClientId=client)
     return pb.createCollisionShape(
         pb.GEOM_BOX,
         halfExtents=[w / 2, d / 2, h / 2],
         collisionFramePosition=[0, 0, h / 2],
         physicsClientId=client,
     )
+
+
+def _hull(pb, category: Category) -> np.ndarray | None:
+    """Points whose convex hull is the solid of the very mesh or shape the camera sees (a carrot lies, a
+    bear has a head), at the renderer's scale and placement; None for a box."""
+    mesh = mesh_placement(pb, category)
+    if mesh is not None:
+        rotation = np.array(pb.getMatrixFromQuaternion(mesh.orientation)).reshape(3, 3)
+        points = _mesh_points(mesh.path) * np.array(mesh.scale) @ rotation.T + np.array(mesh.offset)
+    elif (shape := shape_mesh(category.name, category.size)) is not None:
+        points = np.asarray(shape.vertices)
+    else:
+        return None
+    return _support_points(points)
+
+
+@lru_cache(maxsize=64)
+def _mesh_points(path: str) -> np.ndarray:
+    import trimesh
+
+    return np.asarray(trimesh.load(path, force="mesh").convex_hull.vertices)
+
+
+def _support_points(points: np.ndarray) -> np.ndarray:
+    """The points farthest out in HULL_DIRECTIONS directions spread evenly over the sphere: their hull is
+    within a fraction of a millimetre of the whole hull's, and a fruit's 5000 hull points become about a
+    hundred, which makes contacts (every physics step, every object on the table) 2-3 times cheaper."""
+    i = np.arange(HULL_DIRECTIONS) + 0.5
+    polar, turn = np.arccos(1 - 2 * i / HULL_DIRECTIONS), np.pi * (1 + 5**0.5) * i
+    directions = np.stack([np.cos(turn) * np.sin(polar), np.sin(turn) * np.sin(polar), np.cos(polar)], axis=1)
+    return points[np.unique(np.argmax(points @ directions.T, axis=0))]
 
 
 def opening_radius(category: Category) -> float:
