@@ -7,14 +7,17 @@ ground truth), picks a grasp, and runs it with pybullet IK and joint position co
 (or beside) the object, descend, close, lift 10 cm, hold. Grasps:
 
 * ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in,
-  and a donut by its ring, one finger through the hole;
+  and a donut by its ring, one finger through the hole; failing that, at four more places round the rim;
 * ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height, or else by the top;
 * ``top``: everything else from above, closing across the footprint's narrow side at its thickest part
   along the long axis (a knife's handle, not its flat blade); round things
   (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
 
-Anything wider than the hand's 8 cm stroke across its narrow side is reported ``too_wide`` untried, a
-target the arm cannot reach with the hand pointing as planned ``unreachable``. Success is the target at
+The label a grasp is chosen by is the detector's most probable one that fits the size depth measures
+(``plausible_label``). Grasps whose hand would meet a depth point that is not the target's are tried
+only after every clear one (``hand_is_clear``). Anything wider than the hand's 8 cm stroke across its
+narrow side is reported ``too_wide`` untried, a target the arm cannot reach with the hand pointing as
+planned (IK from the pose facing it and 8 more) ``unreachable``. Success is the target at
 least 5 cm above where it stood after the hold and touching both fingers; a neighbour in the hand instead
 is ``picked_neighbour`` with its id.
 """
@@ -526,8 +529,8 @@ def hand_is_clear(grasp: Grasp, fp: Footprint, points: np.ndarray) -> bool:
         & (np.abs(across) < fp.width / 2 + HAND_MARGIN_M)
         & (points[:, 2] < fp.top + HAND_MARGIN_M)
     )
-    m = np.array(_rotation(grasp.orientation))
-    local = (points[~own] - grasp.position) @ m  # x: the hand's thickness, y: closing, z: approach
+    # x: the hand's thickness, y: the closing direction, z: the approach
+    local = (points[~own] - grasp.position) @ _rotation(grasp.orientation)
     x, y, z = np.abs(local[:, 0]), np.abs(local[:, 1]), local[:, 2]
     fingers = (x < FINGER_HALF_DEPTH) & (y < STROKE / 2 + FINGER_WIDTH) & (z > -FINGER_LENGTH)
     fingers &= z < FINGERTIP_BELOW_TCP
@@ -535,7 +538,8 @@ def hand_is_clear(grasp: Grasp, fp: Footprint, points: np.ndarray) -> bool:
     return int(np.count_nonzero(fingers | hand)) < MIN_IN_THE_WAY
 
 
-def _rotation(quaternion) -> list:
+def _rotation(quaternion) -> np.ndarray:
+    """The 3x3 rotation matrix of an (x, y, z, w) quaternion."""
     import pybullet as pb
 
     return np.array(pb.getMatrixFromQuaternion(list(quaternion))).reshape(3, 3)
@@ -553,9 +557,7 @@ FRAME_EVERY = 24  # physics steps between animation frames (10 a simulated secon
 
 def _tilt(before, after) -> float:
     """Angle (radians) between an object's up axis before and after."""
-    import pybullet as pb
-
-    up = [np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2] for q in (before, after)]
+    up = [_rotation(q)[:, 2] for q in (before, after)]
     return float(np.arccos(np.clip(up[0] @ up[1], -1.0, 1.0)))
 
 
