@@ -7,14 +7,17 @@ ground truth), picks a grasp, and runs it with pybullet IK and joint position co
 (or beside) the object, descend, close, lift 10 cm, hold. Grasps:
 
 * ``rim``: vessels (cup, mug, bowl, plate, wine glass, vase) by the wall nearest the robot, one finger in,
-  and a donut by its ring, one finger through the hole;
+  and a donut by its ring, one finger through the hole; failing that, at four more places round the rim;
 * ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height, or else by the top;
 * ``top``: everything else from above, closing across the footprint's narrow side at its thickest part
   along the long axis (a knife's handle, not its flat blade); round things
   (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
 
-Anything wider than the hand's 8 cm stroke across its narrow side is reported ``too_wide`` untried, a
-target the arm cannot reach with the hand pointing as planned ``unreachable``. Success is the target at
+The label a grasp is chosen by is the detector's most probable one that fits the size depth measures
+(``plausible_label``). Grasps whose hand would meet a depth point that is not the target's are tried
+only after every clear one (``hand_is_clear``). Anything wider than the hand's 8 cm stroke across its
+narrow side is reported ``too_wide`` untried, a target the arm cannot reach with the hand pointing as
+planned (IK from the pose facing it and 8 more) ``unreachable``. Success is the target at
 least 5 cm above where it stood after the hold and touching both fingers; a neighbour in the hand instead
 is ``picked_neighbour`` with its id.
 """
@@ -28,7 +31,8 @@ import numpy as np
 from seeask.errors import SceneError
 from seeask.robot.executor import LIFT_FOR_SUCCESS_M, GraspResult
 from seeask.scene import Scene
-from seeask.sim.footprint import Footprint, depth_points, observe
+from seeask.sim.catalogue import BY_NAME
+from seeask.sim.footprint import ABOVE_TABLE_M, Footprint, depth_points, observe
 from seeask.sim.physics import RINGS, TIME_STEP, VESSELS, WALL_THICKNESS, PhysicsTable, build_table
 from seeask.sim.render import TORUS_TUBE, camera_image
 from seeask.sim.world import World
@@ -43,11 +47,23 @@ FINGER_FRICTION = 1.2  # rubber pads
 FINGERTIP_BELOW_TCP = 0.011  # the pads' lowest point under the grasp frame
 TABLE_CLEARANCE = 0.003
 ROUND = frozenset({"apple", "orange", "ball", "pear"})
+RIM_TURNS = (0, 45, -45, 90, -90)  # degrees round a vessel's rim from the wall nearest the robot
+# the Franka hand as boxes in the grasp frame, for keeping it clear of what depth shows (metres)
+HAND_HALF_LENGTH, HAND_HALF_DEPTH = 0.105, 0.035  # along the closing direction, across it
+FINGER_LENGTH, FINGER_WIDTH, FINGER_HALF_DEPTH = 0.035, 0.012, 0.012  # the hand starts 3.5 cm up
+HAND_REACH = 0.25  # from the grasp back along the approach: the hand's height and the descent's
+HAND_MARGIN_M = 0.01
+MIN_IN_THE_WAY = 5  # depth points inside the hand that make a grasp blocked (fewer: noise)
 SIDE_GRASP_HEIGHT = 0.15  # taller than this and narrow: take it from the side
 TILTS = (0.0, 25.0, 45.0)  # degrees from straight down, tried in turn until one is reachable
 LIFT_M = 0.10
 REACH_TOLERANCE_M = 0.01
 IK_ROUNDS = 6  # IK restarts from its own last answer: pybullet's damped least squares creeps
+WAYPOINTS = np.linspace(0.25, 1.0, 4)  # of the descent and of the lift
+IK_SEEDS = 8  # further arm poses to start IK from when the one facing the target finds no solution
+SETTLED_RAD = 0.002  # the hand closes once every joint is this near its target (a robot waits too)
+SETTLE_MAX_S = 0.5
+SIZE_SPREAD = 0.25  # log-normal spread of what depth measures of an object around its category's size
 MOVED_M = 0.02  # a neighbour displaced this much, or tipped by TIPPED radians, was disturbed
 TIPPED = 0.35
 CONTACT_EVERY = 4  # physics steps between looks at what the robot touches
@@ -106,10 +122,15 @@ def plan_grasps(label: str, fp: Footprint) -> list[Grasp]:
     if label in VESSELS or label in RINGS:
         radius = fp.width / 2
         wall = radius * 2 * TORUS_TUBE if label in RINGS else WALL_THICKNESS
-        rim = centre - outward * (radius - wall / 2)
         floor = fp.base + (min(WALL_THICKNESS, height / 3) if label in VESSELS else 0.0)
-        rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
-        return [Grasp("rim", rim, down, outward)]
+        grasps = []
+        for turn in np.radians(RIM_TURNS):  # the wall nearest the robot first, then round the rim
+            c, s = np.cos(turn), np.sin(turn)
+            toward = np.array([c * outward[0] - s * outward[1], s * outward[0] + c * outward[1], 0.0])
+            rim = centre - toward * (radius - wall / 2)
+            rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
+            grasps.append(Grasp("rim", rim, down, toward))
+        return grasps
     if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
         return []
     across = np.array([-np.sin(fp.yaw), np.cos(fp.yaw), 0.0])
@@ -173,6 +194,12 @@ class _Rig:
     limits: list[tuple[float, float]]
     points: np.ndarray
     state: int
+
+    @property
+    def obstacles(self) -> np.ndarray:
+        """(N, 3) the depth points above the table: what the hand must keep clear of."""
+        flat = self.points.reshape(-1, 3)
+        return flat[flat[:, 2] > ABOVE_TABLE_M]
 
     @classmethod
     def build(cls, world: World) -> _Rig:
@@ -238,6 +265,7 @@ class _Attempt:
         self.table, self.pb, self.client = rig.table, rig.table.pb, rig.table.client
         self.robot, self.twin, self.twin_robot, self.limits = rig.robot, rig.twin, rig.twin_robot, rig.limits
         self.points = rig.points
+        self.obstacles = rig.obstacles
         self.executor = executor
         self.images: list[np.ndarray] = []
         self.arm_hit: set[str] = set()
@@ -250,17 +278,22 @@ class _Attempt:
         if near_xy is None:  # a photo's box with no position: the middle of the box, on the depth map
             x0, y0, x1, y1 = detected.box
             near_xy = points[int((y0 + y1) / 2), int((x0 + x1) / 2), :2]
-        fp = observe(points, detected.box, near_xy)
-        label = detected.label or max(detected.labels, key=detected.labels.get)
+        stands_at = detected.position[2] if detected.position is not None else None
+        fp = observe(points, detected.box, near_xy, stands_at)
         start = {oid: self.table.pose(oid) for oid in self.table.bodies}
         if fp is None:
             return self._verdict(target_id, start, "missed", "nothing above the table inside the box")
+        label = plausible_label(detected.labels or {detected.label: 1.0}, fp)
         grasps = plan_grasps(label, fp)
         if not grasps:
             detail = f"{fp.width * 100:.1f} cm across its narrow side; the hand opens {STROKE * 100:.0f} cm"
             return self._verdict(target_id, start, "too_wide", detail)
-        tries = (v for g in grasps for v in g.variants())
-        chosen = next(((g, plan) for g in tries if (plan := self._plan(g))), None)
+        # grasps whose hand would meet something depth shows first; the others only if none of those works
+        tries = [v for g in grasps for v in g.variants()]
+        clear = [hand_is_clear(v, fp, self.obstacles) for v in tries]
+        ordered = [v for v, ok in zip(tries, clear, strict=True) if ok]
+        ordered += [v for v, ok in zip(tries, clear, strict=True) if not ok]
+        chosen = next(((g, plan) for g in ordered if (plan := self._plan(g))), None)
         if chosen is None:
             return self._verdict(target_id, start, "unreachable", grasps[0].describe(fp))
         grasp, (pre, path, lift) = chosen
@@ -268,6 +301,7 @@ class _Attempt:
         self._move(pre, 1.2)
         for q in path:
             self._move(q, 0.8 / len(path), watch=True)
+        self._settle(path[-1])
         self._fingers(0.0)
         self._wait(0.5)
         for q in lift:
@@ -302,27 +336,40 @@ class _Attempt:
         reached = np.array(pb.getLinkState(r, TCP, computeForwardKinematics=True, physicsClientId=twin)[4])
         return np.array(q) if np.linalg.norm(reached - position) < REACH_TOLERANCE_M else None
 
+    def _follow(self, positions, orientation, start, fallbacks) -> list[np.ndarray] | None:
+        """Joint poses along a straight line of hand positions, each solved from the pose before it; where
+        that creeps off, from the nearest of ``fallbacks`` (poses already found near this line: the
+        descent's, for the lift, so the hand can at least go back the way it came)."""
+        poses, last = [], start
+        for position in positions:
+            q = self._solve(position, orientation, last)
+            if q is None:
+                near = sorted(fallbacks, key=lambda f: np.abs(f - last).max())
+                found = (self._solve(position, orientation, f) for f in near)
+                q = next((v for v in found if v is not None), None)
+            if q is None:
+                return None
+            poses.append(q)
+            last = q
+        return poses
+
     def _plan(self, grasp: Grasp):
         orn = grasp.orientation
         standoff = 0.12 if grasp.kind == "side" else 0.10
         pre_pos = grasp.position - grasp.approach * standoff
         offset = pre_pos - np.array(PANDA_BASE)
         facing = float(np.arctan2(-offset[0], offset[1]))  # the base's x axis looks along the table's +y
-        pre = self._solve(pre_pos, orn, (facing, *HOME[1:]))
+        seeds = [(facing, *HOME[1:]), *_ik_seeds(self.limits)]
+        pre = next((q for seed in seeds if (q := self._solve(pre_pos, orn, seed)) is not None), None)
         if pre is None:
             return None
-        path, seed = [], pre
-        for t in np.linspace(0.25, 1.0, 4):
-            seed = self._solve(pre_pos + (grasp.position - pre_pos) * t, orn, seed)
-            if seed is None:
-                return None
-            path.append(seed)
-        lift = []
-        for t in np.linspace(0.25, 1.0, 4):
-            seed = self._solve(grasp.position + np.array([0, 0, LIFT_M * t]), orn, seed)
-            if seed is None:
-                return None
-            lift.append(seed)
+        path = self._follow([pre_pos + (grasp.position - pre_pos) * t for t in WAYPOINTS], orn, pre, [])
+        if path is None:
+            return None
+        up = [grasp.position + np.array([0, 0, LIFT_M * t]) for t in WAYPOINTS]
+        lift = self._follow(up, orn, path[-1], [*reversed(path), pre])
+        if lift is None:
+            return None
         return pre, path, lift
 
     # --- motion ------------------------------------------------------------------------------------------
@@ -357,6 +404,13 @@ class _Attempt:
                 physicsClientId=self.client,
             )
             self._step(watch)
+
+    def _settle(self, target: np.ndarray) -> None:
+        """Hold still until the arm has caught up with its last target (it lags behind a fast move)."""
+        for _ in range(int(SETTLE_MAX_S / TIME_STEP)):
+            if np.abs(self._joints() - target).max() < SETTLED_RAD:
+                return
+            self._step(True)
 
     def _wait(self, seconds: float) -> None:
         for _ in range(int(seconds / TIME_STEP)):
@@ -445,15 +499,65 @@ class _Attempt:
         )
 
 
+def plausible_label(labels: dict[str, float], fp: Footprint) -> str:
+    """The detector's label that best explains what depth shows: each label's probability times how well
+    its category's usual size fits the measured length, width and height (log-normal, SIZE_SPREAD), so a
+    marker the detector calls a vase is grasped as a marker. Labels of no known category keep their
+    probability as it is."""
+    seen = np.log(np.maximum([fp.length, fp.width, fp.top - fp.base], 1e-3))
+
+    def score(label: str) -> float:
+        category = BY_NAME.get(label)
+        if category is None:
+            return labels[label]
+        w, d, h = category.size
+        usual = np.log([max(w, d), min(w, d), h])
+        return labels[label] * float(np.exp(-np.sum((seen - usual) ** 2) / (2 * SIZE_SPREAD**2)))
+
+    return max(labels, key=score)
+
+
+def hand_is_clear(grasp: Grasp, fp: Footprint, points: np.ndarray) -> bool:
+    """Whether the hand, at the grasp and on its way down to it, keeps clear of every depth point but the
+    target's own (those over its footprint, up to its top): a can beside a mug is in the way of the hand
+    whose long side points at it."""
+    rel = points[:, :2] - fp.centre
+    along = rel @ np.array([np.cos(fp.yaw), np.sin(fp.yaw)])
+    across = rel @ np.array([-np.sin(fp.yaw), np.cos(fp.yaw)])
+    own = (
+        (np.abs(along) < fp.length / 2 + HAND_MARGIN_M)
+        & (np.abs(across) < fp.width / 2 + HAND_MARGIN_M)
+        & (points[:, 2] < fp.top + HAND_MARGIN_M)
+    )
+    # x: the hand's thickness, y: the closing direction, z: the approach
+    local = (points[~own] - grasp.position) @ _rotation(grasp.orientation)
+    x, y, z = np.abs(local[:, 0]), np.abs(local[:, 1]), local[:, 2]
+    fingers = (x < FINGER_HALF_DEPTH) & (y < STROKE / 2 + FINGER_WIDTH) & (z > -FINGER_LENGTH)
+    fingers &= z < FINGERTIP_BELOW_TCP
+    hand = (x < HAND_HALF_DEPTH) & (y < HAND_HALF_LENGTH) & (z <= -FINGER_LENGTH) & (z > -HAND_REACH)
+    return int(np.count_nonzero(fingers | hand)) < MIN_IN_THE_WAY
+
+
+def _rotation(quaternion) -> np.ndarray:
+    """The 3x3 rotation matrix of an (x, y, z, w) quaternion."""
+    import pybullet as pb
+
+    return np.array(pb.getMatrixFromQuaternion(list(quaternion))).reshape(3, 3)
+
+
+def _ik_seeds(limits) -> list[list[float]]:
+    """IK_SEEDS arm poses spread over the joint ranges, the same every time (a fixed random stream)."""
+    rng = np.random.default_rng(0)
+    return [[float(rng.uniform(lo, hi)) for lo, hi in limits] for _ in range(IK_SEEDS)]
+
+
 STILL_FRAMES = 5
 FRAME_EVERY = 24  # physics steps between animation frames (10 a simulated second)
 
 
 def _tilt(before, after) -> float:
     """Angle (radians) between an object's up axis before and after."""
-    import pybullet as pb
-
-    up = [np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2] for q in (before, after)]
+    up = [_rotation(q)[:, 2] for q in (before, after)]
     return float(np.arccos(np.clip(up[0] @ up[1], -1.0, 1.0)))
 
 

@@ -3,14 +3,16 @@
 Collision shapes follow what the renderer draws (``seeask.sim.render``): a YCB mesh's convex hull at the
 same scale and placement, or the same cylinder or box. Vessels (cup, mug, bowl, plate, wine glass, vase)
 are hollow: a convex hull would fill them, and a parallel gripper takes such things by the rim, so their
-collision shape is a ring of thin wall segments on a base. Objects start where the world puts them,
-their z included (a thing standing on a plate starts on the plate), and settle under gravity.
+collision shape is a ring of thin wall segments, as wide as the rim, on a base as wide as the foot.
+Objects start where the world puts them, their z included (a thing standing on a plate starts on the
+plate), and settle under gravity.
 Headless (DIRECT mode), CPU only.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -22,7 +24,7 @@ from seeask.sim.world import World
 TIME_STEP = 1 / 240
 VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
 RINGS = frozenset({"donut"})  # open right through: a finger goes into the hole
-WALL_SEGMENTS = 16
+WALL_SEGMENTS = 15  # with a vessel's base, 16 parts: pybullet keeps at most 16 in one compound shape
 WALL_THICKNESS = 0.005  # metres; a ceramic mug's wall is 4-6 mm
 # kg, roughly the YCB objects' and household things' weights
 MASS_KG = {
@@ -60,6 +62,7 @@ MASS_KG = {
     "clock": 0.3,
     "tray": 0.35,
 }
+HULL_DIRECTIONS = 128
 COM_HEIGHT = 1 / 3  # centre of mass as a fraction of height: weight sits low (bases, contents)
 OBJECT_FRICTION = 0.9  # rubber fingertips on plastic, ceramic, fruit skin
 
@@ -130,24 +133,12 @@ def collision_shape(pb, category: Category, client: int) -> int:
     """The solid the arm touches: a vessel's wall ring, a mesh's or a shape's convex hull, or a box."""
     w, d, h = category.size
     if category.name in VESSELS:
-        return _ring(pb, min(w, d) / 2, h, WALL_THICKNESS, client, base=True)
+        return _ring(pb, opening_radius(category), h, WALL_THICKNESS, client, base=min(w, d) / 2)
     if category.name in RINGS:
-        return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=False)  # the tube
-    mesh = mesh_placement(pb, category)
-    if mesh is not None:
-        return pb.createCollisionShape(
-            pb.GEOM_MESH,
-            fileName=mesh.path,
-            meshScale=mesh.scale,
-            collisionFramePosition=mesh.offset,
-            collisionFrameOrientation=mesh.orientation,
-            physicsClientId=client,
-        )
-    shape = shape_mesh(category.name, category.size)
-    if (
-        shape is not None
-    ):  # the convex hull of the very shape the camera sees (a carrot lies, a bear has a head)
-        return pb.createCollisionShape(pb.GEOM_MESH, vertices=shape.vertices.tolist(), physicsClientId=client)
+        return _ring(pb, min(w, d) / 2, h, min(w, d) * TORUS_TUBE, client, base=None)  # the tube
+    hull = _hull(pb, category)
+    if hull is not None:
+        return pb.createCollisionShape(pb.GEOM_MESH, vertices=hull.tolist(), physicsClientId=client)
     return pb.createCollisionShape(
         pb.GEOM_BOX,
         halfExtents=[w / 2, d / 2, h / 2],
@@ -156,19 +147,62 @@ def collision_shape(pb, category: Category, client: int) -> int:
     )
 
 
-def _ring(pb, radius: float, height: float, wall: float, client: int, base: bool) -> int:
-    """A ring of WALL_SEGMENTS boxes (on a base disc for a vessel): open at the top, held by the rim."""
-    floor = min(WALL_THICKNESS, height / 3) if base else 0.0
+def _hull(pb, category: Category) -> np.ndarray | None:
+    """Points whose convex hull is the solid of the very mesh or shape the camera sees (a carrot lies, a
+    bear has a head), at the renderer's scale and placement; None for a box."""
+    mesh = mesh_placement(pb, category)
+    if mesh is not None:
+        rotation = np.array(pb.getMatrixFromQuaternion(mesh.orientation)).reshape(3, 3)
+        points = _mesh_points(mesh.path) * np.array(mesh.scale) @ rotation.T + np.array(mesh.offset)
+    elif (shape := shape_mesh(category.name, category.size)) is not None:
+        points = np.asarray(shape.vertices)
+    else:
+        return None
+    return _support_points(points)
+
+
+@lru_cache(maxsize=64)
+def _mesh_points(path: str) -> np.ndarray:
+    import trimesh
+
+    return np.asarray(trimesh.load(path, force="mesh").convex_hull.vertices)
+
+
+def _support_points(points: np.ndarray) -> np.ndarray:
+    """The points farthest out in HULL_DIRECTIONS directions spread evenly over the sphere: their hull is
+    within a fraction of a millimetre of the whole hull's, and a fruit's 5000 hull points become about a
+    hundred, which makes contacts (every physics step, every object on the table) 2-3 times cheaper."""
+    i = np.arange(HULL_DIRECTIONS) + 0.5
+    polar, turn = np.arccos(1 - 2 * i / HULL_DIRECTIONS), np.pi * (1 + 5**0.5) * i
+    directions = np.stack([np.cos(turn) * np.sin(polar), np.sin(turn) * np.sin(polar), np.cos(polar)], axis=1)
+    return points[np.unique(np.argmax(points @ directions.T, axis=0))]
+
+
+def opening_radius(category: Category) -> float:
+    """Where a vessel's wall is taken, its rim: a shape of its own says how wide it is at the top (a
+    vase's neck opens narrower than its belly), else the footprint's round."""
+    w, d, h = category.size
+    shape = shape_mesh(category.name, category.size)
+    if shape is None:
+        return min(w, d) / 2
+    rim = shape.vertices[shape.vertices[:, 2] > 0.98 * h]
+    return float(np.linalg.norm(rim[:, :2], axis=1).max())
+
+
+def _ring(pb, radius: float, height: float, wall: float, client: int, base: float | None) -> int:
+    """A ring of WALL_SEGMENTS boxes, open at the top and held by the rim; a vessel's stands on a base
+    disc of radius ``base``."""
+    floor = min(WALL_THICKNESS, height / 3) if base is not None else 0.0
     angles = np.arange(WALL_SEGMENTS) * 2 * np.pi / WALL_SEGMENTS
     r = radius - wall / 2
     chord = r * np.tan(np.pi / WALL_SEGMENTS) + wall / 2
     walls = [[wall / 2, chord, height / 2]] * WALL_SEGMENTS
     positions = [[r * np.cos(a), r * np.sin(a), height / 2] for a in angles]
     turns = [list(pb.getQuaternionFromEuler([0, 0, a])) for a in angles]
-    if base:
+    if base is not None:
         return pb.createCollisionShapeArray(
             shapeTypes=[pb.GEOM_CYLINDER] + [pb.GEOM_BOX] * WALL_SEGMENTS,
-            radii=[radius] + [0.0] * WALL_SEGMENTS,
+            radii=[base] + [0.0] * WALL_SEGMENTS,
             lengths=[floor] + [0.0] * WALL_SEGMENTS,
             halfExtents=[[0, 0, 0], *walls],
             collisionFramePositions=[[0, 0, floor / 2], *positions],
