@@ -6,19 +6,23 @@ model cache and no network. It is closed-vocabulary: it finds only COCO's 80 kin
 bottle, bowl, banana...), whatever the instruction names, and of those it reports only what can stand
 on a table (not ``SCENERY``: people, vehicles, furniture such as the dining table itself).
 
-Decoding, as CenterNet's (TTFNet-style) head is trained: the image is stretched to 512x512, the network
-gives a 128x128 class heatmap (sigmoid, one channel per class) and, at every cell, the distances from
-the cell to the box's left, top, right and bottom sides in input pixels. An object is a cell whose score
-is the maximum of its 3x3 neighbourhood in its class channel (the centre peak); its box is the cell's
-centre minus / plus the four sides. Peaks above the threshold go through class-agnostic greedy NMS. A
-kept box's label distribution is its own class and score plus those of the peaks of other classes with
-nearly the same box (IoU > SAME_OBJECT: the network unsure whether it is a cup or a bowl), normalised; a
-neighbour's heatmap score at the centre (the table under the cup) is not a label of the cup.
+Decoding, as CenterNet's (TTFNet-style) head is trained: the image is letterboxed into 512x512 (scaled to
+fit, keeping its aspect ratio, and centred on black, as the model's training repository
+610265158/mobilenetv3_centernet does at inference; stretching a 3:1 photo squashes a cup into something
+the network calls scissors), the network gives a 128x128 class heatmap (sigmoid, one channel per class)
+and, at every cell, the distances from the cell to the box's left, top, right and bottom sides in input
+pixels. An object is a cell whose score is the maximum of its 3x3 neighbourhood in its class channel (the
+centre peak); its box is the cell's centre minus / plus the four sides. Peaks above the threshold go
+through class-agnostic greedy NMS. A kept box's label distribution is its own class and score plus those
+of the peaks of other classes with nearly the same box (IoU > SAME_OBJECT: the network unsure whether it
+is a cup or a bowl), normalised; a neighbour's heatmap score at the centre (the table under the cup) is
+not a label of the cup.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -73,21 +77,51 @@ def _session():
     return onnxruntime.InferenceSession(str(MODEL), options, providers=["CPUExecutionProvider"])
 
 
-def network_input(image: Image.Image) -> np.ndarray:
-    """(1, 512, 512, 3) float32 RGB in 0-255, the image stretched bilinearly (as the TF.js runner does)."""
+@dataclass(frozen=True)
+class Letterbox:
+    """Where the image sits in the network's square input: input pixel = image pixel * scale + (dx, dy)."""
+
+    scale: float
+    dx: int
+    dy: int
+
+    @classmethod
+    def of(cls, width: int, height: int) -> Letterbox:
+        scale = INPUT / max(width, height)
+        w, h = _fitted(width, scale), _fitted(height, scale)
+        return cls(scale, (INPUT - w) // 2, (INPUT - h) // 2)
+
+    def to_image(self, boxes: np.ndarray) -> np.ndarray:
+        """(K, 4) boxes in network-input pixels -> the same boxes in image pixels."""
+        return (boxes - np.array([self.dx, self.dy] * 2)) / self.scale
+
+
+def _fitted(side: int, scale: float) -> int:
+    return min(INPUT, max(1, round(side * scale)))
+
+
+def network_input(image: Image.Image) -> tuple[np.ndarray, Letterbox]:
+    """(1, 512, 512, 3) float32 RGB in 0-255, the image resized bilinearly to fit and centred on black."""
     import cv2
 
     pixels = np.asarray(image.convert("RGB"))
-    resized = cv2.resize(pixels, (INPUT, INPUT), interpolation=cv2.INTER_LINEAR)
-    return resized.astype(np.float32)[None]
+    box = Letterbox.of(image.width, image.height)
+    w, h = _fitted(image.width, box.scale), _fitted(image.height, box.scale)
+    square = np.zeros((INPUT, INPUT, 3), np.float32)
+    square[box.dy : box.dy + h, box.dx : box.dx + w] = cv2.resize(
+        pixels, (w, h), interpolation=cv2.INTER_LINEAR
+    )
+    return square[None], box
 
 
-def run_network(image: Image.Image) -> dict[str, np.ndarray]:
-    """The network's raw outputs for one image: heatmap (128, 128, 80), sides (128, 128, 4), detections."""
+def run_network(image: Image.Image) -> tuple[dict[str, np.ndarray], Letterbox]:
+    """The network's raw outputs for one image (heatmap (128, 128, 80), sides (128, 128, 4), detections,
+    all in network-input pixels) and the letterbox that maps them back to the image."""
     session = _session()
     names = [o.name for o in session.get_outputs()]
-    outputs = session.run(names, {session.get_inputs()[0].name: network_input(image)})
-    return {name: value[0] for name, value in zip(names, outputs, strict=True)}
+    pixels, box = network_input(image)
+    outputs = session.run(names, {session.get_inputs()[0].name: pixels})
+    return {name: value[0] for name, value in zip(names, outputs, strict=True)}, box
 
 
 def centre_peaks(heatmap: np.ndarray) -> np.ndarray:
@@ -139,10 +173,10 @@ class PackagedDetector:
 
     def detect(self, image: Image.Image, queries: Sequence[str] = ()) -> Detections:
         """Detections of COCO's classes; ``queries`` cannot widen a closed vocabulary and are not used."""
-        out = run_network(image)
+        out, letterbox = run_network(image)
         heatmap = out["heatmap"] * TABLETOP  # scenery classes (the table itself, people) are never objects
         boxes, scores, probs = decode(heatmap, out["sides"], self.threshold, self.nms_iou)
-        boxes = boxes * np.array([image.width, image.height] * 2) / INPUT
+        boxes = letterbox.to_image(boxes)
         boxes[:, [0, 2]] = boxes[:, [0, 2]].clip(0, image.width)
         boxes[:, [1, 3]] = boxes[:, [1, 3]].clip(0, image.height)
         sizeable = (boxes[:, 2] - boxes[:, 0] >= 2) & (boxes[:, 3] - boxes[:, 1] >= 2)
