@@ -177,6 +177,17 @@ def test_rendered_worlds_colours_are_named_from_pixels():
     assert located / objects >= 0.5  # boxes are found even where the untextured meshes fool the labels
 
 
+def test_real_photos_colours_are_named_from_pixels():
+    """Objects of real photos (boxes drawn and colours named by a person, seeask/perception/photos.py)."""
+    from seeask.perception.evaluate import photo_colours
+
+    tally, skipped = photo_colours()
+    assert not skipped
+    right = sum(c["right"] for c in tally.colour.values())
+    seen = sum(c["total"] for c in tally.colour.values())
+    assert seen >= 30 and right / seen >= 0.6  # 0.70 when written; 0.50 before survey names and shadows
+
+
 def test_no_network_and_no_cache_falls_back_to_the_packaged_tier_and_says_so(coffee, tmp_path):
     silent = socket.socket()  # accepts connections and never answers: the probe must time out
     silent.bind(("127.0.0.1", 0))

@@ -551,12 +551,23 @@ def bench_perception(
     seed: int = 0,
 ) -> None:
     """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
-    from seeask.perception.evaluate import evaluate, markdown, perception_seconds
+    from seeask.perception.evaluate import (
+        colour_markdown,
+        evaluate,
+        markdown,
+        perception_seconds,
+        photo_colours,
+    )
     from seeask.sim.world import WORLD_STYLES
 
     if style not in WORLD_STYLES:
         raise SeeAskError(f"--style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
     console.print(markdown(evaluate(range(seed, seed + worlds), style=style)), markup=False)
+    photos, skipped = photo_colours()
+    console.print("\nColour on real photos (hand-labelled objects):\n", markup=False)
+    console.print(colour_markdown(photos), markup=False)
+    if skipped:
+        console.print(f"skipped (package not installed): {', '.join(skipped)}", markup=False)
     if time_it:
         console.print(f"perception (detection + colours), 640x480: {perception_seconds():.3f} s a frame")
 

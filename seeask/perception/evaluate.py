@@ -7,6 +7,9 @@
   "Boxed, any label" is the share of objects some detection overlaps by IoU >= 0.5 whatever its label.
 * Colour: top-1 of the pixel colour distribution on the true visible box of every object with at least
   MIN_PIXELS visible pixels, per true colour (the colour the generator painted).
+* Colour on real photos: the same top-1 on the hand-labelled objects of ``photos.LABELLED`` (photos
+  that ship in packages, boxes drawn and colours named by a person); photos whose package is not
+  installed are skipped and named.
 * Time: seconds per 640x480 frame for detection plus colours (``perception_seconds``).
 """
 
@@ -36,6 +39,10 @@ class Tally:
 
     def count(self, table: dict[str, Counter], key: str, what: str) -> None:
         table.setdefault(key, Counter())[what] += 1
+
+    def count_colour(self, true: str, named: str) -> None:
+        self.count(self.colour, true, "total")
+        self.count(self.colour, true, "right" if named == true else named)
 
 
 def _frame(seed: int, style: str):
@@ -84,9 +91,26 @@ def evaluate(seeds, style: str = "easy", detector: PackagedDetector | None = Non
         if seen:
             named = color_distributions(image, np.stack([b for _, b in seen])).argmax(axis=1)
             for (obj, _), c in zip(seen, named, strict=True):
-                tally.count(tally.colour, obj.color, "total")
-                tally.count(tally.colour, obj.color, "right" if COLORS[c] == obj.color else COLORS[c])
+                tally.count_colour(obj.color, COLORS[c])
     return tally
+
+
+def photo_colours() -> tuple[Tally, list[str]]:
+    """Colour top-1 on the hand-labelled real photos, and the photos skipped (package not installed)."""
+    from seeask.perception.photos import LABELLED, photo
+
+    tally, skipped = Tally(), []
+    for name in dict.fromkeys(item.photo for item in LABELLED):
+        try:
+            pixels = photo(name)
+        except ImportError:
+            skipped.append(name)
+            continue
+        items = [item for item in LABELLED if item.photo == name]
+        named = color_distributions(Image.fromarray(pixels), np.array([i.box for i in items], float))
+        for item, c in zip(items, named.argmax(axis=1), strict=True):
+            tally.count_colour(item.color, COLORS[c])
+    return tally, skipped
 
 
 def perception_seconds(repeats: int = 5, seed: int = 0) -> float:
@@ -105,7 +129,7 @@ def perception_seconds(repeats: int = 5, seed: int = 0) -> float:
 
 
 def markdown(tally: Tally) -> str:
-    """The two tables of docs/perception.md."""
+    """The detection and colour tables of docs/perception.md for rendered worlds."""
     lines = [
         "| COCO class | objects | recall | precision | boxed, any label |",
         "|---|---:|---:|---:|---:|",
@@ -116,7 +140,12 @@ def markdown(tally: Tally) -> str:
         total.update(c)
         lines.append(_detection_row(name, c))
     lines.append(_detection_row("**all**", total))
-    lines += ["", "| true colour | objects | top-1 | most often named instead |", "|---|---:|---:|---|"]
+    return "\n".join(lines) + "\n\n" + colour_markdown(tally)
+
+
+def colour_markdown(tally: Tally) -> str:
+    """The colour table: top-1 by true colour."""
+    lines = ["| true colour | objects | top-1 | most often named instead |", "|---|---:|---:|---|"]
     right = seen = 0
     for color in COLORS:
         c = tally.colour.get(color)

@@ -4,10 +4,20 @@ For each box: the object's pixels are separated from the table around it by Grab
 with the box as the probable foreground and a margin around it as background; when GrabCut keeps too
 little, the central part of the box stands in. The pixels go to CIELAB, where distances follow seen
 colour differences, and k-means finds the few dominant colours with their shares. Each dominant colour
-is named softly from the prototypes of ``COLOR_RGB``: P(name) falls off as a Gaussian of the distance,
-with lightness weighted less than hue (shading darkens a red cup's side; it does not make it brown as
-fast as a hue change would). The object's distribution is the share-weighted mixture of its dominant
-colours' distributions, floored so no colour is ever impossible.
+is named softly from prototypes: P(name) falls off as a Gaussian of the distance to the name's nearest
+prototype, with lightness weighted less than hue (shading darkens a red cup's side; it does not make it
+brown as fast as a hue change would). The object's distribution is the share-weighted mixture of its
+dominant colours' distributions, floored so no colour is ever impossible.
+
+Two things are for real photos, where light is not the renderer's:
+
+* Shadows: the darkest ``SHADOW`` share of the object's pixels (its shaded side, the shadow it casts
+  inside its box) is left out before k-means.
+* Prototypes: each name has, besides its ``COLOR_RGB`` prototype (what the renderer paints), the colours
+  that people called by that name in the XKCD colour survey (``matplotlib.colors.XKCD_COLORS``: "burnt
+  orange", "brick red", "olive green"...), for the seven hues of ``SURVEYED``; a survey name counts for
+  the colour that ``color_weights`` gives at least ``SURVEY_SHARE`` of it, so "blue green" counts for
+  neither and "light blue", shaded towards white, for neither either.
 """
 
 from __future__ import annotations
@@ -15,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from PIL import Image
 
-from seeask.vocabulary import COLOR_RGB, COLORS
+from seeask.vocabulary import COLOR_RGB, COLORS, color_weights
 
 SIDE = 72  # crops are shrunk to at most this many pixels a side before segmentation
 MARGIN = 0.15  # background band around the box handed to GrabCut, as a fraction of the box side
@@ -26,6 +36,11 @@ DOMINANT = 3  # dominant colours per object
 LIGHTNESS_WEIGHT = 0.5  # ΔL counts this much against Δa, Δb
 SIGMA = 14.0  # softness of the naming, in (weighted) CIELAB units
 FLOOR = 1e-3  # every colour keeps at least this probability before renormalising
+SHADOW = 0.3  # darkest share of an object's pixels left out as shadow
+# survey names count for these colours only: the survey's browns ("sand brown", "mustard brown", "very
+# light brown") reach into beige, yellow and orange, and pulled the dim oranges of real photos to brown
+SURVEYED = ("red", "orange", "yellow", "green", "blue", "purple", "pink")
+SURVEY_SHARE = 0.9  # a survey name counts for a colour that gets this much of it (not "light blue")
 
 
 def _lab(rgb: np.ndarray) -> np.ndarray:
@@ -36,14 +51,31 @@ def _lab(rgb: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(flat, cv2.COLOR_RGB2Lab).reshape(rgb.shape)
 
 
-PROTOTYPES = _lab(np.array([COLOR_RGB[c] for c in COLORS], dtype=np.uint8))  # (13, 3)
+def _prototypes() -> tuple[np.ndarray, np.ndarray]:
+    """(P, 3) CIELAB prototypes and (P,) the index in COLORS each names."""
+    from matplotlib.colors import XKCD_COLORS, to_rgb
+
+    rgb, names = [COLOR_RGB[c] for c in COLORS], list(range(len(COLORS)))
+    for key, value in XKCD_COLORS.items():
+        weights = color_weights(key.removeprefix("xkcd:"))
+        color = max(weights, key=weights.get) if weights else None
+        if color in SURVEYED and weights[color] >= SURVEY_SHARE:
+            rgb.append(tuple(round(255 * v) for v in to_rgb(value)))
+            names.append(COLORS.index(color))
+    return _lab(np.array(rgb, dtype=np.uint8)), np.array(names)
+
+
+PROTOTYPES, PROTOTYPE_NAMES = _prototypes()
 
 
 def name_distribution(lab: np.ndarray) -> np.ndarray:
     """(K, 13) soft colour names of K CIELAB colours."""
     diff = lab[:, None, :] - PROTOTYPES[None]
     diff[..., 0] *= LIGHTNESS_WEIGHT
-    logits = -np.sum(diff**2, axis=-1) / (2 * SIGMA**2)
+    distance = np.sum(diff**2, axis=-1)  # (K, P)
+    nearest = np.full((len(lab), len(COLORS)), np.inf)
+    np.minimum.at(nearest.T, PROTOTYPE_NAMES, distance.T)  # each name's nearest prototype
+    logits = -nearest / (2 * SIGMA**2)
     p = np.exp(logits - logits.max(axis=1, keepdims=True))
     return p / p.sum(axis=1, keepdims=True)
 
@@ -88,9 +120,11 @@ def foreground(pixels: np.ndarray, box) -> np.ndarray:
 
 
 def dominant_colors(lab: np.ndarray, k: int = DOMINANT) -> tuple[np.ndarray, np.ndarray]:
-    """(k', 3) CIELAB centres of the dominant colours and their (k',) shares, by k-means."""
+    """(k', 3) CIELAB centres of the dominant colours and their (k',) shares, by k-means, shadows left out."""
     import cv2
 
+    if len(lab) > 4 * k:  # enough pixels to spare the shaded ones
+        lab = lab[lab[:, 0] >= np.quantile(lab[:, 0], SHADOW)]
     k = min(k, len(lab))
     if k <= 1:
         return lab.mean(axis=0, keepdims=True), np.ones(1)
