@@ -224,28 +224,67 @@ def test_named_models_that_cannot_load_fail_naming_every_one(coffee, tmp_path):
     assert "hf download no-org/no-clip" in error and "--detector" in error and "--clip" in error
 
 
-def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_spoon(coffee, tmp_path):
-    """Fresh machine, no cache: a person asks for "the silver one" and answers what the robot asks.
+FRUITS = Path(__file__).parents[1] / "seeask" / "perception" / "data" / "photos" / "fruits.jpg"
+BIG_ORANGE = np.array([75.0, 45.0, 345.0, 475.0])  # drawn by hand on fruits.jpg (512 x 480)
+SMALL_ORANGE = np.array([0.0, 0.0, 120.0, 100.0])
+LIME = np.array([322.0, 120.0, 512.0, 300.0])
+KIWI = np.array([0.0, 278.0, 108.0, 480.0])
+
+
+def test_the_fruit_of_a_real_photo_is_found_and_its_colours_named():
+    """OpenCV's fruits photo: both oranges are found as oranges and named orange; the lime and the kiwi
+    are found (COCO has no lime or kiwi: the nearest fruit it knows is the label) and named green."""
+    image = Image.open(FRUITS)
+    found = PackagedDetector().detect(image)
+    colours = color_distributions(image, found.boxes)
+    for box, labels, colour in [
+        (BIG_ORANGE, {"orange"}, "orange"),
+        (SMALL_ORANGE, {"orange"}, "orange"),
+        (LIME, {"apple", "orange"}, "green"),
+        (KIWI, {"apple", "orange"}, "green"),
+    ]:
+        k = int(np.argmax(_iou(box, found.boxes)))
+        assert _iou(box, found.boxes[k : k + 1])[0] > 0.5
+        assert max(found.labels(k), key=found.labels(k).get) in labels
+        assert COLORS[int(colours[k].argmax())] == colour
+
+
+ROBOT_TURN = re.compile(r"Robot: (.*?)\r?\n(?=You|Say another)", re.DOTALL)
+
+
+@pytest.mark.parametrize(
+    ("photo", "instruction", "target", "named", "description", "objects"),
+    [
+        ("coffee", "give me the silver one", SPOON, "spoon", "the spoon", {"cup", "spoon"}),
+        ("fruits", "give me the orange", BIG_ORANGE, None, "the big orange one in the middle", {"orange"}),
+        ("fruits", "give me the green one", LIME, None, "the one at the back on the right", {"apple"}),
+    ],
+    ids=["coffee: the spoon", "fruits: the big orange", "fruits: the lime"],
+)
+def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_object(
+    coffee, tmp_path, photo, instruction, target, named, description, objects
+):
+    """Fresh machine, no cache: a person asks for an object and answers what the robot asks.
 
     The person sees where the robot points (the box of the object it points at, read from the scene a
-    separate `seeask perceive` run wrote) and knows where the spoon is (a box drawn by hand).
+    separate `seeask perceive` run wrote) and knows where the object is (a box drawn by hand). A question
+    in words is answered "yes" when it names the object (``named``), else with a description of it.
     """
     pexpect = pytest.importorskip("pexpect")
+    image = coffee if photo == "coffee" else FRUITS
     env = offline_env(tmp_path, NO_COLOR="1", TERM="dumb")
     scene_path = tmp_path / "scene.json"
-    assert (
-        seeask("perceive", str(coffee), "--threshold", "0.05", "-o", str(scene_path), env=env).returncode == 0
-    )
+    assert seeask("perceive", str(image), "-o", str(scene_path), env=env).returncode == 0
     boxes = {o["id"]: np.array(o["box"]) for o in json.loads(scene_path.read_text())["objects"]}
 
-    def on_spoon(object_id: str) -> bool:
+    def on_target(object_id: str) -> bool:
         x0, y0, x1, y1 = boxes[object_id]
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        return SPOON[0] <= cx <= SPOON[2] and SPOON[1] <= cy <= SPOON[3]
+        return target[0] <= cx <= target[2] and target[1] <= cy <= target[3]
 
     child = pexpect.spawn(
         sys.executable,
-        ["-m", "seeask.app.cli", "chat", "--image", str(coffee)],
+        ["-m", "seeask.app.cli", "chat", "--image", str(image)],
         encoding="utf-8",
         timeout=180,
         env=env,
@@ -253,22 +292,22 @@ def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_spoo
     )
     child.logfile_read = io.StringIO()
     child.expect_exact("You (instruction): ")
-    child.sendline("give me the silver one")
+    child.sendline(instruction)
     child.expect(r"Scene: \d+ objects \(([^)]*)\)")
-    assert "cup" in child.match.group(1) and "spoon" in child.match.group(1)
+    assert all(name in child.match.group(1) for name in objects)
     for _ in range(6):
-        child.expect(r"Robot: ([^\r\n]*)[\r\n]")  # one whole line, so a pointing is read with its question
-        line = child.match.group(1)
+        child.expect(ROBOT_TURN)  # the whole turn, so a pointing is read with its question
+        line = " ".join(child.match.group(1).split())  # rich wraps a dumb terminal's lines at 80
         if grasp := re.search(r"\(grasped ([\w-]+)\)", line):
             grasped = grasp.group(1)
             break
         if point := re.search(r"\(pointing at ([\w-]+)\)", line):
-            child.sendline("yes" if on_spoon(point.group(1)) else "no, the spoon")
-        elif line.rstrip().endswith("?"):  # a question in words: yes when it names the spoon
-            child.sendline("yes" if "spoon" in line else "the spoon")
+            child.sendline("yes" if on_target(point.group(1)) else f"no, {description}")
+        elif line.rstrip().endswith("?"):
+            child.sendline("yes" if named and named in line else description)
     else:
         pytest.fail("no grasp after six turns:\n" + child.logfile_read.getvalue())
-    assert on_spoon(grasped)
+    assert on_target(grasped)
     child.sendline("quit")
     child.expect(pexpect.EOF)
     transcript = child.logfile_read.getvalue()
