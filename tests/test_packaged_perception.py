@@ -15,6 +15,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -204,6 +205,21 @@ def test_no_network_and_no_cache_falls_back_to_the_packaged_tier_and_says_so(cof
     scene = json.loads((tmp_path / "scene.json").read_text())
     assert any("cup" in obj["labels"] for obj in scene["objects"])
     assert all(sum(obj["attributes"]["color"].values()) > 0.99 for obj in scene["objects"])
+
+
+def test_a_hub_that_never_answers_is_given_up_on_within_the_probe_timeout():
+    """The bound behind "it does not hang": a server that accepts the connection and never answers (a
+    black-holed proxy) costs the probe's timeout, not the hub client's retries."""
+    from seeask.perception.models import _probe
+
+    silent = socket.socket()
+    silent.bind(("127.0.0.1", 0))
+    silent.listen(8)
+    start = time.monotonic()
+    reachable = _probe(f"http://127.0.0.1:{silent.getsockname()[1]}", 0.5)
+    elapsed = time.monotonic() - start
+    silent.close()
+    assert not reachable and elapsed < 2.0
 
 
 def test_hf_hub_offline_forbids_the_download_and_falls_back(coffee, tmp_path):
