@@ -569,7 +569,11 @@ def bench_perception(
     if skipped:
         console.print(f"skipped (package not installed): {', '.join(skipped)}", markup=False)
     if time_it:
-        console.print(f"perception (detection + colours), 640x480: {perception_seconds():.3f} s a frame")
+        t = perception_seconds()
+        console.print(
+            f"perception of a 640x480 frame, median of 5: {t['total']:.3f} s (detection "
+            f"{t['detection']:.3f} s, colours of its {t['objects']} objects {t['colours']:.3f} s)"
+        )
 
 
 @bench_app.command("planner")

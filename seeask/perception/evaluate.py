@@ -10,7 +10,7 @@
 * Colour on real photos: the same top-1 on the hand-labelled objects of ``photos.LABELLED`` (photos
   that ship in packages, boxes drawn and colours named by a person); photos whose package is not
   installed are skipped and named.
-* Time: seconds per 640x480 frame for detection plus colours (``perception_seconds``).
+* Time: seconds per 640x480 frame, detection and colours apart (``perception_seconds``).
 """
 
 from __future__ import annotations
@@ -113,19 +113,23 @@ def photo_colours() -> tuple[Tally, list[str]]:
     return tally, skipped
 
 
-def perception_seconds(repeats: int = 5, seed: int = 0) -> float:
-    """Median seconds to detect and name the colours of one rendered 640x480 frame (after a warm-up)."""
+def perception_seconds(repeats: int = 5, seed: int = 0) -> dict[str, float]:
+    """Median seconds, over ``repeats`` runs after a warm-up, to perceive one rendered 640x480 frame:
+    "detection" (the network and its decoding), "colours" (of the detected objects) and "total"."""
     rgb, _ = _frame(seed, "easy")
     image = Image.fromarray(rgb)
     detector = PackagedDetector()
-    detector.detect(image)
-    times = []
+    color_distributions(image, detector.detect(image).boxes)
+    runs = []
     for _ in range(repeats):
         start = time.perf_counter()
         found = detector.detect(image)
+        detected = time.perf_counter()
         color_distributions(image, found.boxes)
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+        runs.append((detected - start, time.perf_counter() - detected))
+    detection, colours = (float(np.median(t)) for t in zip(*runs, strict=True))
+    total = float(np.median([d + c for d, c in runs]))
+    return {"detection": detection, "colours": colours, "total": total, "objects": len(found)}
 
 
 def markdown(tally: Tally) -> str:
