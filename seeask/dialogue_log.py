@@ -30,6 +30,7 @@ from seeask.action import Action
 from seeask.agent import Agent
 from seeask.config import AgentConfig
 from seeask.errors import SeeAskError
+from seeask.perception.scorer import Scorer
 from seeask.scene import Scene
 
 SCHEMA = "seeask.dialogue/1"
@@ -88,16 +89,22 @@ class DialogueRecord(BaseModel):
 class Dialogue:
     """A live agent that records every turn it completes; a turn that raises is not recorded."""
 
-    def __init__(self, scene: Scene, config: AgentConfig | None = None):
-        self.agent = Agent(scene, config)
+    def __init__(self, scene: Scene, config: AgentConfig | None = None, scorer: Scorer | None = None):
+        self.agent = Agent(scene, config, scorer)
         self.turns: list[TurnRecord] = []
         self.last_action: Action | None = None
 
     @classmethod
-    def replay(cls, scene: Scene, config: AgentConfig | None, turns: Iterable[TurnRecord]) -> Dialogue:
+    def replay(
+        cls,
+        scene: Scene,
+        config: AgentConfig | None,
+        turns: Iterable[TurnRecord],
+        scorer: Scorer | None = None,
+    ) -> Dialogue:
         """The agent rebuilt from the users' words of ``turns``; SeeAskError if it no longer does what
         the record says it did (a record from another version of SeeAsk, or an edited one)."""
-        dialogue = cls(scene, config)
+        dialogue = cls(scene, config, scorer)
         for n, turn in enumerate(turns):
             action = dialogue.say(turn.kind, turn.user)
             if action.to_dict() != turn.action:

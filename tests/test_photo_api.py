@@ -112,6 +112,34 @@ def test_cmyk_and_16_bit_photos_are_perceived(client, make):
     assert step.status_code == 200, step.text
 
 
+def test_a_clip_photo_session_keeps_its_clip_scorer_in_every_worker(perceiver):
+    """Two servers over one session store: the one that perceived the photo talks through CLIP, and so
+    does the other, which never saw the photo and rebuilds the agent from the stored transcript and
+    image; both answer alike."""
+    from fastapi.testclient import TestClient
+
+    from seeask.app.sessions import MemoryBackend, SessionStore
+    from seeask.perception.clip_scorer import ClipScorer
+
+    backend = MemoryBackend()
+    apps = [create_app(SessionStore(backend)) for _ in range(2)]
+    for app in apps:
+        app.state.perceiver = perceiver
+    here, there = (TestClient(app) for app in apps)
+    photo = encoded(Image.fromarray(table_picture()), "PNG")
+    created = [here.post("/api/sessions/photo", files={"image": ("t.png", photo, "image/png")}) for _ in "ab"]
+    ids = [response.json()["session_id"] for response in created]
+    said = {"text": "the thing on the left"}
+    steps = [
+        c.post(f"/api/sessions/{sid}/instruct", json=said) for c, sid in zip((here, there), ids, strict=True)
+    ]
+    assert [step.status_code for step in steps] == [200, 200], steps[1].text
+    assert steps[0].json()["action"] == steps[1].json()["action"]
+    for app, sid in zip(apps, ids, strict=True):
+        assert isinstance(app.state.store.get(sid).agent.grounder.scorer, ClipScorer)
+    assert apps[1].state.store.replays >= 1 and apps[0].state.store.replays == 0
+
+
 def test_a_sideways_phone_photo_is_perceived_upright(client):
     upright = post_photo(client, encoded(Image.fromarray(table_picture()), "PNG"), "up.png", "image/png")
     sideways = post_photo(client, exif_rotated("PNG"), "side.png", "image/png")

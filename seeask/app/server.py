@@ -284,21 +284,46 @@ def create_app(
             return _error(413, f"the image is over the limit of {MAX_BODY} bytes")
         return await perception_pool.run(_perceive_photo, data)
 
-    def _perceive_photo(data: bytes) -> SessionOut:
-        from seeask.perception.image_input import decode_image
+    def _perceiver():
         from seeask.perception.pipeline import Perceiver
 
-        picture = decode_image(data, max_side=PHOTO_SIDE)
         with perceiver_lock:
             if app.state.perceiver is None:
                 app.state.perceiver = Perceiver()
                 print(app.state.perceiver.tier.summary, file=sys.stderr)
-        perception = app.state.perceiver.perceive(picture)
+        return app.state.perceiver
+
+    def _perceive_photo(data: bytes) -> SessionOut:
+        from seeask.perception.image_input import decode_image
+
+        picture = decode_image(data, max_side=PHOTO_SIDE)
+        perceiver = _perceiver()
+        perception = perceiver.perceive(picture)
         buffer = io.BytesIO()
-        picture.save(buffer, format="PNG")
-        source = f"photo, {app.state.perceiver.tier.label}"  # the page's status line names the tier
+        picture.save(buffer, format="PNG")  # lossless: a replay's CLIP scorer sees the same pixels
+        source = f"photo, {perceiver.tier.label}"  # the page's status line names the tier
         # the stored scene is the perception result (labels, scores, colours): any worker rebuilds it
-        return _session_out(app.state.store.create(perception.scene, buffer.getvalue(), source))
+        session = app.state.store.create(
+            perception.scene, buffer.getvalue(), source, scorer=perception.scorer
+        )
+        return _session_out(session)
+
+    def _photo_scorer(scene: Scene, image_png: bytes):
+        """A replayed photo session's CLIP scorer, from its stored image, when CLIP perceived it."""
+        from PIL import Image
+
+        from seeask.perception.clip_scorer import ClipScorer
+        from seeask.perception.pipeline import PACKAGED_SCORER
+
+        named = scene.to_dict().get("scorer")
+        if named in (None, PACKAGED_SCORER):
+            return None  # a rendered world, or the packaged tier: the annotation scorer
+        clip = _perceiver().tier.clip
+        if clip is None or clip.name != named:
+            return None  # this worker has another CLIP, or none
+        return ClipScorer(scene, Image.open(io.BytesIO(image_png)).convert("RGB"), clip)
+
+    app.state.store.scorer_for = _photo_scorer
 
     @app.get("/api/sessions/{session_id}", response_model=SessionOut)
     def get_session(session_id: str) -> SessionOut:

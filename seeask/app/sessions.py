@@ -1,10 +1,11 @@
 """Dialogue sessions of the HTTP API: stored as data, unguessable, bounded in number, expiring when idle.
 
-A session is its scene (for a photo, the perception result), its AgentConfig and its transcript of
-turns (seeask.dialogue_log). The agent is never stored: it is rebuilt by replaying the transcript, which
-is deterministic, so any worker or a restarted server can go on with any session. Each process keeps
-the agents it has built, with the version they belong to, and replays only when another worker moved
-the session on.
+A session is its scene (for a photo, the perception result), its AgentConfig and its transcript of turns
+(seeask.dialogue_log); a photo session also keeps its image, from which ``scorer_for`` (set by the
+server) rebuilds the CLIP scorer of the open-vocabulary tier in whichever worker replays it. The agent
+is never stored: it is rebuilt by replaying the transcript, which is deterministic, so any worker or a
+restarted server can go on with any session. Each process keeps the agents it has built, with the
+version they belong to, and replays only when another worker moved the session on.
 
 Every turn is written through to a backend (memory, SQLite, Redis) in one compare-and-set on the
 session's version: two answers sent at once to one session, through one worker or two, are applied
@@ -19,6 +20,7 @@ import secrets
 import threading
 import time
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal, Protocol
@@ -30,6 +32,7 @@ from seeask.agent import Agent
 from seeask.config import AgentConfig
 from seeask.dialogue_log import Dialogue, DialogueRecord, TurnRecord, dialogues
 from seeask.errors import SeeAskError
+from seeask.perception.scorer import Scorer
 from seeask.scene import Scene
 
 DEFAULT_TTL_S = 30 * 60
@@ -189,9 +192,16 @@ class SessionStore:
         self._locks: dict[str, threading.Lock] = {}
         self._lock = threading.Lock()
         self.replays = 0  # agents rebuilt from a transcript (another worker's turn, or a restart)
+        # the scorer of a photo session's scene and image (None: the annotation scorer)
+        self.scorer_for: Callable[[Scene, bytes], Scorer | None] = lambda scene, image_png: None
 
     def create(
-        self, scene: Scene, image_png: bytes | None, source: str, config: AgentConfig | None = None
+        self,
+        scene: Scene,
+        image_png: bytes | None,
+        source: str,
+        config: AgentConfig | None = None,
+        scorer: Scorer | None = None,
     ) -> Session:
         config = config or AgentConfig()
         data = SessionData(
@@ -204,7 +214,7 @@ class SessionStore:
         self.backend.insert(
             data.id, data.model_dump_json(), image_png, time.time(), self.ttl_s, self.max_sessions
         )
-        dialogue = Dialogue(scene, config)
+        dialogue = Dialogue(scene, config, scorer)
         self._keep(data.id, 1, dialogue)
         return self._session(data, 1, dialogue)
 
@@ -279,7 +289,9 @@ class SessionStore:
         if kept is not None and kept[0] == version:
             return kept[1]
         scene = Scene.from_dict(data.scene, source=f"session {data.id}")
-        dialogue = Dialogue.replay(scene, AgentConfig.model_validate(data.config), data.turns)
+        image = self.backend.image(data.id) if data.has_image else None
+        scorer = self.scorer_for(scene, image) if image is not None else None
+        dialogue = Dialogue.replay(scene, AgentConfig.model_validate(data.config), data.turns, scorer)
         self.replays += 1
         if not take:
             self._keep(data.id, version, dialogue)

@@ -34,6 +34,7 @@ from seeask.scene import Scene
 from seeask.vocabulary import COLORS, HOUSEHOLD_OBJECTS
 
 COLORS_KEPT = 3
+PACKAGED_SCORER = "pixel colours + annotation scorer"  # the scene's scorer without CLIP
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,7 @@ class Perceiver:
                 "image": image_info,
                 "objects": objects,
                 "detector": self.detector.name,
-                "scorer": self.clip.name if self.clip is not None else "pixel colours + annotation scorer",
+                "scorer": self.clip.name if self.clip is not None else PACKAGED_SCORER,
             }
         )
         if self.tier.name == PACKAGED:
