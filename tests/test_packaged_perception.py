@@ -1,8 +1,9 @@
 """The packaged tier on real photographs: the CenterNet that ships with SeeAsk, colours from pixels,
-the fallback from the default open-vocabulary models, and a whole dialogue on a photo from the terminal.
+the fallback from the default open-vocabulary models, and whole dialogues on photos from the terminal.
 
-The photo is scikit-image's ``coffee`` (a cup of espresso with a spoon on a saucer). Reference boxes
-were drawn by hand on the picture, not produced by the code under test.
+The photos are scikit-image's ``coffee`` (a cup of espresso with a spoon on a saucer) and OpenCV's
+``fruits`` (shipped in seeask/perception/data/photos, see its NOTICE). Reference boxes were drawn by hand
+on the pictures, not produced by the code under test.
 """
 
 from __future__ import annotations
