@@ -601,14 +601,29 @@ def bench_perception(
     seed: int = 0,
 ) -> None:
     """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
-    from seeask.perception.evaluate import evaluate, markdown, perception_seconds
+    from seeask.perception.evaluate import (
+        colour_markdown,
+        evaluate,
+        markdown,
+        perception_seconds,
+        photo_colours,
+    )
     from seeask.sim.world import WORLD_STYLES
 
     if style not in WORLD_STYLES:
         raise SeeAskError(f"--style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
     console.print(markdown(evaluate(range(seed, seed + worlds), style=style)), markup=False)
+    photos, skipped = photo_colours()
+    console.print("\nColour on real photos (hand-labelled objects):\n", markup=False)
+    console.print(colour_markdown(photos), markup=False)
+    if skipped:
+        console.print(f"skipped (package not installed): {', '.join(skipped)}", markup=False)
     if time_it:
-        console.print(f"perception (detection + colours), 640x480: {perception_seconds():.3f} s a frame")
+        t = perception_seconds()
+        console.print(
+            f"perception of a 640x480 frame, median of 5: {t['total']:.3f} s (detection "
+            f"{t['detection']:.3f} s, colours of its {t['objects']} objects {t['colours']:.3f} s)"
+        )
 
 
 @bench_app.command("planner")
