@@ -177,3 +177,32 @@ def test_a_bare_right_to_a_relative_question_is_the_side_not_a_yes(reply):
     options = ["left", "right", "front", "behind", "itself"]
     assert seeask.parse_answer(reply, options).response == "right"
     assert seeask.parse_answer("right").response == "yes"  # to a yes/no question it still agrees
+
+
+@pytest.mark.parametrize(
+    ("instruction", "meant"),
+    [
+        ("the cup on the right... no wait, the left one", "cup-red"),
+        ("the cup on the left, no wait, the right one", "cup-green"),
+        ("the cup on the right, sorry, the middle one", "cup-blue"),
+    ],
+)
+def test_a_correction_to_the_one_keeps_the_kind_it_withdrew(cups, instruction, meant):
+    """ "the left one" after "the cup on the right" is the left cup, not the leftmost thing (the apple)."""
+    assert top(seeask.ground(cups, instruction)) == meant
+
+
+@pytest.mark.parametrize(
+    "instruction", ["no wait, the left cup", "wait, the left cup", "sorry, the left cup"]
+)
+def test_an_instruction_that_opens_with_a_correction_means_what_follows(cups, instruction):
+    """ "no wait, the left cup" corrects the robot: it is the left cup, not "not the left cup"."""
+    assert top(seeask.ground(cups, instruction)) == "cup-red"
+
+
+@pytest.mark.parametrize(
+    "instruction",
+    ["probably the blue one", "I'd say the blue one", "I think the blue one", "maybe the blue cup"],
+)
+def test_a_hedge_before_the_object_is_not_its_name(cups, instruction):
+    assert top(seeask.ground(cups, instruction)) == "cup-blue"

@@ -18,11 +18,11 @@ relation opens a new entity, its landmark.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from seeask.errors import InstructionError
-from seeask.language.correction import corrected
+from seeask.language.correction import split_correction, withdrawn_opening
 from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
     BE_WORDS,
@@ -925,8 +925,12 @@ def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
     """Decompose ``text`` into an Entity; InstructionError when it describes no object at all."""
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty: say which object you mean, e.g. 'give me the cup'")
-    tokens = strip_request(tokens_of(corrected(text)))
-    entity = _Scanner(tokens).parse()
+    taken_back, said = split_correction(withdrawn_opening(text))
+    entity = _Scanner(strip_request(tokens_of(said))).parse()
+    if taken_back and not entity.phrase and set(entity.words) <= {"one", "ones"} and not entity.other:
+        # "the cup on the right... no wait, the left one": the correction keeps the kind it did not repeat
+        kind = _Scanner(strip_request(tokens_of(taken_back))).parse().phrase
+        entity = replace(entity, phrase=kind, generic=entity.generic and not kind)
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"

@@ -426,5 +426,15 @@ REQUEST_WORDS = frozenset(
         "pls",
         "plz",
         "so",
+        # hedges before the object phrase: "probably the blue one", "I'd say the blue one", "I think ..."
+        "probably",
+        "maybe",
+        "perhaps",
+        "think",
+        "say",
+        "guess",
+        "reckon",
+        "suppose",
+        "believe",
     ]
 )
