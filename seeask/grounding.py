@@ -242,6 +242,8 @@ class Grounder:
             # "the mug without a lid": no lid on it, and no lid as part of it (a lid its description has)
             carries = self.scorer.match([rel.landmark.phrase])[0]
             return 1.0 - (1.0 - self._on_top(rel, landmark)) * (1.0 - carries)
+        if rel.kind == "beneath":
+            return self._beneath(rel, landmark)
         if rel.kind == "between":
             second = landmark if rel.second is None else self.posterior(rel.second, antecedent)
             return between(c.planar, landmark, second)
@@ -267,6 +269,16 @@ class Grounder:
         if rel.landmark.other:  # "the mug right of the other mug": the landmark is not x itself
             fit = fit / np.maximum(1.0 - landmark, 1e-9)
         return np.clip(fit, 0.0, 1.0)
+
+    def _beneath(self, rel: RelationTerm, landmark: np.ndarray) -> np.ndarray:
+        """P(x is under the landmark): the landmark on x as far as the landmark rests on anything; as far
+        as it rests on nothing ("the cup under the bowl" in a photo of a bowl behind a cup), below it in
+        the image, as "below" reads."""
+        c = self.concepts
+        stacked = self._on_top(rel, landmark)
+        rests = float(np.clip(landmark @ c.on.max(axis=1) / max(float(landmark.sum()), 1e-12), 0.0, 1.0))
+        below = np.clip(c.relation[:, :, RELATIONS.index("front")] @ landmark, 0.0, 1.0)
+        return stacked + (1.0 - rests) * (1.0 - stacked) * below
 
     def _on_top(self, rel: RelationTerm, landmark: np.ndarray) -> np.ndarray:
         """P(something the landmark names is on x): "with a banana on it" holds when any banana is."""

@@ -174,6 +174,23 @@ def test_stacking_from_boxes(text, expected):
     assert best(STACKED, text)[0] == expected
 
 
+def test_under_a_thing_that_rests_on_nothing_is_below_it_in_the_image():
+    """A bowl behind a row of cups, on nothing: "the cup under the bowl" is the cup below it in the photo,
+    as "below" reads; where the landmark rests on something, "under" stays the thing it rests on."""
+    scene = scene_of(
+        [
+            ("cup-l", "cup", (90, 320, 170, 420)),
+            ("cup-m", "cup", (280, 320, 360, 420)),
+            ("cup-r", "cup", (470, 320, 550, 420)),
+            ("bowl", "bowl", (250, 110, 390, 200)),
+        ],
+        image={"width": 640, "height": 480},
+    )
+    for word in ("under", "underneath", "beneath", "below"):
+        assert best(scene, f"the cup {word} the bowl")[0] == "cup-m", word
+    assert best(STACKED, "the thing under the cup")[0] == "book"  # the cup stands on the book
+
+
 def test_stacking_needs_the_base_on_the_supporter():
     on = Grounder(STACKED).concepts.on
     ids = STACKED.ids

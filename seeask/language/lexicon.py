@@ -286,13 +286,14 @@ STACKING_PHRASES = {
     ("within",): "on",
     **{(verb, prep): "on" for verb in _RESTING for prep in ("on", "in", "atop", "upon", "inside")},
     **{(verb, "on", "top", "of"): "on" for verb in _RESTING},
-    ("under",): "under",
-    ("underneath",): "under",
-    ("beneath",): "under",
+    # "beneath": the landmark on x where the landmark rests on something, else below it in the image
+    ("under",): "beneath",
+    ("underneath",): "beneath",
+    ("beneath",): "beneath",
     ("holding",): "under",
     ("supporting",): "under",
     ("carrying",): "under",
-    **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
+    **{(verb, prep): "beneath" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
 # relations that hold with nothing at all: "the cup by itself", "the lonely apple" are near nothing else
 # on the table, "the empty plate" is under nothing
