@@ -47,6 +47,26 @@ def test_a_lightness_word_prefers_the_object_of_that_shade(mugs, text, meant, le
     assert probs["mug-red"] < 0.02
 
 
+@pytest.mark.parametrize(
+    ("text", "meant"),
+    [
+        ("the lighter blue mug", "mug-light"),
+        ("the lightest blue mug", "mug-light"),
+        ("the palest blue mug", "mug-light"),
+        ("the darker blue mug", "mug-navy"),
+        ("the blue mug, the darker one", "mug-navy"),
+        ("the darkest mug", "mug-navy"),
+        ("the darkest of the blue mugs", "mug-navy"),
+    ],
+)
+def test_lighter_and_darker_rank_the_named_kind_by_shade(mugs, text, meant):
+    """A comparative of lightness ranks the objects the rest of the phrase names: of the blue mugs the
+    light blue one is the lighter, the navy one the darker (plain blue between them)."""
+    probs = seeask.ground(mugs, text)
+    assert max(probs, key=probs.get) == meant, probs
+    assert probs["mug-red"] < 0.1, probs
+
+
 def test_plain_blue_still_fits_every_blue_mug(mugs):
     probs = seeask.ground(mugs, "the blue mug")
     assert min(probs["mug-navy"], probs["mug-light"], probs["mug-blue"]) > 10 * probs["mug-red"]

@@ -171,6 +171,15 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "shortest": ("height", -1),
     "short": ("height", -1),
     "shorter": ("height", -1),
+    # lightness among the named kind: "the lighter blue mug", "the darker one", "the palest bowl"
+    "lighter": ("light", +1),
+    "lightest": ("light", +1),
+    "paler": ("light", +1),
+    "palest": ("light", +1),
+    "darker": ("light", -1),
+    "darkest": ("light", -1),
+    "deeper": ("light", -1),
+    "deepest": ("light", -1),
 }
 EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme", "further", "farther"])
 CLOSEST_WORDS = frozenset(["closest", "nearest"])
