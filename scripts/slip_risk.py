@@ -1,10 +1,11 @@
 """How often a slip of a household name would be read as a colour or direction word by the parser.
 
 Every one-letter slip (a letter dropped, two neighbours swapped, a letter changed) of every one-word
-household name that is not itself English is passed to two respelling rules: any one edit, and only a
-dropped letter or a swap (the rule ``seeask.language.expression`` uses). A slip counts against a rule when
-the rule reads it as exactly one closed word (a colour or a direction) other than the name itself ("eray"
-for tray read as gray). The numbers are docs/text-matching.md's; run it as
+household name that is not itself English is passed to three respelling rules: any one edit; only a
+dropped letter or a swap (the rule ``seeask.language.expression`` uses anywhere); and that or a changed
+letter of a colour word of 5 letters or more (the rule it uses before a noun, "the grean cup"). A slip
+counts against a rule when the rule reads it as exactly one closed word (a colour or a direction) other
+than the name itself ("eray" for tray read as gray). The numbers are docs/text-matching.md's; run it as
 
     PYTHONPATH=$PWD python3 scripts/slip_risk.py
 """
@@ -12,10 +13,22 @@ for tray read as gray). The numbers are docs/text-matching.md's; run it as
 from __future__ import annotations
 
 from seeask.language.expression import CLOSED_WORDS
-from seeask.language.spelling import is_dropped_or_swapped, is_english, is_slip
+from seeask.language.spelling import is_changed_colour, is_dropped_or_swapped, is_english, is_slip
 from seeask.vocabulary import HOUSEHOLD_OBJECTS, canonical_color
 
-RULES = {"any one edit": is_slip, "dropped letter or swap": is_dropped_or_swapped}
+
+def dropped_swapped_or_colour_changed(slip: str, word: str) -> bool:
+    """The parser's rule before a noun: a dropped letter or swap, or a changed letter of a long colour."""
+    return is_dropped_or_swapped(slip, word) or (
+        canonical_color(word) is not None and is_changed_colour(slip, word)
+    )
+
+
+RULES = {
+    "any one edit": is_slip,
+    "dropped letter or swap": is_dropped_or_swapped,
+    "and, before a noun, a changed letter of a colour of 5+ letters": dropped_swapped_or_colour_changed,
+}
 
 
 def slips(name: str) -> set[str]:

@@ -63,6 +63,8 @@ def test_unsure(text):
         ("not to the left of it", RELATIVE_OPTIONS, None, "not to the left of it"),
         ("no, it isn't behind it", RELATIVE_OPTIONS, None, "not behind it"),
         ("uh, red", COLORS, "red", None),
+        ("yelow", COLORS, "yellow", None),  # a dropped letter, as in instructions
+        ("the gren one", COLORS, "green", None),
     ],
 )
 def test_options(text, options, response, description):

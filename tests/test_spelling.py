@@ -63,6 +63,12 @@ def test_a_dropped_or_swapped_letter_of_a_colour_or_direction_reads_as_it(word, 
         ("the bright cup", "bright cup"),
         ("the tight lid", "tight lid"),
         ("the bleu", "bleu"),  # a swap into an English word counts only before a noun
+        ("the yelow apple", "apple yellow"),
+        ("the grean cup", "cup green"),  # a changed letter of a long colour, before a noun
+        ("the greem cup", "cup green"),
+        ("the cup that is grean", "cup grean"),  # a changed letter counts only before a noun
+        ("the rad cup", "rad cup"),  # an English word, and a changed letter of a short colour
+        ("the whise cup", "cup white"),  # the cost, counted by scripts/slip_risk.py
     ],
 )
 def test_slips_of_closed_words(text, reading):

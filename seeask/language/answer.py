@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 from seeask.errors import InstructionError
 from seeask.language.correction import corrected
-from seeask.language.expression import Entity, parse_expression
+from seeask.language.expression import Entity, parse_expression, respelled
 from seeask.language.lexicon import EXCEPTIVE_QUANTIFIERS, NEGATIONS, ROW_WORDS
 from seeask.vocabulary import REGIONS, canonical_color, ish_hue, shade, split_color_compound
 
@@ -274,7 +274,7 @@ def _positive_option(
     if all(canonical_color(o) == o for o in options):
         own = None if landmarked is None else {t.color for t in landmarked.colors if not t.negated}
         for i, w in enumerate(words):
-            word = w.strip(".,!?")
+            word = respelled(w.strip(".,!?"))  # "yelow"
             parts = split_color_compound(word) or (word,)  # "lightblue"
             color = canonical_color(parts[-1]) or ish_hue(word)  # "navy", "bluish"
             if color in options and (own is None or color in own):

@@ -69,7 +69,7 @@ from seeask.language.lexicon import (
     WITH_TAILS,
 )
 from seeask.language.nlp import load_nlp
-from seeask.language.spelling import is_dropped_or_swapped, is_english, is_swap
+from seeask.language.spelling import is_changed_colour, is_dropped_or_swapped, is_english, is_swap
 from seeask.vocabulary import (
     COLOR_SYNONYMS,
     COLORS,
@@ -888,22 +888,35 @@ def _split(tok: _Token) -> list[_Token]:
 
 
 def _respelled(tok: _Token, following: _Token | None) -> _Token:
-    """``tok``, or the one colour or direction word it is a slip of: a letter dropped or two swapped
-    ("gren", "rigth"; of 28,358 one-letter slips of the household names that are not English, 15 read
-    so as another closed word, "bown" as brown). An English word is a slip only as a swap of
-    neighbouring letters before a noun ("the bleu toothbrush")."""
-    if tok.text in CLOSED_WORDS:
-        return tok
-    if not is_english(tok.text):
-        # only a dropped letter or a swap: a changed letter makes slips of names too ("bown", "eray")
-        meant = [w for w in CLOSED_WORDS if is_dropped_or_swapped(tok.text, w)]
-    elif following is not None and following.pos in ("NOUN", "PROPN"):
-        meant = [w for w in CLOSED_WORDS if canonical_color(w) is not None and is_swap(tok.text, w)]
+    """``tok``, or the one colour or direction word it is a slip of (``respelled``)."""
+    meant = respelled(tok.text, before_noun=following is not None and following.pos in ("NOUN", "PROPN"))
+    return tok if meant == tok.text else _Token(meant, "ADJ", meant)
+
+
+def respelled(word: str, *, before_noun: bool = False) -> str:
+    """``word``, or the one colour or direction word it is a slip of: a letter dropped or two swapped
+    ("gren", "rigth"), or before a noun one letter of a colour of 5 letters or more changed ("the grean
+    cup"; of 28,358 one-letter slips of the household names that are not English, 15 read as another
+    closed word by the first rule, "bown" as brown, 27 by both, scripts/slip_risk.py). An English word
+    is a slip only as a swap of neighbouring letters before a noun ("the bleu toothbrush")."""
+    if word in CLOSED_WORDS:
+        return word
+    if not is_english(word):
+        # a dropped letter or a swap; a changed letter makes slips of names too ("eray"), so only onto a
+        # colour of 5 letters or more and before a noun ("the grean cup")
+        meant = [
+            w
+            for w in CLOSED_WORDS
+            if is_dropped_or_swapped(word, w)
+            or (before_noun and canonical_color(w) is not None and is_changed_colour(word, w))
+        ]
+    elif before_noun:
+        meant = [w for w in CLOSED_WORDS if canonical_color(w) is not None and is_swap(word, w)]
     else:
         meant = []
     if len({canonical_color(w) or w for w in meant}) != 1:
-        return tok  # no slip, or a slip of two different words ("pnk": pink or punk is no guess)
-    return _Token(meant[0], "ADJ", meant[0])
+        return word  # no slip, or a slip of two different words ("pnk": pink or punk is no guess)
+    return meant[0]
 
 
 def strip_request(tokens: list[_Token]) -> list[_Token]:

@@ -56,6 +56,19 @@ def is_dropped_or_swapped(word: str, spelling: str) -> bool:
     return is_swap(word, spelling)
 
 
+CHANGED_MIN_LETTERS = (
+    5  # "grean", "greem": a changed letter; in shorter words it makes slips of names ("rey")
+)
+
+
+def is_changed_colour(word: str, colour: str) -> bool:
+    """True when ``word`` is the colour word ``colour`` (of 5 letters or more) with one letter changed."""
+    return (
+        len(word) == len(colour) >= CHANGED_MIN_LETTERS
+        and sum(a != b for a, b in zip(word, colour, strict=True)) == 1
+    )
+
+
 @lru_cache(maxsize=65536)
 def is_english(word: str) -> bool:
     """True when ``word`` is an English word: a stop word, or a noun, verb, adjective or adverb (or an
