@@ -185,3 +185,13 @@ def test_what_a_relative_clause_or_without_denies_is_ruled_out(text, meant, rule
     name = "plate_banana" if "plate" in text else "described_kitchen"
     probs = seeask.ground(seeask.Scene.load(folder / f"{name}.json"), text)
     assert max(probs, key=probs.get) == meant and probs[ruled_out] < 0.5 * probs[meant], probs
+
+
+@pytest.mark.parametrize(
+    ("instruction", "meant"),
+    [("not the fork, the spoon left of it", "spoon-1"), ("not the fork, the spoon right of it", "spoon-2")],
+)
+def test_it_after_a_negated_kind_is_the_thing_the_sentence_named(instruction, meant):
+    """ "it" in "not the fork, the spoon left of it" is the fork, not an object under discussion."""
+    probs = seeask.ground(seeask.Scene.load("examples/kitchen_utensils.json"), instruction)
+    assert max(probs, key=probs.get) == meant, probs

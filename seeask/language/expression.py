@@ -944,6 +944,9 @@ def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
         # "the cup on the right... no wait, the left one": the correction keeps the kind it did not repeat
         kind = _Scanner(strip_request(tokens_of(taken_back))).parse().phrase
         entity = replace(entity, phrase=kind, generic=entity.generic and not kind)
+    for rel in entity.relations:
+        if entity.excluded and rel.landmark.anaphor and not rel.landmark.phrase:
+            rel.landmark = Entity(phrase=entity.excluded)  # "not the fork, the spoon left of it": the fork
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"
