@@ -247,3 +247,11 @@ def test_an_absent_thing_with_kin_on_the_table_is_grounded_on_its_kin_not_refuse
 def test_an_absent_thing_without_kin_on_the_table_is_still_refused(labels, text):
     with pytest.raises(NothingMatchesError):
         seeask.ground(scene_of(labels), text)
+
+
+@pytest.mark.parametrize(
+    ("query", "name", "kin"), [("pear", "apple", False), ("lemon", "orange", False), ("glass", "cup", True)]
+)
+def test_foods_are_no_stand_ins_for_their_siblings(query, name, kin):
+    """An apple is no pear (both edible fruit); a cup will do for a glass (both containers)."""
+    assert default_matcher().kin(query, name) is kin

@@ -44,6 +44,7 @@ TYPO = 0.8
 NEAR_SYNONYM = 0.8
 SIBLING = 0.5
 STAND_IN = 0.55  # above a sibling: a person judged these pairs, WordNet only files siblings together
+NATURAL_LEXNAMES = frozenset([13, 20])  # WordNet's lexicographer files noun.food and noun.plant
 KIN_COSINE = 0.45  # MiniLM cosine at which a WordNet sibling is also close enough to stand in
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
 KIND_DEPTH = (
@@ -199,8 +200,22 @@ class NounMatcher:
         close ("the glass" and a cup, 0.50; not a saw and a hammer, 0.40, both hand tools)."""
         lexical = self.lexical(query, name)
         if lexical == SIBLING:
+            if self._natural_siblings(query, name):
+                return False  # "the pear" on a table of apples: foods are named by kind, not by use
             return float(self.embedder.similarity([query], [name])[0, 0]) >= KIN_COSINE
         return lexical >= STAND_IN
+
+    def _natural_siblings(self, query: str, name: str) -> bool:
+        """True when the nouns are siblings only as foods or plants (WordNet's noun.food, noun.plant):
+        a pear and an apple are both edible fruit, but one is no stand-in for the other, as a glass is
+        for a cup."""
+        wn = self.wordnet
+        pairs = [
+            (q, n) for q in wn.synsets(query) for n in wn.synsets(name) if set(q.hypernyms) & set(n.hypernyms)
+        ]
+        return bool(pairs) and all(
+            q.lexname in NATURAL_LEXNAMES and n.lexname in NATURAL_LEXNAMES for q, n in pairs
+        )
 
     def _holds(self, query: str, q_lemmas: set[str], name: str) -> bool:
         """True when ``name`` is a container of the query's stuff: "soda" -> can (a household "soda
