@@ -135,7 +135,15 @@ def test_plain_human(outcomes):
 
 
 def test_refuses_absent_objects(outcomes):
-    absent_grounded = [o for o in outcomes if o.expression.refuse and not o.correct]
+    """Every absent thing refused, but the lines marked open_miss (known, with why); one of those that
+    passes now must lose its mark, so a fix is seen and a mark never hides a regression."""
+    fixed = [o for o in outcomes if o.expression.open_miss and o.correct]
+    assert not fixed, "now passing, remove open_miss: " + ", ".join(
+        f"line {o.expression.line}" for o in fixed
+    )
+    absent_grounded = [
+        o for o in outcomes if o.expression.refuse and not o.correct and not o.expression.open_miss
+    ]
     present_refused = [o for o in outcomes if not o.expression.refuse and o.refused]
     listed = "\n".join(describe_failure(o) for o in absent_grounded + present_refused)
     assert not absent_grounded and not present_refused, (

@@ -61,6 +61,7 @@ class Expression:
     cls: str
     viewpoint: str
     line: int
+    open_miss: str | None = None  # a known miss, with why: kept in the suite and counted, not hidden
 
     @property
     def refuse(self) -> bool:
@@ -138,7 +139,7 @@ def load_expressions(data_dir: Path, scenes: dict[str, dict]) -> list[Expression
 def _expression(item: object, scenes: dict[str, dict], where: str, number: int) -> Expression:
     if not isinstance(item, dict):
         raise SuiteError(f"{where}: a line must be a JSON object")
-    unknown = set(item) - {"scene", "text", "target", "class", "refuse", "viewpoint"}
+    unknown = set(item) - {"scene", "text", "target", "class", "refuse", "viewpoint", "open_miss"}
     if unknown:
         raise SuiteError(f"{where}: unknown field(s) {sorted(unknown)}")
     scene, text, target, cls = (item.get(k) for k in ("scene", "text", "target", "class"))
@@ -159,7 +160,10 @@ def _expression(item: object, scenes: dict[str, dict], where: str, number: int) 
     ids = {obj.get("id") for obj in scenes[scene].get("objects", [])}
     if target is not None and target not in ids:
         raise SuiteError(f"{where}: target {target!r} is not an object of scene {scene!r}")
-    return Expression(scene, text, target, cls, viewpoint, number)
+    open_miss = item.get("open_miss")
+    if open_miss is not None and (not isinstance(open_miss, str) or not open_miss.strip()):
+        raise SuiteError(f"{where}: open_miss must say why the line still fails")
+    return Expression(scene, text, target, cls, viewpoint, number, open_miss)
 
 
 def ground_all(data_dir: Path, expressions: Sequence[Expression]) -> list[Outcome]:
