@@ -171,6 +171,15 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "shortest": ("height", -1),
     "short": ("height", -1),
     "shorter": ("height", -1),
+    # lightness among the named kind: "the lighter blue mug", "the darker one", "the palest bowl"
+    "lighter": ("light", +1),
+    "lightest": ("light", +1),
+    "paler": ("light", +1),
+    "palest": ("light", +1),
+    "darker": ("light", -1),
+    "darkest": ("light", -1),
+    "deeper": ("light", -1),
+    "deepest": ("light", -1),
 }
 EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme", "further", "farther"])
 CLOSEST_WORDS = frozenset(["closest", "nearest"])
@@ -286,13 +295,14 @@ STACKING_PHRASES = {
     ("within",): "on",
     **{(verb, prep): "on" for verb in _RESTING for prep in ("on", "in", "atop", "upon", "inside")},
     **{(verb, "on", "top", "of"): "on" for verb in _RESTING},
-    ("under",): "under",
-    ("underneath",): "under",
-    ("beneath",): "under",
+    # "beneath": the landmark on x where the landmark rests on something, else below it in the image
+    ("under",): "beneath",
+    ("underneath",): "beneath",
+    ("beneath",): "beneath",
     ("holding",): "under",
     ("supporting",): "under",
     ("carrying",): "under",
-    **{(verb, prep): "under" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
+    **{(verb, prep): "beneath" for verb in _RESTING for prep in ("under", "underneath", "beneath")},
 }
 # relations that hold with nothing at all: "the cup by itself", "the lonely apple" are near nothing else
 # on the table, "the empty plate" is under nothing
@@ -426,5 +436,15 @@ REQUEST_WORDS = frozenset(
         "pls",
         "plz",
         "so",
+        # hedges before the object phrase: "probably the blue one", "I'd say the blue one", "I think ..."
+        "probably",
+        "maybe",
+        "perhaps",
+        "think",
+        "say",
+        "guess",
+        "reckon",
+        "suppose",
+        "believe",
     ]
 )
