@@ -155,6 +155,36 @@ def test_a_flat_knife_is_pinched_at_its_handle_and_lifted():
     assert result.success, result.detail
 
 
+def test_a_teddy_bear_sits_up_and_is_lifted_by_its_head():
+    """Its seat and legs hold it upright (a round bottom rolls it onto its back); the hand closes round its
+    head, high on the bear, the only part of it narrower than the 8 cm stroke."""
+    import pybullet as pb
+
+    from seeask.sim.physics import build_table
+
+    world = table(("teddy bear-1", "teddy bear", 0.05, 0.5), ("mug-1", "mug", -0.2, 0.45))
+    physics = build_table(world, settle_s=2.0)
+    _, orn = pb.getBasePositionAndOrientation(physics.bodies["teddy bear-1"], physicsClientId=physics.client)
+    up = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)[:, 2]
+    physics.close()
+    assert up[2] > np.cos(np.radians(5)), f"the bear tipped {np.degrees(np.arccos(up[2])):.0f} degrees"
+    result = PandaExecutor(world).execute(world.scene(), "teddy bear-1")
+    assert result.success, result.detail
+    grasp_height = float(re.search(r"grasp at \(.*?, .*?, ([\d.]+)\) m", result.detail).group(1))
+    assert grasp_height > 0.13, result.detail  # the head: the bear is 18 cm high, its body 11
+
+
+def test_a_thing_too_wide_is_taken_by_a_crown_that_fits_the_hand():
+    from seeask.sim.footprint import Footprint
+    from seeask.sim.grasp import plan_grasps
+
+    seen = dict(centre=np.array([0.0, 0.5]), yaw=0.0, length=0.14, width=0.11, top=0.18, base=0.0)
+    crown = plan_grasps("box", Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.065))
+    assert len(crown) == 1 and np.allclose(crown[0].position, [0.01, 0.51, 0.155])
+    assert np.allclose(crown[0].closing, [0.0, 1.0, 0.0])  # across the long axis
+    assert plan_grasps("box", Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.11)) == []
+
+
 def test_every_wall_of_a_vessel_is_solid():
     """pybullet keeps 16 parts of a compound shape: a plate's rim must have no gap a finger falls through."""
     from seeask.sim.physics import build_table

@@ -26,6 +26,8 @@ TALLER_M = 0.02  # a blob rising this far above its lowest flat level is an obje
 PART_MARGIN_M = 0.01
 PART_INSIDE = 0.8  # share of a higher blob's points over the object's own footprint to join it
 SURROUND_PX = 3  # the ring of pixels around an object where the surface it stands on shows
+CROWN_M = 0.036  # as deep below its top as a top grasp's fingertips reach (seeask.sim.grasp)
+APEX_M = 0.01  # the points this near its top are its apex
 
 
 @dataclass(frozen=True)
@@ -38,6 +40,8 @@ class Footprint:
     base: float  # lowest visible point (the surface it stands on)
     ridge: float = 0.0  # offset along the long axis of the thickest part (a handle), from the centre
     ridge_top: float = 0.0  # the height there
+    apex: np.ndarray | None = None  # (x, y) under its highest points: over a dome's middle (a bear's head)
+    crown_width: float = 0.0  # extent across the long axis of what stands within CROWN_M of its top
 
 
 def depth_points(depth_buffer: np.ndarray, camera: Camera) -> np.ndarray:
@@ -105,6 +109,8 @@ def observe(points: np.ndarray, box, near_xy, stands_at: float | None = None) ->
         length, width, yaw = width, length, yaw + np.pi / 2
     top = float(np.percentile(best[:, 2], 99))
     ridge, ridge_top = _ridge(best, centre, yaw, length, top)
+    crown = best[best[:, 2] > top - CROWN_M]
+    crown_across = np.percentile((crown[:, :2] - centre) @ np.array([-np.sin(yaw), np.cos(yaw)]), [1, 99])
     return Footprint(
         centre=centre,
         yaw=yaw,
@@ -114,6 +120,8 @@ def observe(points: np.ndarray, box, near_xy, stands_at: float | None = None) ->
         base=max(base, 0.0),
         ridge=ridge,
         ridge_top=ridge_top,
+        apex=np.median(best[best[:, 2] > top - APEX_M, :2], axis=0),
+        crown_width=float(crown_across[1] - crown_across[0]),
     )
 
 

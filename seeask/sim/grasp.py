@@ -11,13 +11,16 @@ ground truth), picks a grasp, and runs it with pybullet IK and joint position co
 * ``side``: tall narrow things (a bottle) from the robot's side at 60% of their height, or else by the top;
 * ``top``: everything else from above, closing across the footprint's narrow side at its thickest part
   along the long axis (a knife's handle, not its flat blade); round things
-  (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand.
+  (apple, orange, ball, pear) a little above their equator, where they are narrower than the hand; a
+  teddy bear first by its head, the fingers centred under its highest points (depth sees only the front of
+  it, so the middle of what it sees lies short of the head's), and anything too wide whose crown (what
+  stands as deep below its top as the fingertips reach) fits the hand by that crown.
 
 The label a grasp is chosen by is the detector's most probable one that fits the size depth measures
 (``plausible_label``). Grasps whose hand would meet a depth point that is not the target's are tried
 only after every clear one (``hand_is_clear``). Anything wider than the hand's 8 cm stroke across its
-narrow side is reported ``too_wide`` untried, a target the arm cannot reach with the hand pointing as
-planned (IK from the pose facing it and 8 more) ``unreachable``. Success is the target at
+narrow side and its crown is reported ``too_wide`` untried, a target the arm cannot reach with the hand
+pointing as planned (IK from the pose facing it and 8 more) ``unreachable``. Success is the target at
 least 5 cm above where it stood after the hold and touching both fingers; a neighbour in the hand instead
 is ``picked_neighbour`` with its id.
 """
@@ -47,6 +50,7 @@ FINGER_FRICTION = 1.2  # rubber pads
 FINGERTIP_BELOW_TCP = 0.011  # the pads' lowest point under the grasp frame
 TABLE_CLEARANCE = 0.003
 ROUND = frozenset({"apple", "orange", "ball", "pear"})
+HEADED = frozenset({"teddy bear"})  # taken by the head first, as a person picks up a teddy bear
 RIM_TURNS = (0, 45, -45, 90, -90)  # degrees round a vessel's rim from the wall nearest the robot
 # the Franka hand as boxes in the grasp frame, for keeping it clear of what depth shows (metres)
 HAND_HALF_LENGTH, HAND_HALF_DEPTH = 0.105, 0.035  # along the closing direction, across it
@@ -131,10 +135,16 @@ def plan_grasps(label: str, fp: Footprint) -> list[Grasp]:
             rim[2] = max(fp.top - 0.02, floor + FINGERTIP_BELOW_TCP + TABLE_CLEARANCE)
             grasps.append(Grasp("rim", rim, down, toward))
         return grasps
-    if fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015):
+    too_wide = fp.width > STROKE - 0.005 and not (label in ROUND and fp.width < STROKE + 0.015)
+    if too_wide and (fp.apex is None or fp.crown_width > STROKE - 0.005):
         return []
     across = np.array([-np.sin(fp.yaw), np.cos(fp.yaw), 0.0])
     grasps = []
+    if too_wide or label in HEADED:  # by the narrow part on top that depth shows, under its apex
+        crown = np.array([*fp.apex, fp.top - min(0.025, height / 2)])
+        grasps.append(Grasp("top", crown, down, across))
+        if too_wide:
+            return grasps
     if height > SIDE_GRASP_HEIGHT:  # a tall thing from the side; failing that, by its top
         side = centre.copy()
         side[2] = fp.base + 0.6 * height

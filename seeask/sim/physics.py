@@ -18,7 +18,7 @@ import numpy as np
 
 from seeask.sim.catalogue import Category
 from seeask.sim.render import TORUS_TUBE, _pybullet, mesh_placement, table_body, visual_shape
-from seeask.sim.shapes import shape_mesh
+from seeask.sim.shapes import shape_mesh, solid_parts
 from seeask.sim.world import World
 
 TIME_STEP = 1 / 240
@@ -84,9 +84,7 @@ class PhysicsTable:
         """Position of the body's origin (its footprint centre at the base) and its orientation quaternion."""
         com, orn = self.pb.getBasePositionAndOrientation(self.bodies[object_id], physicsClientId=self.client)
         rot = np.array(self.pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        return np.array(com) - rot @ np.array(
-            [0.0, 0.0, self.world_object(object_id).category.size[2] * COM_HEIGHT]
-        ), np.array(orn)
+        return np.array(com) - rot @ centre_of_mass(self.world_object(object_id).category), np.array(orn)
 
     def world_object(self, object_id: str):
         return self.world.objects[self.world.index(object_id)]
@@ -105,14 +103,13 @@ def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
     pb.changeDynamics(table, -1, lateralFriction=0.6, physicsClientId=client)
     bodies = {}
     for obj in world.objects:
-        h = obj.category.size[2]
         body = pb.createMultiBody(
             baseMass=MASS_KG[obj.category.name],
             baseCollisionShapeIndex=collision_shape(pb, obj.category, client),
             baseVisualShapeIndex=visual_shape(pb, obj.category, obj.color, client),
             basePosition=list(obj.position),
             baseOrientation=pb.getQuaternionFromEuler([0, 0, obj.yaw]),
-            baseInertialFramePosition=[0, 0, h * COM_HEIGHT],
+            baseInertialFramePosition=list(centre_of_mass(obj.category)),
             physicsClientId=client,
         )
         pb.changeDynamics(
@@ -129,9 +126,30 @@ def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
     return physics
 
 
+def centre_of_mass(category: Category) -> np.ndarray:
+    """Where its weight centres, from its footprint centre at the base: a shape of parts' volume-weighted
+    centre (a teddy bear's body and head), else COM_HEIGHT up the middle."""
+    parts = solid_parts(category.name, category.size)
+    if parts is None:
+        return np.array([0.0, 0.0, category.size[2] * COM_HEIGHT])
+    volumes = np.array([4 / 3 * r**3 if h is None else r**2 * h for _, r, h in parts])
+    return np.array([c for c, _, _ in parts]).T @ volumes / volumes.sum()
+
+
 def collision_shape(pb, category: Category, client: int) -> int:
-    """The solid the arm touches: a vessel's wall ring, a mesh's or a shape's convex hull, or a box."""
+    """The solid the arm touches: a vessel's wall ring, a shape of parts' spheres and discs (a teddy bear
+    sits on its seat and legs, and a hand closes round its head; one hull would fill between them), a
+    mesh's or a shape's convex hull, or a box."""
     w, d, h = category.size
+    parts = solid_parts(category.name, category.size)
+    if parts is not None:
+        return pb.createCollisionShapeArray(
+            shapeTypes=[pb.GEOM_SPHERE if h is None else pb.GEOM_CYLINDER for _, _, h in parts],
+            radii=[r for _, r, _ in parts],
+            lengths=[h or 0.0 for _, _, h in parts],
+            collisionFramePositions=[list(c) for c, _, _ in parts],
+            physicsClientId=client,
+        )
     if category.name in VESSELS:
         return _ring(pb, opening_radius(category), h, WALL_THICKNESS, client, base=min(w, d) / 2)
     if category.name in RINGS:

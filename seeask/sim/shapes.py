@@ -54,26 +54,35 @@ def _clock():
     return mesh
 
 
+# a teddy bear's body, head, ears, arms and legs, and the flat seat it sits on (a seated bear's stuffing
+# spreads under it; on a round bottom it rolls onto its back): (centre, radius, height) of spheres
+# (height None) and upright discs, in units of its size
+TEDDY_BEAR = [
+    ((0, 0, 0.33), 0.3, None),
+    ((0, 0, 0.75), 0.22, None),
+    ((-0.16, 0, 0.93), 0.08, None),
+    ((0.16, 0, 0.93), 0.08, None),
+    ((-0.32, -0.05, 0.4), 0.11, None),
+    ((0.32, -0.05, 0.4), 0.11, None),
+    ((-0.17, -0.12, 0.1), 0.12, None),
+    ((0.17, -0.12, 0.1), 0.12, None),
+    ((0, 0, 0.015), 0.15, 0.07),
+]
+PARTS = {"teddy bear": TEDDY_BEAR}  # shapes built of parts, which physics keeps apart (not one hull)
+
+
 def _teddy_bear():
-    """Body, head, ears, arms and legs as spheres."""
     import trimesh
 
-    parts = [  # (centre, radius)
-        ((0, 0, 0.33), 0.3),
-        ((0, 0, 0.75), 0.22),
-        ((-0.16, 0, 0.93), 0.08),
-        ((0.16, 0, 0.93), 0.08),
-        ((-0.32, -0.05, 0.4), 0.11),
-        ((0.32, -0.05, 0.4), 0.11),
-        ((-0.17, -0.12, 0.1), 0.12),
-        ((0.17, -0.12, 0.1), 0.12),
-    ]
-    spheres = []
-    for centre, radius in parts:
-        sphere = trimesh.creation.icosphere(subdivisions=2, radius=radius)
-        sphere.apply_translation(centre)
-        spheres.append(sphere)
-    return trimesh.util.concatenate(spheres)
+    parts = []
+    for centre, radius, height in TEDDY_BEAR:
+        if height is None:
+            part = trimesh.creation.icosphere(subdivisions=2, radius=radius)
+        else:
+            part = trimesh.creation.cylinder(radius=radius, height=height, sections=24)
+        part.apply_translation(centre)
+        parts.append(part)
+    return trimesh.util.concatenate(parts)
 
 
 def _computer_mouse():
@@ -116,13 +125,43 @@ SHAPES: dict[str, Callable] = {
 
 
 @lru_cache(maxsize=64)
+def _fit(name: str, size: tuple[float, float, float]):
+    """The category's unfitted mesh, and the shift then scale that put it at ``size`` with its base on
+    z = 0 and its footprint centred."""
+    mesh = SHAPES[name]()
+    lo, hi = mesh.bounds
+    return (
+        mesh,
+        np.array([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]]),
+        np.asarray(size, float) / (hi - lo),
+    )
+
+
+@lru_cache(maxsize=64)
 def shape_mesh(name: str, size: tuple[float, float, float]):
     """The category's mesh fitted to ``size`` (width, depth, height) in metres; None when it has no shape
     of its own here (a YCB mesh or a box stands in)."""
     if name not in SHAPES:
         return None
-    mesh = SHAPES[name]()
-    lo, hi = mesh.bounds
-    mesh.apply_translation([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
-    mesh.apply_scale(np.asarray(size, dtype=float) / (hi - lo))
+    mesh, shift, scale = _fit(name, size)
+    mesh = mesh.copy()
+    mesh.apply_translation(shift)
+    mesh.apply_scale(scale)
     return mesh
+
+
+def solid_parts(
+    name: str, size: tuple[float, float, float]
+) -> list[tuple[np.ndarray, float, float | None]] | None:
+    """A shape built of spheres and discs as (centre, radius, height) in metres, fitted as ``shape_mesh``
+    fits its mesh: centres and heights exactly, radii by the mean of the scale factors across them (the fit
+    stretches a sphere into an ellipsoid; a teddy bear's factors differ by 7%, so a part is within 1.5 mm
+    of the drawn one); None for shapes of other kinds."""
+    if name not in PARTS:
+        return None
+    _, shift, scale = _fit(name, size)
+    sphere, disc = float(np.exp(np.mean(np.log(scale)))), float(np.exp(np.mean(np.log(scale[:2]))))
+    return [
+        ((np.asarray(c, float) + shift) * scale, r * (sphere if h is None else disc), h and h * scale[2])
+        for c, r, h in PARTS[name]
+    ]
