@@ -177,6 +177,7 @@ def run_process(*args: str) -> subprocess.CompletedProcess:
         (("sim", "run", "--seed", "-1"), "Invalid value for '--seed'"),
         (("sim", "render", "--seed", "-1"), "Invalid value for '--seed'"),
         (("sim", "run", "--frames", "-5"), "Invalid value for '--frames'"),
+        (("bench", "grasp-time", "--repeats", "0"), "Invalid value for '--repeats'"),
     ],
 )
 def test_usage_mistakes_get_a_usage_line_not_a_traceback(args, names):

@@ -389,7 +389,13 @@ def sim_run(
     user: Annotated[
         str, typer.Option(help="'terminal' (you answer) or 'scripted' (a simulated user).")
     ] = "terminal",
-    instruction: Annotated[str | None, typer.Option(help="The first words (default: the user's).")] = None,
+    instruction: Annotated[
+        str | None,
+        typer.Option(
+            help="The first words (default: the user's). A scripted user keeps its own target and answers "
+            "for it, so words about another object end in a wrong choice."
+        ),
+    ] = None,
     noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
     frames: Annotated[
         int,
@@ -537,7 +543,7 @@ def bench_grasping(
 @bench_app.command("grasp-time")
 def bench_grasp_time(
     seed: Annotated[int, typer.Option(help="World seed.")] = 5,
-    repeats: Annotated[int, typer.Option(help="Grasps to time (the world's look-alike targets).")] = 5,
+    repeats: Annotated[int, typer.Option(min=1, help="Grasps to time (the world's look-alike targets).")] = 5,
 ) -> None:
     """Wall time of single simulated grasps: build and settle, look, plan, approach, lift, hold."""
     from seeask.app.bench_grasping import grasp_timing
