@@ -230,36 +230,28 @@ class SessionStore:
         """Apply one instruction or answer and store it; the stored reply when ``key`` was seen."""
         if key is not None and not 0 < len(key) <= MAX_IDEMPOTENCY_KEY:
             raise SeeAskError(f"an Idempotency-Key must have 1 to {MAX_IDEMPOTENCY_KEY} characters")
-        with self._session_lock(session_id):
-            for _ in range(MAX_TRIES):
-                version, data = self._fetch(session_id)
-                if key is not None and key in data.keys:
-                    return self._stored_reply(data, key, kind, text)
-                dialogue = self._dialogue(data, version, take=True)  # kept again only once stored
-                action = dialogue.say(kind, text)  # a SeeAskError leaves nothing stored
-                data.turns.append(dialogue.turns[-1])
-                if key is not None:
-                    data.keys[key] = KeyUse(kind=kind, text=text, turn=len(data.turns) - 1)
-                if self.backend.swap(session_id, version, data.model_dump_json(), time.time()):
-                    self._keep(session_id, version + 1, dialogue)
-                    return Step(action, dialogue.agent.belief, dialogue.agent.finished)
-                time.sleep(secrets.randbelow(20) / 1000)  # another worker won: rebuild from its state
-        raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; send the turn again")
+
+        def apply(version: int, data: SessionData):
+            if key is not None and key in data.keys:
+                return self._stored_reply(data, key, kind, text), None
+            dialogue = self._dialogue(data, version, take=True)  # kept again only once stored
+            action = dialogue.say(kind, text)  # a SeeAskError leaves nothing stored
+            data.turns.append(dialogue.turns[-1])
+            if key is not None:
+                data.keys[key] = KeyUse(kind=kind, text=text, turn=len(data.turns) - 1)
+            step = Step(action, dialogue.agent.belief, dialogue.agent.finished)
+            return step, lambda stored: self._keep(session_id, stored, dialogue)
+
+        return self._update(session_id, apply, "send the turn again")
 
     def record_execution(self, session_id: str, execution: dict[str, Any]) -> int:
         """Keep a grasp's outcome with the dialogue that chose it; returns its index in the session."""
-        with self._session_lock(session_id):
-            for _ in range(MAX_TRIES):
-                version, data = self._fetch(session_id)
-                data.executions.append({**execution, "after_turn": len(data.turns)})
-                if self.backend.swap(session_id, version, data.model_dump_json(), time.time()):
-                    with self._lock:  # the dialogue did not change: a cached agent stays valid
-                        kept = self._agents.get(session_id)
-                    if kept is not None and kept[0] == version:
-                        self._keep(session_id, version + 1, kept[1])
-                    return len(data.executions) - 1
-                time.sleep(secrets.randbelow(20) / 1000)
-        raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; send the report again")
+
+        def apply(version: int, data: SessionData):
+            data.executions.append({**execution, "after_turn": len(data.turns)})
+            return len(data.executions) - 1, lambda stored: self._carry_agent(session_id, version, stored)
+
+        return self._update(session_id, apply, "send the report again")
 
     def transcript(self, session_id: str) -> SessionData:
         return self._fetch(session_id)[1]
@@ -290,6 +282,29 @@ class SessionStore:
         return len(self.backend.live_ids(time.time(), self.ttl_s))
 
     # -- internals ------------------------------------------------------------------------------------
+
+    def _update(self, session_id: str, apply, again: str):
+        """``apply(version, data)`` edits the stored data and returns (reply, once_stored), or (reply, None)
+        to write nothing; the edit is stored by compare-and-set on the version, and applied again to the
+        newer state when another worker wrote first. ``once_stored(new_version)`` runs after the write."""
+        with self._session_lock(session_id):
+            for _ in range(MAX_TRIES):
+                version, data = self._fetch(session_id)
+                reply, once_stored = apply(version, data)
+                if once_stored is None:
+                    return reply
+                if self.backend.swap(session_id, version, data.model_dump_json(), time.time()):
+                    once_stored(version + 1)
+                    return reply
+                time.sleep(secrets.randbelow(20) / 1000)  # another worker won: redo on its state
+        raise SessionBusy(f"the session kept changing during {MAX_TRIES} tries; {again}")
+
+    def _carry_agent(self, sid: str, version: int, stored: int) -> None:
+        """A write that left the dialogue as it was: this process's agent of ``version`` is ``stored``'s."""
+        with self._lock:
+            kept = self._agents.get(sid)
+        if kept is not None and kept[0] == version:
+            self._keep(sid, stored, kept[1])
 
     def _fetch(self, session_id: str) -> tuple[int, SessionData]:
         version, data = self.backend.fetch(session_id, time.time(), self.ttl_s)
