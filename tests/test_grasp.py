@@ -120,7 +120,7 @@ def test_sim_run_writes_frames_an_animation_and_the_result(tmp_path):
 
 def test_execution_success_needs_the_right_choice_and_the_lift():
     """A wrong object lifted is an execution failure too, as on a robot; the right one lifted succeeds."""
-    from seeask.sim.bench.episode import EpisodeResult, EpisodeSpec
+    from seeask.sim.bench.episode import EpisodeResult, EpisodeSpec, perception_of
     from seeask.sim.bench.grasp_bench import execute_benchmark
     from seeask.sim.bench.methods import BY_NAME as METHODS
 
@@ -128,9 +128,11 @@ def test_execution_success_needs_the_right_choice_and_the_lift():
     specs = [EpisodeSpec(i, 5, "terse", "banana-1", "self", 0) for i in range(2)]
 
     def episode(i, grasped):
-        return EpisodeResult(
+        result = EpisodeResult(
             "SeeAsk", 0, i, 5, "terse", "self", "banana-1", "the banana", 2, grasped, grasped == "banana-1"
         )
+        result.grasped_detection = perception_of(specs[i], "none", False).detection_of(grasped)
+        return result
 
     results = {"SeeAsk": [episode(0, "banana-1"), episode(1, "banana-2")]}
     report = execute_benchmark(specs, results, [seeask], "none", workers=1)["SeeAsk"]

@@ -66,7 +66,8 @@ def run(
     out.mkdir(parents=True, exist_ok=True)
     world = generate_world(seed)
     image_path, _, _ = write_rendering(world, out)
-    scene = perceive(world, noise, seed=seed)
+    seen = perceive(world, noise, seed=seed)
+    scene = seen.scene
     target = None
     if user == "scripted":
         targets = world.ambiguous_ids or [o.id for o in world.objects]
@@ -101,7 +102,7 @@ def run(
     say("robot", action.text)
     transcript.append({"who": "robot", "text": action.text})
     with PandaExecutor(world, frames=frames) as executor:
-        grasp = executor.execute(scene, action.target)
+        grasp = executor.execute(seen.in_world_ids(), seen.truth[action.target] or action.target)
     frame_names, gif = write_animation(grasp.frames, out)
     result = {
         "seed": seed,
@@ -109,8 +110,8 @@ def run(
         "instruction": instruction,
         "user": user,
         "target": target,  # the scripted user's choice; None for a person at the terminal
-        "grasped": action.target,
-        "choice_success": None if target is None else action.target == target,
+        "grasped": seen.truth[action.target],  # the world object (None: a spurious detection)
+        "choice_success": None if target is None else seen.truth[action.target] == target,
         "questions": agent.questions_asked,
         "dialogue": transcript,
         "grasp": grasp.to_dict(),

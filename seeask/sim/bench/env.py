@@ -30,7 +30,7 @@ from gymnasium import spaces
 
 from seeask.agent import Action, Agent
 from seeask.errors import AnswerError, InstructionError
-from seeask.sim.bench.episode import PROFILE_BY_NAME, EpisodeSpec, gesture_of, perceived_scene, world_of
+from seeask.sim.bench.episode import PROFILE_BY_NAME, EpisodeSpec, gesture_of, perception_of, world_of
 from seeask.sim.bench.methods import BY_NAME
 from seeask.sim.bench.protocol import protocol_episodes
 from seeask.sim.users.simulated_user import SimulatedUser
@@ -118,8 +118,10 @@ class SeeAskEnv(gym.Env):
         profile = PROFILE_BY_NAME[spec.profile]
         self.instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
         self.user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=self.user_error)
-        scene = perceived_scene(spec, self.noise, self.method.closed_vocabulary)
-        self.agent = Agent(scene, self.method.config.model_copy(update={"max_questions": self.max_questions}))
+        self.seen = perception_of(spec, self.noise, self.method.closed_vocabulary)
+        self.agent = Agent(
+            self.seen.scene, self.method.config.model_copy(update={"max_questions": self.max_questions})
+        )
         self.answer_text = ""
         slots = ((_slot(q), i) for i, q in enumerate(self.agent.questions))
         self._slots = {slot: i for slot, i in slots if slot is not None}
@@ -138,14 +140,15 @@ class SeeAskEnv(gym.Env):
             raise ValueError(f"action {action} is not valid now; see info['action_mask']")
         if action < POINT:
             done = agent.grasp(action)
-            success = done.target == self.spec_now.target
+            grasped = self.seen.truth[done.target]  # the world object (None: a spurious detection)
+            success = grasped == self.spec_now.target
             self.answer_text = ""
             return (
                 self._observation(),
                 (10.0 if success else -10.0),
                 True,
                 False,
-                {**self._info(), "success": success, "grasped": done.target},
+                {**self._info(), "success": success, "grasped": grasped},
             )
         asked: Action = agent.ask(self._slots[action])
         reply = self.user.reply(asked, gesture_of(asked, agent.scene))

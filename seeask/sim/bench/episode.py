@@ -20,7 +20,7 @@ from seeask.dialogue_log import Dialogue, dialogues
 from seeask.errors import AnswerError, InstructionError
 from seeask.scene import Scene
 from seeask.sim.bench.methods import Method
-from seeask.sim.bench.simulated_perception import perceive
+from seeask.sim.bench.simulated_perception import Perceived, perceive
 from seeask.sim.users.simulated_user import Gesture, SimulatedUser
 from seeask.sim.users.user_profiles import PROFILES
 from seeask.sim.world.tabletop import World, generate_world
@@ -51,11 +51,13 @@ class EpisodeResult:
     target: str
     instruction: str
     fitting_objects: int  # true objects of the target's category: how many the bare name fits
-    grasped: str | None = None
+    grasped: str | None = None  # the world object grasped (None: a spurious detection, or nothing)
+    grasped_detection: str | None = None  # the detection the robot chose
     success: bool = False
     questions: int = 0
     reward: float = 0.0
     first_entropy_bits: float = float("nan")  # entropy of the belief after the instruction alone
+    first_target_belief: float = 0.0  # the belief on the target then (0: missed, or not grounded)
     entropy_drop_bits: list[float] = field(default_factory=list)  # per answer, of the agent's belief
     truth_gain_bits: list[float] = field(default_factory=list)  # per answer, on the true target
     question_types: list[str] = field(default_factory=list)  # each question asked (or "point"), in order
@@ -93,16 +95,22 @@ def world_of(spec: EpisodeSpec) -> World:
 
 
 @lru_cache(maxsize=128)
-def _perceived(world_seed: int, style: str, noise: str, closed: bool, seed: int) -> Scene:
+def _perceived(world_seed: int, style: str, noise: str, closed: bool, seed: int) -> Perceived:
     return perceive(world_for_seed(world_seed, style), noise, seed=seed, closed_vocabulary=closed)
 
 
-def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Scene:
-    """What the robot sees in this episode: each episode looks afresh (its own detection noise), and every
-    method sees exactly the same draw (closed vocabularies name fewer of the objects)."""
+def perception_of(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Perceived:
+    """What the robot sees in this episode, and which detection is which object (for the harness): each
+    episode looks afresh (its own detection noise and ids), and every method sees exactly the same draw
+    (closed vocabularies name fewer of the objects)."""
     return _perceived(
         spec.world_seed, spec.world_style, noise, closed_vocabulary, spec.seed * 100_003 + spec.index
     )
+
+
+def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> Scene:
+    """The Scene of ``perception_of``: all that the robot is given."""
+    return perception_of(spec, noise, closed_vocabulary).scene
 
 
 def gesture_of(action: Action, scene: Scene) -> Gesture | None:
@@ -139,8 +147,9 @@ def run_episode(
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
     user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error)
-    scene = perceived_scene(spec, noise, method.closed_vocabulary)
-    target = scene.ids.index(spec.target) if spec.target in scene.ids else None
+    seen = perception_of(spec, noise, method.closed_vocabulary)
+    scene = seen.scene
+    target = seen.index_of(spec.target)
     config = method.config.model_copy(update={"max_questions": max_questions})
     dialogue = Dialogue(scene, config)
     agent = dialogue.agent
@@ -166,6 +175,8 @@ def run_episode(
         return result
     result.decision_ms.append((time.perf_counter() - start) * 1000)
     result.first_entropy_bits = entropy_bits(agent.belief_vector)
+    if target is not None:
+        result.first_target_belief = float(agent.belief_vector[target])
     while action.kind != "grasp":
         result.transcript.append(("robot", action.text))
         before = agent.belief_vector
@@ -187,8 +198,9 @@ def run_episode(
         result.entropy_drop_bits.append(entropy_bits(before) - entropy_bits(after))
         result.truth_gain_bits.append(truth_gain_bits(before, after, target))
     result.transcript.append(("robot", action.text))
-    result.grasped = action.target
-    result.success = action.target == spec.target
+    result.grasped = seen.truth[action.target]
+    result.grasped_detection = action.target
+    result.success = result.grasped == spec.target
     result.questions = agent.questions_asked
     result.question_types = [agent.questions[i].kind for i in agent.asked]  # a repeated question counts once
     result.reward = (10.0 if result.success else -10.0) - result.questions
@@ -200,7 +212,7 @@ def run_episode(
             scene.to_dict(),
             config.model_dump(mode="json"),
             dialogue.turns,
-            target=spec.target,
+            target=seen.detection_of(spec.target),
         )[0]
         result.dialogue = record.to_json()
     return result

@@ -23,11 +23,12 @@ from seeask.sim.world.tabletop import generate_world
 def world_trials(world_seed: int, style: str = "easy", noise: str = "paper") -> list[dict]:
     """One grasp of every look-alike target of one world (frames off)."""
     world = generate_world(world_seed, style=style)
-    scene = perceive(world, noise, seed=world_seed)
+    seen = perceive(world, noise, seed=world_seed)
+    scene = seen.in_world_ids()  # the arm acts on the world: detections by the objects they are
     rows = []
     with PandaExecutor(world) as executor:
         for target in world.ambiguous_ids:
-            if target in scene.ids:  # a target perception missed is one no dialogue can choose
+            if seen.detection_of(target):  # a target perception missed is one no dialogue can choose
                 rows.append(_trial(executor, world, scene, target))
     return rows
 
@@ -96,9 +97,10 @@ def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float, float]]:
     and hold. The CPU time is what the grasp costs when the machine is shared; the wall time, what it
     took."""
     world = generate_world(seed)
-    scene = perceive(world, "paper", seed=seed)
+    seen = perceive(world, "paper", seed=seed)
+    scene = seen.in_world_ids()
     out = []
-    for target in [t for t in world.ambiguous_ids if t in scene.ids][:repeats]:
+    for target in [t for t in world.ambiguous_ids if seen.detection_of(t)][:repeats]:
         start, cpu = time.perf_counter(), time.process_time()
         with PandaExecutor(world) as executor:
             result = executor.execute(scene, target)
@@ -108,14 +110,14 @@ def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float, float]]:
 
 def _execute_episode(job) -> tuple[bool, str]:
     """(lifted, reason) of one episode's final grasp, on the scene the episode perceived."""
-    from seeask.sim.bench.episode import perceived_scene, world_of
+    from seeask.sim.bench.episode import perception_of, world_of
 
-    spec, noise, closed, grasped = job
-    scene = perceived_scene(spec, noise, closed)
-    if grasped is None or grasped not in scene.ids:
+    spec, noise, closed, grasped = job  # grasped: the detection chosen
+    seen = perception_of(spec, noise, closed)
+    if grasped is None or grasped not in seen.truth:
         return False, "nothing grasped"
     with PandaExecutor(world_of(spec)) as executor:
-        result = executor.execute(scene, grasped)
+        result = executor.execute(seen.in_world_ids(), seen.truth[grasped] or grasped)
     return result.success, result.reason
 
 
@@ -129,8 +131,8 @@ def execute_benchmark(specs, results: dict, methods, noise: str, workers: int) -
         for r in results[m.name]:
             spec = by_key[(r.seed, r.index)]
             jobs.setdefault(
-                (r.seed, r.index, m.closed_vocabulary, r.grasped),
-                (spec, noise, m.closed_vocabulary, r.grasped),
+                (r.seed, r.index, m.closed_vocabulary, r.grasped_detection),
+                (spec, noise, m.closed_vocabulary, r.grasped_detection),
             )
     keys = list(jobs)
     if workers <= 1:
@@ -141,7 +143,7 @@ def execute_benchmark(specs, results: dict, methods, noise: str, workers: int) -
     report = {}
     for m in methods:
         rows = results[m.name]
-        executed = [outcomes[(r.seed, r.index, m.closed_vocabulary, r.grasped)] for r in rows]
+        executed = [outcomes[(r.seed, r.index, m.closed_vocabulary, r.grasped_detection)] for r in rows]
         reasons = Counter(
             reason if r.success else "wrong object chosen"
             for (lifted, reason), r in zip(executed, rows, strict=True)
