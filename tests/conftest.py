@@ -10,6 +10,10 @@ import pytest
 from hypothesis import settings
 
 import seeask
+from seeask.sim.bench.seed_ranges import NO_HELD_OUT
+
+# no test touches the benchmark's held-out worlds (seeask.sim.bench.seed_ranges); child processes inherit it
+os.environ[NO_HELD_OUT] = "1"
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))

@@ -238,7 +238,19 @@ def test_ctrl_c_in_a_benchmark_is_one_line_and_exit_130(tmp_path):
     pexpect = pytest.importorskip("pexpect")
     child = pexpect.spawn(
         sys.executable,
-        ["-m", "seeask.app.cli", "bench", "--episodes", "200", "--methods", "SeeAsk", "--out", str(tmp_path)],
+        [
+            "-m",
+            "seeask.app.cli",
+            "bench",
+            "--range",
+            "calibration",
+            "--episodes",
+            "200",
+            "--methods",
+            "SeeAsk",
+            "--out",
+            str(tmp_path),
+        ],
         encoding="utf-8",
         codec_errors="replace",
         timeout=240,

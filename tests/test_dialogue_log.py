@@ -165,7 +165,8 @@ def test_cli_replay_reports_divergences(three_cups, tmp_path, capsys, monkeypatc
 def test_the_benchmark_logs_dialogues_that_replay_alike(tmp_path, capsys, monkeypatch):
     log = tmp_path / "bench.jsonl"
     code, _, err = run_main(
-        monkeypatch, capsys, "bench", "--episodes", "3", "--methods", "SeeAsk", "--workers", "1",
+        monkeypatch, capsys, "bench", "--range", "calibration", "--episodes", "3", "--methods", "SeeAsk",
+        "--workers", "1",
         "--out", str(tmp_path / "out"), "--log", str(log),
     )  # fmt: skip
     assert code == 0, err

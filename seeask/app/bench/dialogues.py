@@ -16,6 +16,7 @@ from seeask.sim.bench.episode import EpisodeSpec
 from seeask.sim.bench.methods import BY_NAME, METHODS, Method
 from seeask.sim.bench.metrics import summarise
 from seeask.sim.bench.protocol import protocol_episodes
+from seeask.sim.bench.seed_ranges import describe, range_of, seeds_of
 from seeask.sim.bench.simulated_perception import NOISE_LEVELS
 from seeask.sim.bench.strict_json import write_json
 
@@ -50,17 +51,33 @@ def check_noise(noise: str) -> str:
     return noise
 
 
-def benchmark_specs(
-    protocol: str, episodes: int | None, seeds: int, seed: int, kinds: str | None, users: str | None
-) -> list[EpisodeSpec]:
-    """Episodes of ``seeds`` consecutive seeds from ``seed`` on (disjoint worlds), in seed order."""
+def chosen_seeds(seeds: int, seed_range: str, seed: int | None) -> list[int]:
+    """``seeds`` seeds: the first of the named range, or consecutive ones from ``seed`` on."""
     if seeds < 1:
         raise SeeAskError(f"--seeds must be at least 1, got {seeds}")
+    if seed is not None:
+        return list(range(seed, seed + seeds))
+    return seeds_of(seed_range, seeds)
+
+
+def benchmark_specs(
+    protocol: str, episodes: int | None, seeds: list[int], kinds: str | None, users: str | None
+) -> list[EpisodeSpec]:
+    """Episodes of the given seeds (disjoint worlds), in seed order."""
     return [
-        spec
-        for s in range(seed, seed + seeds)
-        for spec in protocol_episodes(protocol, s, episodes, _names(kinds), _names(users))
+        spec for s in seeds for spec in protocol_episodes(protocol, s, episodes, _names(kinds), _names(users))
     ]
+
+
+def range_line(seeds: list[int]) -> str:
+    """What the run reports on, said in its output and its summary: the held-out or calibration range."""
+    name = range_of(seeds)
+    which = f"seeds {seeds[0]}-{seeds[-1]}" if len(seeds) > 1 else f"seed {seeds[0]}"
+    if name == "held-out":
+        return f"held-out range ({which}; nothing was tuned on these worlds)"
+    if name == "calibration":
+        return f"calibration range ({which}; the worlds the benchmark was tuned on, not its report)"
+    return f"{which}, {name} (calibration {describe('calibration')}, held-out {describe('held-out')})"
 
 
 def _names(text: str | None) -> list[str] | None:
@@ -71,11 +88,12 @@ def run_paper(
     protocol: str,
     episodes: int | None,
     seeds: int,
+    seed_range: str,
     noise: str,
     user_error: float | None,
     methods: str | None,
     workers: int,
-    seed: int,
+    seed: int | None,
     out: Path,
     console: Console,
     kinds: str | None = None,
@@ -84,8 +102,10 @@ def run_paper(
     execute: bool = False,
 ) -> None:
     chosen = parse_methods(methods)
-    specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
+    seed_list = chosen_seeds(seeds, seed_range, seed)
+    specs = benchmark_specs(protocol, episodes, seed_list, kinds, users)
     runs = len(specs) * len(chosen)
+    console.print(f"reporting the {range_line(seed_list)}")
     console.print(f"{len(specs)} episodes x {len(chosen)} methods: {estimate(runs, workers)}")
     start = time.perf_counter()
     results = run_benchmark(
@@ -103,8 +123,10 @@ def run_paper(
     meta = {
         "protocol": protocol,
         "episodes": len(specs),
-        "episodes_per_seed": len(specs) // seeds,
-        "seeds": list(range(seed, seed + seeds)),
+        "episodes_per_seed": len(specs) // len(seed_list),
+        "seeds": seed_list,
+        "seed_range": range_of(seed_list),
+        "reports": range_line(seed_list),
         "worlds": len({s.world_seed for s in specs}),
         "instruction_kinds": sorted({s.kind for s in specs}),
         "user_profiles": sorted({s.profile for s in specs}),
@@ -118,7 +140,9 @@ def run_paper(
     }
     console.print(
         summary_table(
-            summaries, f"protocol '{protocol}', {seeds} seeds, {len(specs)} episodes, noise '{noise}'"
+            summaries,
+            f"protocol '{protocol}', {len(seed_list)} seeds ({range_of(seed_list)}), {len(specs)} episodes, "
+            f"noise '{noise}'",
         )
     )
     rate = len(specs) / elapsed

@@ -22,6 +22,7 @@ import numpy as np
 
 from seeask.errors import SeeAskError
 from seeask.sim.bench.episode import PROFILE_BY_NAME, EpisodeSpec, world_for_seed
+from seeask.sim.bench.seed_ranges import check_allowed
 from seeask.sim.users.simulated_user import SimulatedUser
 from seeask.sim.users.user_profiles import PROFILES
 from seeask.sim.world.tabletop import World
@@ -57,6 +58,7 @@ def protocol_episodes(
     Each world gives ``TARGETS_PER_WORLD`` distinct ambiguous targets; each target is asked for once per
     kind by the same user; users rotate through ``profiles`` (by default the people-like ones, without
     the "literal" profile that replays the old users' templates)."""
+    check_allowed(seed)
     proto = _protocol(protocol)
     kinds = tuple(kinds or proto.kinds)
     names = tuple(profiles or PEOPLE)
