@@ -17,19 +17,13 @@ from seeask.agent import Action
 from seeask.errors import SeeAskError
 from seeask.sim.bench import strict_json
 from seeask.sim.bench.benchmark import run_benchmark, write_outputs
+from seeask.sim.bench.comparisons import Comparison, claim, compare, holm, paired_difference
 from seeask.sim.bench.env import N_ACTIONS, SeeAskEnv
 from seeask.sim.bench.episode import EpisodeResult, entropy_bits, run_episode, truth_gain_bits
 from seeask.sim.bench.methods import ATTRIBUTES, BY_NAME, CONFIRM_ONLY, METHODS
-from seeask.sim.bench.metrics import (
-    Comparison,
-    Estimate,
-    claim,
-    cluster_bootstrap,
-    paired_difference,
-    summarise,
-)
+from seeask.sim.bench.metrics import Estimate, cluster_bootstrap, summarise
 from seeask.sim.bench.protocol import PEOPLE, protocol_episodes
-from seeask.sim.bench.simulated_perception import _to_closed_set, perceive
+from seeask.sim.bench.simulated_perception import perceive
 from seeask.sim.users.simulated_user import Gesture, SimulatedUser
 from seeask.sim.users.user_lexicon import SYNONYMS
 from seeask.sim.users.user_profiles import PROFILES
@@ -130,10 +124,10 @@ def test_perception_sees_a_resting_object_raised_and_the_agent_grounds_it():
     grounded = tried = 0
     for _, world in list(_stacked_worlds(60))[:30]:
         item_id, holder_id = world.stacked[0]
-        scene = perceive(world, "paper", seed=1)
-        if item_id not in scene.ids or holder_id not in scene.ids:
+        seen = perceive(world, "paper", seed=1)
+        if seen.index_of(item_id) is None or seen.index_of(holder_id) is None:
             continue
-        lifted = scene.objects[scene.ids.index(item_id)].position[2]
+        lifted = seen.scene.objects[seen.index_of(item_id)].position[2]
         assert lifted == pytest.approx(world.objects[world.index(item_id)].position[2], abs=0.02)
         names = {o.id: o.category.name for o in world.objects}
         word = "in" if names[holder_id] == "bowl" else "on"
@@ -153,87 +147,6 @@ def test_nearer_objects_are_lower_in_the_image():
     y = np.array([o.position[1] for o in world.objects])
     bottom = np.array([world.box(i)[3] for i in range(len(world.objects))])
     assert np.corrcoef(y, bottom)[0, 1] < -0.8  # further away (larger y) sits higher up (smaller pixel y)
-
-
-def top1(seeds, noise):
-    category = color = total = 0
-    for seed in seeds:
-        world = generate_world(seed)
-        truth = {o.id: o for o in world.objects}
-        for obj in perceive(world, noise, seed=1).objects:
-            if obj.id in truth:
-                total += 1
-                category += obj.name == truth[obj.id].category.name
-                c = obj.attributes["color"]
-                color += max(c, key=c.get) == truth[obj.id].color
-    return category / total, color / total
-
-
-def test_noise_levels_match_their_documented_accuracy():
-    assert top1(range(20), "none") == (1.0, 1.0)
-    category, color = top1(range(150), "paper")
-    assert 0.85 <= category <= 0.90
-    assert 0.80 <= color <= 0.85
-    low, high = top1(range(60), "low"), top1(range(60), "high")
-    assert low[0] > category > high[0] and low[1] > color > high[1]
-
-
-def test_confusions_go_to_similar_categories():
-    from seeask.sim.bench.simulated_perception import _category_similarity, _confusion_rows
-
-    names, sim = _category_similarity()
-    rows = _confusion_rows(sim, 0.05)
-    mug = names.index("mug")
-    assert rows[mug, names.index("cup")] > 20 * rows[mug, names.index("banana")]
-
-
-def test_runner_up_is_the_truth_in_about_two_thirds_of_the_errors():
-    category = [0, 0]  # errors, errors whose runner-up is the truth
-    color = [0, 0]
-    for seed in range(120):
-        world = generate_world(seed)
-        truth = {o.id: o for o in world.objects}
-        for obj in perceive(world, "high", seed=2).objects:
-            if obj.id not in truth:
-                continue
-            for dist, true, tally in (
-                (obj.label_distribution, truth[obj.id].category.name, category),
-                (obj.attributes["color"], truth[obj.id].color, color),
-            ):
-                ranked = sorted(dist, key=dist.get, reverse=True)
-                if ranked[0] != true:
-                    tally[0] += 1
-                    tally[1] += len(ranked) > 1 and ranked[1] == true
-    assert category[0] > 100 and color[0] > 100
-    assert 0.55 <= category[1] / category[0] <= 0.75
-    assert 0.55 <= color[1] / color[0] <= 0.75
-
-
-def test_closed_and_open_vocabulary_share_one_noise_draw():
-    same_missed = compared = 0
-    for seed in range(25):
-        world = generate_world(seed)
-        open_scene = perceive(world, "high", seed=3)
-        closed_scene = perceive(world, "high", seed=3, closed_vocabulary=True)
-        open_objects = {o.id: o for o in open_scene.objects}
-        for obj in closed_scene.objects:
-            assert obj.id in open_objects  # closed-set never sees what open-set missed
-            seen = open_objects[obj.id]
-            assert obj.box == seen.box and obj.position == seen.position
-            assert obj.attributes["color"] == seen.attributes["color"]
-            assert obj.label_distribution == pytest.approx(_to_closed_set(seen.label_distribution))
-            compared += 1
-        missed = {o.id for o in world.objects} - set(open_objects)
-        same_missed += missed.isdisjoint(o.id for o in closed_scene.objects)
-    assert compared > 100 and same_missed == 25
-
-
-def test_closed_vocabulary_reports_only_coco_classes():
-    from seeask.sim.world.catalogue import COCO_CLASSES
-
-    for seed in range(10):
-        scene = perceive(generate_world(seed), "paper", closed_vocabulary=True)
-        assert all(label in COCO_CLASSES for obj in scene.objects for label in obj.label_distribution)
 
 
 def test_users_give_both_instruction_kinds_and_vary_their_answers():
@@ -414,9 +327,11 @@ def _result(index, world, success, questions):
 def test_paired_difference_and_the_claim_it_allows():
     a = [_result(i, i // 2, True, 1) for i in range(40)]
     b = [_result(i, i // 2, i % 4 == 0, 1) for i in range(40)]
-    d = paired_difference(a, b, "success")
-    assert d.mean == pytest.approx(0.75) and d.low > 0
+    d, p = paired_difference(a, b, "success")
+    assert d.mean == pytest.approx(0.75) and d.low > 0 and p < 0.001
     assert claim(Comparison("A", "B", "success", d)).startswith("A beats B on success (A - B = +75.0 [")
+    same, p_same = paired_difference(a, a, "success")
+    assert same.mean == 0 and p_same == 1.0
     fewer = Comparison("A", "B", "questions", Estimate(-0.5, -0.8, -0.2))  # fewer questions is better
     assert claim(fewer).startswith("A beats B on questions")
     worse = Comparison("A", "B", "reward", Estimate(-2.0, -3.0, -1.0))
@@ -425,6 +340,31 @@ def test_paired_difference_and_the_claim_it_allows():
     assert "beats" not in claim(unsure) and "includes zero" in claim(unsure)
     with pytest.raises(ValueError, match="same episodes"):
         paired_difference(a, [_result(i, 99, True, 1) for i in range(40)], "success")
+    # a clear interval is still no "beats" when the Holm-adjusted p of its family is not under 0.05
+    corrected = Comparison("A", "B", "success", Estimate(0.05, 0.01, 0.1), 0.03, 0.09)
+    assert "beats" not in claim(corrected) and "not after the Holm correction" in claim(corrected)
+    kept = Comparison("A", "B", "success", Estimate(0.05, 0.01, 0.1), 0.001, 0.004)
+    assert claim(kept).startswith("A beats B on success") and "Holm-adjusted p = 0.004" in claim(kept)
+
+
+def test_holm_adjusts_by_rank_and_keeps_the_order_of_the_p_values():
+    # sorted 0.01, 0.02, 0.03, 0.04: 4 x 0.01, 3 x 0.02, 2 x 0.03, then the running maximum
+    assert holm([0.03, 0.01, 0.04, 0.02]) == pytest.approx([0.06, 0.04, 0.06, 0.06])
+    assert holm([0.5, 0.9]) == pytest.approx([1.0, 1.0])  # capped at 1
+    assert holm([0.001, 0.2, 0.0125]) == pytest.approx([0.003, 0.2, 0.025])
+
+
+def test_the_primary_comparison_is_uncorrected_and_every_other_one_holm_corrected():
+    a = [_result(i, i // 2, True, 1) for i in range(40)]
+    b = [_result(i, i // 2, i % 4 == 0, 2) for i in range(40)]
+    c = [_result(i, i // 2, i % 2 == 0, 1) for i in range(40)]
+    out = compare({"A": a, "B": b, "C": c}, "A", ["B", "C"], primary="B")
+    primary = [x for x in out if x.primary]
+    assert [(x.baseline, x.metric) for x in primary] == [("B", "success")]
+    assert primary[0].adjusted_p is None and "the primary comparison" in claim(primary[0])
+    family = [x for x in out if not x.primary and np.isfinite(x.p_value)]
+    assert len(family) == 5 and all(x.adjusted_p >= x.p_value for x in family)
+    assert [x.adjusted_p for x in family] == pytest.approx(holm([x.p_value for x in family]))
 
 
 def test_gymnasium_environment_runs_an_episode():

@@ -34,17 +34,13 @@ from rich.progress import (
 )
 from rich.table import Table
 
+from seeask.sim.bench.breakdown import breakdown
+from seeask.sim.bench.comparisons import UNITS, best_baseline, compare
 from seeask.sim.bench.episode import EpisodeResult, EpisodeSpec, run_episode
+from seeask.sim.bench.knowno import KNOWNO, coverage
 from seeask.sim.bench.methods import BY_NAME, METHODS, Method
-from seeask.sim.bench.metrics import (
-    Comparison,
-    MethodSummary,
-    claim,
-    cluster_bootstrap,
-    compare,
-    difference_text,
-)
-from seeask.sim.bench.strict_json import write_json
+from seeask.sim.bench.metrics import MethodSummary, cluster_bootstrap
+from seeask.sim.bench.strict_json import strict, write_json
 
 AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's first belief
 
@@ -159,7 +155,20 @@ def summary_table(summaries: Sequence[MethodSummary], title: str) -> Table:
     return table
 
 
-def markdown_table(summaries: Sequence[MethodSummary]) -> str:
+def estimate_text(d: dict, fmt: str = "{:.2f}", scale: float = 1.0) -> str:
+    """An interval of summary.json as '92.0 [88.5, 95.5]'; '-' when there was nothing to average."""
+    if d["mean"] is None or np.isnan(d["mean"]):
+        return "-"
+    mean, low, high = (fmt.format(d[k] * scale) for k in ("mean", "low", "high"))
+    return f"{mean} [{low}, {high}]"
+
+
+def spread_text(d: dict, fmt: str = "{:.2f}", scale: float = 1.0) -> str:
+    return f"{fmt.format(d['min'] * scale)} - {fmt.format(d['max'] * scale)}"
+
+
+def markdown_table(methods: Sequence[dict]) -> str:
+    """The methods table of summary.md and docs/results.md, from summary.json's ``methods``."""
     lines = [
         "| method | success % [95% CI] | success % across seeds | questions [95% CI] "
         "| questions across seeds | reward [95% CI] | reward across seeds | truth bits per answer "
@@ -167,22 +176,38 @@ def markdown_table(summaries: Sequence[MethodSummary]) -> str:
         "| median decision ms |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for s in summaries:
+    for s in methods:
+        spread = s["seed_spread"]
+        ms = s["median_decision_ms"]
         lines.append(
-            f"| {s.method} | {s.success.text('{:.1f}', 100)} | {s.spread['success'].text('{:.1f}', 100)} | "
-            f"{s.questions.text()} | {s.spread['questions'].text()} | {s.reward.text()} | "
-            f"{s.spread['reward'].text()} | {s.truth_gain_bits.text()} | {s.entropy_drop_bits.text()} | "
-            f"{s.decision_ms:.0f} |"
+            f"| {s['method']} | {estimate_text(s['success'], '{:.1f}', 100)} | "
+            f"{spread_text(spread['success'], '{:.1f}', 100)} | {estimate_text(s['questions'])} | "
+            f"{spread_text(spread['questions'])} | {estimate_text(s['reward'])} | "
+            f"{spread_text(spread['reward'])} | {estimate_text(s['truth_gain_bits'])} | "
+            f"{estimate_text(s['entropy_drop_bits'])} | {'-' if ms is None else f'{ms:.0f}'} |"
         )
     return "\n".join(lines)
 
 
-def comparison_table(comparisons: Sequence[Comparison]) -> str:
-    """Paired differences and the claim each interval allows (``metrics.claim``)."""
-    lines = ["| baseline | metric | difference [95% CI] | claim |", "|---|---|---:|---|"]
+def comparison_table(comparisons: Sequence[dict]) -> str:
+    """Paired differences, their p-values and the claim each allows, from summary.json's ``paired``."""
+    lines = [
+        "| baseline | metric | difference [95% CI] | p | Holm-adjusted p | claim |",
+        "|---|---|---:|---:|---:|---|",
+    ]
     for c in comparisons:
-        lines.append(f"| {c.baseline} | {c.metric} | {difference_text(c)} | {claim(c)} |")
+        fmt, scale = UNITS[c["metric"]]
+        difference = estimate_text(c["difference"], fmt, scale)
+        adjusted = "primary" if c["primary"] else _p_cell(c["holm_adjusted_p"])
+        lines.append(
+            f"| {c['baseline']} | {c['metric']} | {difference} | {_p_cell(c['p_value'])} | {adjusted} | "
+            f"{c['claim']} |"
+        )
     return "\n".join(lines)
+
+
+def _p_cell(p: float | None) -> str:
+    return "-" if p is None else ("< 0.001" if p < 0.001 else f"{p:.3f}")
 
 
 def ambiguity_report(results: dict[str, list[EpisodeResult]]) -> dict:
@@ -247,27 +272,40 @@ def write_outputs(
         writer.writeheader()
         writer.writerows(rows)
     baselines = [s.method for s in summaries if s.method != reference]
-    comparisons = compare(results, reference, baselines) if reference in results else []
+    ablations = [m.name for m in METHODS if m.ablation]
+    primary = best_baseline({s.method: s.success.mean for s in summaries}, ablations, reference)
+    comparisons = compare(results, reference, baselines, primary) if reference in results else []
     ambiguity = ambiguity_report(results)
     meta = {**meta, "command": command, "machine": f"{platform.machine()} {platform.python_version()}"}
-    write_json(
-        out / "summary.json",
+    summary = strict(
         {
             "meta": meta,
             "methods": [s.to_dict() for s in summaries],
+            "primary_comparison": {
+                "method": reference,
+                "baseline": primary,
+                "metric": "success",
+                "baseline_success": next((s.success.mean for s in summaries if s.method == primary), None),
+            },
             "paired": [c.to_dict() for c in comparisons],
             "ambiguity": ambiguity,
             "question_types": question_mix(results),
-        },
+            "breakdown": breakdown(results, reference, meta.get("max_questions", 5)),
+            **({"knowno": coverage(results[KNOWNO])} if KNOWNO in results else {}),
+        }
     )
+    write_json(out / "summary.json", summary)
     sections = [
         f"<!-- generated by `{command}` -->",
-        markdown_table(summaries),
+        *([f"Reported on the {meta['reports']}.", ""] if "reports" in meta else []),
+        markdown_table(summary["methods"]),
         "",
         f"Paired, per episode ({reference} minus each method on the same episodes; success in percentage "
-        "points), world-clustered 95% CIs:",
+        "points), world-clustered 95% CIs and bootstrap p-values. The primary comparison is "
+        f"{reference} against the best baseline, {primary}, on success; every other comparison is "
+        "Holm-corrected as one family, and claims 'beats' only where its adjusted p is under 0.05:",
         "",
-        comparison_table(comparisons),
+        comparison_table(summary["paired"]),
         "",
         "Ambiguity of the episodes:",
         "",

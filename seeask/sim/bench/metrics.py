@@ -9,8 +9,7 @@ or pointing gesture, as in the paper); per answer, the entropy drop of the agent
 drop of its cross-entropy on the true target (bits; an overconfident wrong update counts negative);
 the entropy of the belief after the instruction alone (how ambiguous the instruction left the scene);
 the median time of one decision. Across seeds: the range (min - max) of the per-seed means.
-Paired comparisons: per-episode differences between two methods on the same episodes, with the
-world-clustered interval of the mean difference, and the claim those numbers allow.
+Paired comparisons between methods are in ``comparisons``.
 """
 
 from __future__ import annotations
@@ -45,10 +44,12 @@ class Estimate:
 NAN = Estimate(float("nan"), float("nan"), float("nan"))
 
 
-def cluster_bootstrap(values: Sequence[float], clusters: Sequence, seed: int = 0) -> Estimate:
-    """Mean and 95% percentile interval, resampling clusters (worlds) with replacement.
+def bootstrap_means(
+    values: Sequence[float], clusters: Sequence, seed: int = 0, draws: int = BOOTSTRAP
+) -> tuple[float, np.ndarray]:
+    """The mean and ``draws`` bootstrap means, resampling clusters (worlds) with replacement.
 
-    NaN values are left out; a cluster left with no values drops out."""
+    NaN values are left out; a cluster left with no values drops out. (NaN, empty) when none is left."""
     x = np.asarray(values, dtype=float)
     c = np.asarray(clusters)
     if len(x) != len(c):
@@ -56,14 +57,21 @@ def cluster_bootstrap(values: Sequence[float], clusters: Sequence, seed: int = 0
     keep = ~np.isnan(x)
     x, c = x[keep], c[keep]
     if len(x) == 0:
-        return NAN
+        return float("nan"), np.zeros(0)
     _, inverse = np.unique(c, return_inverse=True)
     sums = np.bincount(inverse, weights=x)
     counts = np.bincount(inverse).astype(float)
     rng = np.random.default_rng(seed)
-    draw = rng.integers(0, len(sums), size=(BOOTSTRAP, len(sums)))
-    means = sums[draw].sum(axis=1) / counts[draw].sum(axis=1)
-    return Estimate(float(x.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)))
+    draw = rng.integers(0, len(sums), size=(draws, len(sums)))
+    return float(x.mean()), sums[draw].sum(axis=1) / counts[draw].sum(axis=1)
+
+
+def cluster_bootstrap(values: Sequence[float], clusters: Sequence, seed: int = 0) -> Estimate:
+    """Mean and 95% percentile interval, resampling clusters (worlds) with replacement."""
+    mean, means = bootstrap_means(values, clusters, seed)
+    if len(means) == 0:
+        return NAN
+    return Estimate(mean, float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)))
 
 
 @dataclass(frozen=True)
@@ -147,73 +155,3 @@ def summarise(method: str, results: Sequence[EpisodeResult]) -> MethodSummary:
         decision_ms=float(np.median(times)) if times else float("nan"),
         spread=spread,
     )
-
-
-# -- paired comparisons -------------------------------------------------------------------------------
-
-HIGHER_IS_BETTER = {"success": True, "questions": False, "reward": True}
-UNITS = {"success": ("{:+.1f}", 100.0), "questions": ("{:+.2f}", 1.0), "reward": ("{:+.2f}", 1.0)}
-
-
-@dataclass(frozen=True)
-class Comparison:
-    method: str
-    baseline: str
-    metric: str
-    difference: Estimate  # mean of method minus baseline, per episode
-
-    def to_dict(self) -> dict:
-        return {
-            "method": self.method,
-            "baseline": self.baseline,
-            "metric": self.metric,
-            "difference": self.difference.to_dict(),
-            "claim": claim(self),
-        }
-
-
-def paired_difference(
-    results: Sequence[EpisodeResult], baseline: Sequence[EpisodeResult], metric: str
-) -> Estimate:
-    """Mean per-episode difference (results minus baseline) on the episodes both ran, world-clustered."""
-    value = EPISODE_METRICS[metric]
-    theirs = {(r.seed, r.index): r for r in baseline}
-    pairs = [(r, theirs[(r.seed, r.index)]) for r in results if (r.seed, r.index) in theirs]
-    if not pairs:
-        return NAN
-    if any(a.world_seed != b.world_seed or a.target != b.target for a, b in pairs):
-        raise ValueError("paired results must come from the same episodes")
-    return cluster_bootstrap([value(a) - value(b) for a, b in pairs], [a.world_seed for a, _ in pairs])
-
-
-def compare(
-    results: dict[str, Sequence[EpisodeResult]], method: str, baselines: Sequence[str]
-) -> list[Comparison]:
-    """``method`` against each baseline on success, questions and reward."""
-    return [
-        Comparison(method, b, metric, paired_difference(results[method], results[b], metric))
-        for b in baselines
-        for metric in EPISODE_METRICS
-    ]
-
-
-def difference_text(comparison: Comparison) -> str:
-    """'+12.5 [+4.0, +21.0]' (success in percentage points)."""
-    fmt, scale = UNITS[comparison.metric]
-    d = comparison.difference
-    return f"{fmt.format(d.mean * scale)} [{fmt.format(d.low * scale)}, {fmt.format(d.high * scale)}]"
-
-
-def claim(comparison: Comparison) -> str:
-    """The sentence the interval allows: a "beats" only where the interval excludes zero."""
-    d = comparison.difference
-    unit = " points" if comparison.metric == "success" else ""
-    numbers = f"{comparison.method} - {comparison.baseline} = {difference_text(comparison)}{unit}"
-    a, b, metric = comparison.method, comparison.baseline, comparison.metric
-    if np.isnan(d.mean):
-        return f"{a} and {b} share no episodes to compare on {metric}"
-    better = HIGHER_IS_BETTER[metric]
-    if d.low > 0 or d.high < 0:
-        winner, loser = (a, b) if (d.low > 0) == better else (b, a)
-        return f"{winner} beats {loser} on {metric} ({numbers})"
-    return f"no clear difference between {a} and {b} on {metric} ({numbers}: the interval includes zero)"

@@ -10,7 +10,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from seeask.sim.bench.metrics import Comparison, MethodSummary
+from seeask.sim.bench.comparisons import Comparison
+from seeask.sim.bench.metrics import MethodSummary
 
 ABLATIONS = ("SeeAsk", "SeeAsk w/o interaction", "SeeAsk w/o pointing", "SeeAsk w/o relations")
 
