@@ -28,6 +28,7 @@ from seeask.language.answer import Answer, parse_answer
 from seeask.language.expression import Entity, drop_landmarks, parse_expression
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
+from seeask.pomdp.conformal import conformal_question
 from seeask.pomdp.greedy import greedy_question
 from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
@@ -299,18 +300,22 @@ class Agent:
         self.history.append(Turn("robot", action.text))
         return action
 
+    def _rule_question(self) -> int | None:
+        """The question a baseline's rule asks next (None: grasp): greedy or conformal (KnowNo)."""
+        if self.config.policy == "conformal":
+            return conformal_question(
+                self._belief, self.questions, self._asked, self.config.conformal_threshold
+            )
+        return greedy_question(
+            self._belief, self.questions, self._asked, self._confirmed, self.config.greedy_confidence
+        )
+
     def _act(self) -> Action:
         remaining = self.config.max_questions - len(self._asked)
         depth = min(self.config.depth, remaining) if self.config.interaction else 0
-        if self.config.policy == "greedy":
+        if self.config.policy in ("greedy", "conformal"):
             self.last_plan = None
-            choice = (
-                None
-                if depth == 0
-                else greedy_question(
-                    self._belief, self.questions, self._asked, self._confirmed, self.config.greedy_confidence
-                )
-            )
+            choice = None if depth == 0 else self._rule_question()
             if choice is None:
                 return self.grasp(
                     self._confirmed if self._confirmed is not None else int(np.argmax(self._belief))

@@ -26,8 +26,11 @@ RELATIONAL_QUESTIONS = frozenset({"where_relative", "is_relative"})
 class AgentConfig(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    policy: Literal["pomdp", "greedy"] = "pomdp"  # greedy: "Do you mean <the most likely>?" until a yes
+    # greedy: "Do you mean <the most likely>?" until a yes; conformal: KnowNo's rule (seeask.pomdp.conformal)
+    policy: Literal["pomdp", "greedy", "conformal"] = "pomdp"
     greedy_confidence: float = Field(1.0, gt=0.0, le=1.0)  # greedy grasps unasked once this sure
+    # conformal: objects at least this likely (1 - q̂) form the prediction set; it asks while it holds two
+    conformal_threshold: float = Field(0.05, gt=0.0, le=1.0)
     grounding_location: bool = True  # False: grounding ignores the location part (ReCLIP)
     question_types: tuple[str, ...] = QUESTION_TYPES
     pointing: bool = True  # may point at an object and ask "this one?"

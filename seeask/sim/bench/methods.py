@@ -14,6 +14,10 @@ its own paper's description:
 * Open INGRESS: INGRESS's heuristic on SeeAsk's open-world perception.
 * Open Attr-POMDP: open-world perception and the POMDP with attribute questions (colour, location) plus
   "Do you mean", no relational questions or relational expressions, no pointing.
+* KnowNo (Ren et al., CoRL 2023): SeeAsk's perception and grounding, and its own decision rule: a
+  conformal threshold calibrated on the calibration worlds (``knowno``) so the prediction set holds the
+  target in 95% of them; it points at (or asks "Do you mean ...?" about) the set's likeliest member
+  while the set holds more than one object, then grasps (``seeask.pomdp.conformal``).
 * SeeAsk: everything (Table I's seven question types, pointing, relations, the depth-3 POMDP).
 * SeeAsk without interaction / without pointing / without relations: the ablations of Fig. 6.
 """
@@ -23,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from seeask.config import AgentConfig
+from seeask.sim.bench.knowno import KNOWNO, threshold
 
 CONFIRM_ONLY = ("do_you_mean",)
 ATTRIBUTES = ("what_color", "is_color", "where", "is_location", "do_you_mean")
@@ -50,6 +55,10 @@ METHODS: tuple[Method, ...] = (
         AgentConfig(policy="greedy", greedy_confidence=0.9, question_types=CONFIRM_ONLY, pointing=False),
     ),
     Method("Open Attr-POMDP", AgentConfig(question_types=ATTRIBUTES, relations=False, pointing=False)),
+    Method(
+        KNOWNO,
+        AgentConfig(policy="conformal", conformal_threshold=threshold(), question_types=CONFIRM_ONLY),
+    ),
     Method("SeeAsk", AgentConfig()),
     Method("SeeAsk w/o interaction", AgentConfig(interaction=False), ablation=True),
     Method("SeeAsk w/o pointing", AgentConfig(pointing=False), ablation=True),
