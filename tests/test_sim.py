@@ -65,7 +65,7 @@ def test_severe_worlds_hold_many_look_alikes_sharing_few_colours():
             name, size = names.most_common(1)[0]
             groups.append(size)
             if style == "severe":
-                assert 5 <= size <= 7 and 8 <= len(world.objects) <= 13
+                assert 6 <= size <= 8 and 8 <= len(world.objects) <= 13
                 assert len({o.color for o in world.objects if o.category.name == name}) <= 2
     assert min(easy_groups) >= 2 and max(easy_groups) <= 4
     assert np.mean(severe_groups) > np.mean(easy_groups) + 2

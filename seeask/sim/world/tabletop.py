@@ -4,7 +4,7 @@ Two styles of world (``WORLD_STYLES``):
 
 * ``easy``: 4-12 objects; one or two categories repeat 2-4 times (in different colours where the
   category allows, now and then the same colour); the rest are distractors.
-* ``severe``: the paper's "severe ambiguity". 8-13 objects; one category repeats 5-7 times with only
+* ``severe``: the paper's "severe ambiguity". 8-13 objects; one category repeats 6-8 times with only
   one or two colours among its members, standing close together (so a landmark's side fits several of
   them); sometimes a second category repeats twice; the rest are distractors. Calibrated so that
   ReCLIP, which never asks, succeeds about as rarely as in the paper (22%; docs/results.md measures it).
@@ -36,6 +36,11 @@ CAMERA_POSITION = np.array([0.0, 0.0, 0.95])  # above the robot's base, looking 
 CAMERA_TARGET = np.array([0.0, 0.55, 0.0])
 FOCAL = 560.0
 HUDDLE = 0.18  # half-width of the patch where a severe world's look-alikes stand together
+# the severity knobs, set on the benchmark's calibration seeds so that ReCLIP lands near the paper's 22%
+# (docs/results.md): how many look-alikes a severe world holds (6-8), and the share of severe worlds
+# whose look-alikes all share one colour (else two)
+SEVERE_GROUP = (6, 9)
+ONE_COLOUR = 0.75
 STACKED_SHARE = 0.3  # share of worlds where one object rests on or in another
 STACK_STREAM = 4243  # tags the random stream of the stacking choice apart from the world's own
 FITS_ON = 0.8  # an object rests on a holder whose smaller side is at least 1 / FITS_ON of its larger one
@@ -166,7 +171,7 @@ def generate_world(seed: int, n_objects: int | None = None, style: str = "easy")
         group_sizes = [int(rng.integers(2, 5)) for _ in range(n_groups)]
     else:
         n = int(n_objects if n_objects is not None else rng.integers(8, 14))
-        group_sizes = [int(rng.integers(5, 8))] + ([2] if rng.random() < 0.4 else [])
+        group_sizes = [int(rng.integers(*SEVERE_GROUP))] + ([2] if rng.random() < 0.4 else [])
     while sum(group_sizes) > n:
         group_sizes[int(np.argmax(group_sizes))] -= 1
     group_sizes = [g for g in group_sizes if g >= 2] or [min(2, n)]
@@ -182,7 +187,7 @@ def generate_world(seed: int, n_objects: int | None = None, style: str = "easy")
                 repeat = k > 0 and rng.random() < 0.2
                 colors.append(colors[-1] if repeat else palette[k % len(palette)])
         else:  # a few colours shared among the look-alikes: colour narrows the choice, rarely settles it
-            shades = palette[: int(rng.integers(1, min(2, len(palette)) + 1))]
+            shades = palette[: 1 if len(palette) < 2 or rng.random() < ONE_COLOUR else 2]
             colors.extend(str(c) for c in ([*shades, *rng.choice(shades, size - len(shades))]))
         categories.extend([cat] * size)
     for cat_index in chosen[len(group_sizes) :]:
