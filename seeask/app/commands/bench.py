@@ -26,7 +26,17 @@ def bench(
     episodes: Annotated[
         int | None, typer.Option(help="Episodes per seed (default: the protocol's 200).")
     ] = None,
-    seeds: Annotated[int, typer.Option(help="Independent seeds (disjoint worlds), from --seed on.")] = 1,
+    seeds: Annotated[
+        int,
+        typer.Option(help="Independent seeds (disjoint worlds): the first of --range, or from --seed on."),
+    ] = 1,
+    seed_range: Annotated[
+        str,
+        typer.Option(
+            "--range",
+            help="Seeds to run: 'held-out' (100-104, the reported worlds) or 'calibration' (0-4, tuned on).",
+        ),
+    ] = "held-out",
     kinds: Annotated[
         str | None, typer.Option(help="Comma-separated instruction kinds (default: self,relational).")
     ] = None,
@@ -42,13 +52,19 @@ def bench(
     ] = None,
     methods: Annotated[str | None, typer.Option(help="Comma-separated method names (default: all).")] = None,
     workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
-    seed: int = 0,
+    seed: Annotated[
+        int | None, typer.Option(help="First seed, instead of --range (the output says which range).")
+    ] = None,
     out: Annotated[Path, typer.Option(help="Folder for CSV, JSON, Markdown and plots.")] = Path("bench-out"),
     log: Annotated[
         Path | None, typer.Option(help="Also write every dialogue here as JSONL (docs/sessions.md).")
     ] = None,
     execute: Annotated[
         bool, typer.Option("--execute", help="Also grasp each final choice with the simulated Panda.")
+    ] = False,
+    render: Annotated[
+        bool,
+        typer.Option("--render-docs", help="Then render docs/results.md and the README from templates."),
     ] = False,
 ) -> None:
     """Run every method on identical simulated episodes; print the table, write CSV, JSON and plots."""
@@ -63,6 +79,7 @@ def bench(
             protocol,
             episodes,
             seeds,
+            seed_range,
             noise,
             user_error,
             methods,
@@ -75,6 +92,44 @@ def bench(
             log,
             execute,
         )
+    if render:
+        bench_render_docs()
+
+
+@bench_app.command("render-docs")
+def bench_render_docs(
+    docs: Annotated[Path, typer.Option(help="The docs folder (templates/ inside it).")] = Path("docs"),
+    readme: Annotated[Path, typer.Option(help="The README whose marked regions are rendered.")] = Path(
+        "README.md"
+    ),
+    check: Annotated[bool, typer.Option("--check", help="Only say which files would change.")] = False,
+) -> None:
+    """Render docs/results.md and the README's result paragraphs from templates and the runs' JSON."""
+    from seeask.app.bench.docs_render import render_docs
+
+    changed = render_docs(docs, readme, write=not check)
+    for path in changed:
+        console.print(f"{'differs' if check else 'rendered'}: {path}")
+    if check and changed:
+        raise SeeAskError(f"{len(changed)} file(s) disagree with their runs: seeask bench render-docs")
+    if not changed:
+        console.print("the docs already agree with the runs")
+
+
+@bench_app.command("knowno")
+def bench_knowno(
+    out: Annotated[Path, typer.Option(help="Where to write the threshold (JSON).")] = Path(
+        "bench-out/knowno.json"
+    ),
+    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+) -> None:
+    """Calibrate KnowNo's conformal threshold on the calibration range (seeds 0-4, never the held-out)."""
+    from seeask.app.bench.knowno import run_knowno
+
+    with _stopped_by_ctrl_c():
+        run_knowno(protocol, noise, workers, out, console)
 
 
 @bench_app.command("grasping")
@@ -163,9 +218,18 @@ def bench_perception(
     worlds: Annotated[int, typer.Option(min=1, help="Rendered worlds to score.")] = 20,
     style: Annotated[str, typer.Option(help="World style: easy or severe.")] = "easy",
     time_it: Annotated[bool, typer.Option("--time", help="Also time one 640x480 frame.")] = False,
+    confusions: Annotated[
+        Path | None,
+        typer.Option(help="Instead, measure what the detector mistakes each category for; write JSON here."),
+    ] = None,
     seed: int = 0,
 ) -> None:
     """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
+    if confusions is not None:
+        from seeask.app.bench.perception import write_confusions
+
+        write_confusions(range(seed, seed + worlds), style, confusions, console)
+        return
     from seeask.sim.bench.perception_bench import (
         colour_markdown,
         evaluate,
@@ -189,6 +253,27 @@ def bench_perception(
             f"perception of a 640x480 frame, median of 5: {t['total']:.3f} s (detection "
             f"{t['detection']:.3f} s, colours of its {t['objects']} objects {t['colours']:.3f} s)"
         )
+
+
+@bench_app.command("noise")
+def bench_noise(
+    worlds: Annotated[int, typer.Option(min=1, help="Seeded worlds, from 0 on (three draws each).")] = 150,
+    style: Annotated[str, typer.Option(help="World style: easy or severe.")] = "severe",
+    noise: Annotated[str, typer.Option(help="Perception noise: low, paper or high.")] = "paper",
+    out: Annotated[Path, typer.Option(help="Folder for noise.json, noise.md, reliability.png.")] = Path(
+        "bench-out/noise"
+    ),
+) -> None:
+    """Simulated perception: top-1, the reliability diagram and ECE of its confidences, kept truths."""
+    from seeask.app.bench.dialogues import check_noise
+    from seeask.app.bench.perception import write_noise_report
+    from seeask.sim.world.tabletop import WORLD_STYLES
+
+    if style not in WORLD_STYLES:
+        raise SeeAskError(f"--style must be one of {', '.join(WORLD_STYLES)}, got {style!r}")
+    if check_noise(noise) == "none":
+        raise SeeAskError("--noise none has no errors to calibrate against; choose low, paper or high")
+    write_noise_report(worlds, style, noise, out, console)
 
 
 @bench_app.command("planner")

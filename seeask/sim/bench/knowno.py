@@ -39,7 +39,8 @@ def calibration(results: list[EpisodeResult], coverage: float = COVERAGE) -> dic
         "episodes": len(results),
         "seeds": sorted({r.seed for r in results}),
         "q_hat": q_hat,
-        "threshold": math.floor((1.0 - q_hat) * 1e6) / 1e6,  # rounded down: no calibration target drops out
+        # rounded down (past float noise): no calibration target drops out of its set
+        "threshold": math.floor((1.0 - q_hat) * 1e6 + 1e-6) / 1e6,
         "coverage_reached": float(np.mean(scores <= q_hat)),
     }
 
