@@ -1,4 +1,4 @@
-"""WordNet 3.0 nouns, read straight from the database files: synonyms, hypernyms and base forms.
+"""WordNet 3.0 nouns, read straight from the database files: synonyms, hypernyms, hyponyms, base forms.
 
 WordNet knows that a tumbler is a glass, that "remote" and "remote control" are one thing and that "mugs"
 is the plural of "mug", which sentence embeddings only guess at (MiniLM puts tumbler and glass at 0.46).
@@ -38,6 +38,7 @@ class Synset:
     lexname: int
     lemmas: tuple[str, ...]
     hypernyms: tuple[int, ...]
+    hyponyms: tuple[int, ...] = ()
 
 
 class WordNet:
@@ -120,7 +121,8 @@ class WordNet:
         n_pointers = int(fields[at])
         pointers = [fields[at + 1 + 4 * i : at + 5 + 4 * i] for i in range(n_pointers)]
         hypernyms = tuple(int(p[1]) for p in pointers if p[0] in ("@", "@i") and p[2] == "n")
-        return Synset(offset, int(fields[1]), lemmas, hypernyms)
+        hyponyms = tuple(int(p[1]) for p in pointers if p[0] in ("~", "~i") and p[2] == "n")
+        return Synset(offset, int(fields[1]), lemmas, hypernyms, hyponyms)
 
     @lru_cache(maxsize=65536)  # noqa: B019 - one WordNet per process (see default_wordnet)
     def ancestors(self, synset: Synset, depth: int) -> dict[int, int]:
