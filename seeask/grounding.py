@@ -33,9 +33,12 @@ from seeask.language.expression import (
     Superlative,
     parse_expression,
 )
+from seeask.language.nouns import default_matcher
+from seeask.language.replies import word_forms
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
+from seeask.perception.unnamed import unnamed_fit
 from seeask.probability import normalize
 from seeask.scene import Scene
 from seeask.vocabulary import COLORS, RELATIONS, SHADE_SHIFT
@@ -69,6 +72,7 @@ class Grounder:
         self.scorer = scorer if scorer is not None else SimulatedScorer(scene)
         self.viewpoint = viewpoint
         self.use_location = use_location  # False: the location part is dropped, as ReCLIP has none
+        self.taught: dict[str, frozenset[int]] = {}  # words taught in the dialogue -> the objects named
 
     @cached_property
     def concepts(self) -> SceneConcepts:
@@ -164,13 +168,37 @@ class Grounder:
         return fit
 
     def _phrase_fit(self, phrase: str) -> np.ndarray:
+        """How well each object is what the phrase names: a word taught in the dialogue names its
+        objects; a noun no label names may name an object of a kind no label names (unnamed_fit)."""
         fit = self.scorer.match([phrase])[0]
+        taught = self.taught_fit(phrase)
+        if taught is not None:
+            return np.maximum(fit, taught)
         if fit.max() < NOTHING_MATCHES:
+            unnamed = self.unnamed_fit(phrase)
+            if unnamed is not None:
+                return unnamed
             names = ", ".join(sorted({obj.name for obj in self.scene.objects}))
             raise NothingMatchesError(
                 f"nothing in the scene looks like {phrase!r}; I can see: {names}", phrase
             )
         return fit
+
+    def taught_fit(self, phrase: str) -> np.ndarray | None:
+        """Ones on the objects a taught word of the phrase names ("the pencil", "pencils"); None when
+        the phrase holds no taught word."""
+        for word in word_forms(phrase):
+            if word in self.taught:
+                return np.isin(np.arange(len(self.scene)), list(self.taught[word])).astype(float)
+        return None
+
+    def unnamed_fit(self, phrase: str) -> np.ndarray | None:
+        """The likelihood that an object no label names is the phrase's thing, when the phrase fits no
+        label and some object may be such a thing; else None."""
+        if self.taught_fit(phrase) is not None or self.scorer.match([phrase])[0].max() >= NOTHING_MATCHES:
+            return None
+        unnamed = unnamed_fit(self.scene, phrase, default_matcher())
+        return unnamed if unnamed.max() >= NOTHING_MATCHES else None
 
     # -- location: rank among the candidates, blended with the workspace grid -----------------------
 
