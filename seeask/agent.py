@@ -14,6 +14,7 @@ the text, and the belief is always available as {object_id: probability}. A gras
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Literal
@@ -25,7 +26,8 @@ from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
-from seeask.language.expression import Entity, drop_landmarks, parse_expression
+from seeask.language.expression import Entity, parse_expression
+from seeask.language.replies import Naming, denies_seeing, naming, rejection
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
@@ -33,10 +35,12 @@ from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
+from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
 from seeask.pomdp.rephrase import rephrase
+from seeask.pomdp.teaching import Nouns
 from seeask.probability import percent
 from seeask.scene import Scene
-from seeask.vocabulary import REGIONS
+from seeask.vocabulary import COLORS, REGIONS
 
 RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 HEDGED_WEIGHT = 0.5  # share of a response's contrast kept when the user says they are not sure
@@ -50,14 +54,26 @@ class Turn:
 
 
 class Agent:
-    """SeeAsk's interactive disambiguation for one scene (defaults: the paper's SeeAsk)."""
+    """SeeAsk's interactive disambiguation for one scene (defaults: the paper's SeeAsk).
 
-    def __init__(self, scene: Scene, config: AgentConfig | None = None, scorer: Scorer | None = None):
+    ``words`` are words taught before (``{"pencil": ["scissors-1"]}``, e.g. a kept lexicon's): each
+    names its objects from the start, as a word taught in this dialogue does.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        config: AgentConfig | None = None,
+        scorer: Scorer | None = None,
+        words: Mapping[str, Sequence[str]] | None = None,
+    ):
         self.scene = scene
         self.config = config or AgentConfig()
         self.grounder = Grounder(
             scene, scorer, self.config.viewpoint, use_location=self.config.grounding_location
         )
+        for word, ids in (words or {}).items():
+            self.grounder.taught[word] = frozenset(scene.index(i) for i in ids)
         self.history: list[Turn] = []
         self._belief: np.ndarray | None = None
         self._asked: list[int] = []
@@ -69,6 +85,10 @@ class Agent:
         self._said = Said()  # what the user said of the target: questions it answers are not asked
         self.last_plan: Plan | None = None
         self.last_answer: Answer | None = None  # the last answer as parsed, for dialogue logs
+        self.last_move: Literal["instruct", "answer", "correct"] = "instruct"  # what the last turn was
+        self.nouns = Nouns(self.grounder)  # the target's noun: kin asked about, words being learned
+        self._lowered: set[int] = set()  # detections the user said are not there
+        self._remarks: list[str] = []  # what the robot says before its next action
 
     # -- the scene's decision model, built once ---------------------------------------------------------
 
@@ -119,20 +139,29 @@ class Agent:
     def finished(self) -> bool:
         return self._grasped is not None
 
+    @property
+    def words(self) -> dict[str, list[str]]:
+        """The words taught so far, in this dialogue or before: {word: ids of the objects it names}."""
+        ids = self.scene.ids
+        return {w: [ids[i] for i in sorted(xs)] for w, xs in sorted(self.grounder.taught.items()) if xs}
+
     # -- the loop -------------------------------------------------------------------------------------
 
     def instruct(self, text: str) -> Action:
         """Start a dialogue with an instruction ("give me the cup"); returns the first action.
 
         A landmark nothing in the scene looks like ("left of the vase") is left out of the grounding, and
-        the first action's text says so ("I can't see a vase. Where is it on the table?").
+        the first action's text says so ("I can't see a vase. Where is it on the table?"). A noun that is
+        not here but has kin here asks about the kin ("I don't see a bear. Do you mean the toy?"); one
+        that may name a thing the detector has no name for points ("I don't know what a pencil looks
+        like. Is it this one?"). After a grasp, words that reject it ("no wait, the other one") go on
+        with the dialogue instead (``correct``).
         """
+        if self.finished and isinstance(text, str) and (rest := rejection(text)) is not None:
+            return self.correct(text, rest)
         self.listen(text)
-        action = self._act()
-        if self.notices:
-            action = replace(action, text=" ".join([*self.notices, action.text]))
-            self.history[-1] = Turn("robot", action.text)
-        return action
+        self.last_move = "instruct"
+        return self._said_with(self._act(), self.notices)
 
     def answer(self, text: str) -> Action:
         """Reply to the pending question; returns the next action.
@@ -140,12 +169,43 @@ class Agent:
         A request to hear the question again ("what?", "sorry?") gets the same question, said more
         explicitly, with the belief untouched and no question counted, as often as a patient person
         would (``MAX_REPEATS``); only after that does the robot move on, as after "I'm not sure".
+        After a grasp, only words that reject it are an answer (``correct``).
         """
+        if self.finished and isinstance(text, str) and (rest := rejection(text)) is not None:
+            return self.correct(text, rest)
         parsed = self.observe(text)
+        self.last_move = "answer"
         if parsed.clarify and self._repeats < MAX_REPEATS:
             self._repeats += 1
             return self._repeat()
-        return self._act()
+        return self._said_with(self._act(), self._remarks)
+
+    def correct(self, text: str, rest: str = "") -> Action:
+        """After a grasp the user rejected ("not that one"), go on from the belief the grasp was made on,
+        with the grasped object ruled out and what else the words say (``rest``: "the other one", "the
+        red one") as evidence; a word taught for the grasped object in this dialogue is taken back. A
+        description naming another kind ("no, the banana") grounds afresh instead."""
+        if self._grasped is None:
+            raise DialogueError("nothing was grasped yet: there is no grasp to correct")
+        grasped = self._grasped
+        entity = _parsed(rest)
+        fresh = entity is not None and entity.phrase is not None and not self._fits(entity.phrase, grasped)
+        if fresh:
+            belief, notices = self._grounded(entity)
+        else:
+            belief, notices = self._belief, []
+            if entity is not None:
+                fit = self.grounder.likelihood(entity, grasped, context=belief)
+                belief = update(belief, description_likelihood(fit, self.config.user_error))
+        self.nouns.take_back(grasped)
+        if fresh:
+            self._start(entity, text)
+        else:
+            self.history.append(Turn("user", text))
+        self._belief = update(belief, np.arange(len(self.scene)) != grasped)
+        self._grasped = self._pending = self._confirmed = None
+        self.last_move = "correct"
+        return self._said_with(self._act(), ["Sorry.", *notices])
 
     # -- the same steps without the planner, for external policies (the Gymnasium environment) --------
 
@@ -154,28 +214,16 @@ class Agent:
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
         entity = parse_expression(text)  # raises InstructionError for empty or contentless text
-        self.notices = []
-        while True:
-            try:
-                belief = self.grounder.posterior(entity)
-                break
-            except NothingMatchesError as exc:  # a landmark out of sight: go on without it, and say so
-                if not drop_landmarks(entity, exc.phrase):
-                    raise
-                self.notices.append(f"I can't see {_with_article(exc.phrase)}.")
-        self._said = Said()
-        self._said.hear(entity, self.grounder.posterior)
-        self.history = [Turn("user", text)]
+        belief, self.notices = self._grounded(entity)
+        self._start(entity, text)
         self._belief = belief
-        self._asked = []
-        self._pending = None
-        self._grasped = None
-        self._confirmed = None
 
     def observe(self, text: str) -> Answer:
         """Update the belief from an answer to the pending question; no action is chosen.
 
         Returns the parsed answer; one that is unsure or asks for the question again changes nothing.
+        "I don't see that" of the object the question names lowers that detection; "that's a stapler"
+        teaches a word for the object under discussion (see ``_teach``).
         """
         if self._belief is None:
             raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
@@ -187,19 +235,32 @@ class Agent:
         if self._pending is None:
             raise DialogueError("no question is pending: the robot has not asked anything to answer")
         question = self._pending
+        self._remarks = []
+        named = _named_by(question)
+        if named is not None and isinstance(text, str) and denies_seeing(text):
+            return self._not_there(text, named)
+        taught = naming(text) if isinstance(text, str) else None
+        if taught is not None and self.nouns.is_new_word(taught.word):
+            return self._teach(text, taught, question)
         options = None if question.outcomes == YES_NO else question.outcomes
         parsed = parse_answer(text, options)
         self.last_answer = parsed
         if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
             return parsed
-        described = _described(parsed)
+        described = _parsed(parsed.description)
         likelihoods = self._evidence(parsed, question, described)
         self.history.append(Turn("user", text))
+        said = [t.color for t in (described.colors if described is not None else []) if not t.negated]
+        said += [parsed.response] if question.kind == "what_color" and parsed.response in COLORS else []
+        color_yes, candidate = self.grounder.concepts.color_yes, self.config.candidate_belief
+        self._remarks += unseen_colours(said, color_yes, self._belief, candidate)
         self._belief = update(self._belief, *likelihoods)
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
+            if self.nouns.learning is not None:
+                self.nouns.bind(self.nouns.learning, question.target)
         return parsed
 
     def ask(self, index: int) -> Action:
@@ -220,7 +281,8 @@ class Agent:
         """Grasp object ``target`` (an index into scene.objects), ending the dialogue."""
         self._grasped = target
         self._pending = None
-        expression = self.referring.describe(target).text
+        taught = self.nouns.name_of(target)
+        expression = f"the {taught}" if taught else self.referring.describe(target).text
         confidence = float(self.belief_vector[target])
         action = Action(
             "grasp",
@@ -232,6 +294,63 @@ class Agent:
         return action
 
     # -- internals ------------------------------------------------------------------------------------
+
+    def _grounded(self, entity: Entity) -> tuple[np.ndarray, list[str]]:
+        """The belief an instruction gives and what to say of it first (``Nouns.ground``); detections
+        the user said are not there stay unlikely."""
+        belief, notices = self.nouns.ground(entity)
+        return update(belief, lowered(len(self.scene), self._lowered, self.config.user_error)), notices
+
+    def _start(self, entity: Entity, text: str) -> None:
+        """A new dialogue about ``entity`` (the instruction said as ``text``)."""
+        self.nouns.start(entity)
+        self._said = Said()
+        self._said.hear(entity, self.grounder.posterior)
+        self.history = [Turn("user", text)]
+        self._asked = []
+        self._pending = None
+        self._grasped = None
+        self._confirmed = None
+        self._remarks = []
+
+    def _teach(self, text: str, named: Naming, question: Question) -> Answer:
+        """ "that's a stapler", "the pencil is the long black one": a word taught (``Nouns.teach``)."""
+        c = self.config
+        antecedent = self._antecedent(question)
+        reading = self.nouns.teach(named, question, self._belief, antecedent, c.user_error, c.sure_belief)
+        if reading.response == "yes" and question.target is not None:
+            self._confirmed = question.target
+        self.last_answer = Answer(text, reading.response, named.description)
+        self.history.append(Turn("user", text))
+        self._belief = update(self._belief, *reading.likelihoods)
+        return self.last_answer
+
+    def _not_there(self, text: str, detection: int) -> Answer:
+        """The user does not see the object the question named: a false detection. It becomes unlikely
+        as the target and is no landmark of any later question; the robot says so and moves on."""
+        self._lowered.add(detection)
+        self._belief = update(self._belief, lowered(len(self.scene), {detection}, self.config.user_error))
+        name = self.referring.landmarks.get(detection, (self.referring.describe(detection).text,))[0]
+        self._remarks.append(f"Sorry, I'll leave {name} out.")
+        self.last_answer = Answer(text, None, None)
+        self.history.append(Turn("user", text))
+        return self.last_answer
+
+    def _fits(self, phrase: str, x: int) -> bool:
+        """True when object ``x`` is of the kind ``phrase`` names ("the other cup" after a cup)."""
+        try:
+            fit = self.grounder.likelihood(Entity(phrase=phrase))
+        except NothingMatchesError:
+            return False
+        return bool(fit[x] >= 0.5 * fit.max())
+
+    def _said_with(self, action: Action, lines: Sequence[str]) -> Action:
+        """The action, its text led by what the robot must say first (notices, remarks)."""
+        if not lines:
+            return action
+        action = replace(action, text=" ".join([*lines, action.text]))
+        self.history[-1] = Turn("robot", action.text)
+        return action
 
     def _grasp_text(self, expression: str, confidence: float) -> str:
         """A sure grasp says so plainly; an unsure one says it is a try and how likely it is right, so a
@@ -283,9 +402,10 @@ class Agent:
         antecedent = self._antecedent(question)
         self._said.hear(described, lambda landmark: self.grounder.posterior(landmark, antecedent))
 
-    def _antecedent(self, question: Question) -> int | None:
+    def _antecedent(self, question: Question | None) -> int | None:
         """The object "it" and "the other one" refer to: the one this question names, else the last named."""
-        for q in (question, *(self.questions[i] for i in reversed(self._asked))):
+        asked = (self.questions[i] for i in reversed(self._asked))
+        for q in (question, *asked) if question is not None else asked:
             named = q.target if q.target is not None else q.reference
             if named is not None:
                 return named
@@ -300,6 +420,13 @@ class Agent:
         return action
 
     def _act(self) -> Action:
+        if self.config.interaction and len(self._asked) < self.config.max_questions:
+            nouns = self.nouns
+            called = called_for(
+                self.questions, self._asked, self._belief, nouns.kin, nouns.learning is not None
+            )
+            if called is not None:
+                return self.ask(called)
         remaining = self.config.max_questions - len(self._asked)
         depth = min(self.config.depth, remaining) if self.config.interaction else 0
         if self.config.policy == "greedy":
@@ -318,20 +445,26 @@ class Agent:
             return self.ask(choice)
         cells, candidate = self.grounder.concepts.cells, self.config.candidate_belief
         odd = ruled_out(self.questions, self._belief, self._said, cells, candidate)
+        odd += sorted(leaning_on(self.questions, self.referring, self._lowered)) if self._lowered else []
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
 
 
-def _described(parsed: Answer) -> Entity | None:
-    """The answer's description, parsed once for both the belief update and what was said; None when
-    there is none or it describes nothing."""
-    if parsed.description is None:
+def _parsed(text: str | None) -> Entity | None:
+    """Words that describe an object, parsed; None when there are none or they describe nothing."""
+    if not text:
         return None
     try:
-        return parse_expression(parsed.description, allow_anaphora=True)
+        return parse_expression(text, allow_anaphora=True)
     except InstructionError:
         return None
+
+
+def _named_by(question: Question) -> int | None:
+    """The object a question names to the user: a relational question's landmark, the object asked
+    about or pointed at; None for questions about colour or place."""
+    return question.reference if question.reference is not None else question.target
 
 
 def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:
@@ -343,10 +476,6 @@ def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:
         return False
     asked = (question.likelihood[0] - eps) / (1 - 2 * eps)  # P(yes | x) before the user-error mix
     return min(np.abs(fit - asked).max(), np.abs(fit - (1 - asked)).max()) < RESTATEMENT_TOLERANCE
-
-
-def _with_article(phrase: str) -> str:
-    return f"{'an' if phrase[:1] in 'aeiou' else 'a'} {phrase}"
 
 
 def _action_for(question: Question, scene: Scene) -> Action:

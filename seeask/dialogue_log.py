@@ -10,10 +10,17 @@ fresh Agent and gets the same belief, questions and next action. The HTTP sessio
 Schema ``seeask.dialogue/1`` (docs/sessions.md), one JSON object per line::
 
     {"schema": "seeask.dialogue/1", "id": ..., "source": ..., "scene": {scene JSON}, "config": {...},
-     "turns": [{"kind": "instruct"|"answer", "user": ..., "parsed": {...}|null, "robot": ...,
-                "action": {kind, text, question, target, args}, "belief": {id: p}, "questions_asked": n}],
+     "words": {word: [id, ...]},
+     "turns": [{"kind": "instruct"|"answer"|"correct", "user": ..., "parsed": {...}|null, "robot": ...,
+                "action": {kind, text, question, target, args}, "belief": {id: p}, "questions_asked": n,
+                "words": {word: [id, ...]}}],
      "outcome": {"finished": bool, "grasped": id|null, "questions": n, "target": id|null,
                  "success": bool|null}}
+
+Words taught in the dialogue ("the pencil" bound to the object pointed at) are part of it: ``words`` of a
+dialogue are those it started with (taught before, or kept from another session), a turn's those known
+after it. A "correct" turn rejects the grasp before it ("no wait, the other one") and goes on with the
+same dialogue. A replay rebuilds the words too, so a restarted server keeps them.
 """
 
 from __future__ import annotations
@@ -50,13 +57,14 @@ class TurnRecord(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    kind: Literal["instruct", "answer"]
+    kind: Literal["instruct", "answer", "correct"]  # correct: a rejected grasp, the dialogue goes on
     user: str
     parsed: ParsedAnswer | None = None  # answers only
     robot: str
     action: dict[str, Any]
     belief: dict[str, float]
     questions_asked: int
+    words: dict[str, list[str]] = {}  # the words taught so far: {word: ids of the objects it names}
 
 
 class Outcome(BaseModel):
@@ -79,6 +87,7 @@ class DialogueRecord(BaseModel):
     source: str = ""
     scene: dict[str, Any]
     config: dict[str, Any]
+    words: dict[str, list[str]] = {}  # words taught before the dialogue began
     turns: list[TurnRecord]
     outcome: Outcome
 
@@ -89,8 +98,14 @@ class DialogueRecord(BaseModel):
 class Dialogue:
     """A live agent that records every turn it completes; a turn that raises is not recorded."""
 
-    def __init__(self, scene: Scene, config: AgentConfig | None = None, scorer: Scorer | None = None):
-        self.agent = Agent(scene, config, scorer)
+    def __init__(
+        self,
+        scene: Scene,
+        config: AgentConfig | None = None,
+        scorer: Scorer | None = None,
+        words: dict[str, list[str]] | None = None,
+    ):
+        self.agent = Agent(scene, config, scorer, words)
         self.turns: list[TurnRecord] = []
         self.last_action: Action | None = None
 
@@ -101,10 +116,12 @@ class Dialogue:
         config: AgentConfig | None,
         turns: Iterable[TurnRecord],
         scorer: Scorer | None = None,
+        words: dict[str, list[str]] | None = None,
     ) -> Dialogue:
-        """The agent rebuilt from the users' words of ``turns``; SeeAskError if it no longer does what
-        the record says it did (a record from another version of SeeAsk, or an edited one)."""
-        dialogue = cls(scene, config, scorer)
+        """The agent rebuilt from the users' words of ``turns`` (``words``: those taught before them);
+        SeeAskError if it no longer does what the record says it did (a record from another version of
+        SeeAsk, or an edited one)."""
+        dialogue = cls(scene, config, scorer, words)
         for n, turn in enumerate(turns):
             action = dialogue.say(turn.kind, turn.user)
             if action.to_dict() != turn.action:
@@ -113,12 +130,12 @@ class Dialogue:
                 )
         return dialogue
 
-    def say(self, kind: Literal["instruct", "answer"], text: str) -> Action:
-        """Give the agent an instruction or an answer and record the turn."""
-        if kind == "instruct":
-            action, parsed = self.agent.instruct(text), None
-        else:
-            action = self.agent.answer(text)
+    def say(self, kind: Literal["instruct", "answer", "correct"], text: str) -> Action:
+        """Give the agent an instruction or an answer and record the turn; a turn that rejected the grasp
+        before it is recorded as "correct" (and a "correct" turn is replayed as the instruction it was)."""
+        action = self.agent.instruct(text) if kind in ("instruct", "correct") else self.agent.answer(text)
+        parsed = None
+        if self.agent.last_move == "answer":
             answer = self.agent.last_answer
             parsed = ParsedAnswer(
                 response=answer.response,
@@ -129,13 +146,14 @@ class Dialogue:
         self.last_action = action
         self.turns.append(
             TurnRecord(
-                kind=kind,
+                kind=self.agent.last_move,
                 user=text,
                 parsed=parsed,
                 robot=action.text,
                 action=action.to_dict(),
                 belief=self.agent.belief,
                 questions_asked=self.agent.questions_asked,
+                words=self.agent.words,
             )
         )
         return action
@@ -148,8 +166,10 @@ def dialogues(
     config: dict[str, Any],
     turns: list[TurnRecord],
     target: str | None = None,
+    words: dict[str, list[str]] | None = None,
 ) -> list[DialogueRecord]:
-    """A session's turns split into dialogues, one per instruction (a new instruction starts anew)."""
+    """A session's turns split into dialogues, one per instruction (a new instruction starts anew; a
+    correction goes on with its dialogue). ``words``: those the session began with."""
     starts = [n for n, t in enumerate(turns) if t.kind == "instruct"]
     out = []
     for k, start in enumerate(starts):
@@ -162,6 +182,7 @@ def dialogues(
                 source=source,
                 scene=scene,
                 config=config,
+                words=turns[start - 1].words if start > 0 else dict(words or {}),
                 turns=part,
                 outcome=Outcome(
                     finished=grasped is not None,
@@ -223,7 +244,7 @@ def first_divergence(record: DialogueRecord, config: AgentConfig) -> Divergence 
     comparison stops there.
     """
     scene = Scene.from_dict(record.scene, source=f"dialogue {record.id}")
-    dialogue = Dialogue(scene, config)
+    dialogue = Dialogue(scene, config, words=record.words)
     for n, turn in enumerate(record.turns):
         try:
             action = dialogue.say(turn.kind, turn.user).to_dict()
