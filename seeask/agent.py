@@ -317,7 +317,7 @@ class Agent:
         """ "that's a stapler", "the pencil is the long black one": a word taught (``Nouns.teach``)."""
         c = self.config
         antecedent = self._antecedent(question)
-        reading = self.nouns.teach(named, question, self._belief, antecedent, c.user_error, c.sure_belief)
+        reading = self.nouns.teach(named, question, self._belief, antecedent, c.user_error)
         if reading.response == "yes" and question.target is not None:
             self._confirmed = question.target
         self.last_answer = Answer(text, reading.response, named.description)

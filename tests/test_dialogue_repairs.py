@@ -5,11 +5,13 @@ robot says, where it points, the colours of the objects), never from ids or beli
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 
 import pytest
 from fastapi.testclient import TestClient
+from live_server import live_server
 
 import seeask
 from seeask.app.server import create_app
@@ -207,3 +209,34 @@ def test_a_correction_on_the_terminal():
     assert "grasped cup-red" in proc.stdout and "Robot: Sorry." in proc.stdout
     assert "grasped cup-green" in proc.stdout
     assert "needs an object" not in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium is not installed")
+def test_a_correction_on_the_page_in_headless_chromium():
+    from playwright.sync_api import sync_playwright
+
+    with live_server() as url, sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox", "--disable-gpu"]
+        )
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(f"{url}/?scene=three_cups")
+        page.wait_for_selector(".bar")
+        page.wait_for_function(
+            "document.querySelectorAll('#log .robot').length >= 1"
+        )  # "What can I give you?"
+        page.fill("#text", "give me the red cup")
+        page.click("#send")
+        assert page.wait_for_selector("#grasped", timeout=180_000).get_attribute("data-object") == "cup-red"
+        robot = page.eval_on_selector_all("#log .robot", "els => els.length")
+        page.fill("#text", "no wait, the other one")
+        page.click("#send")
+        page.wait_for_function(f"document.querySelectorAll('#log .robot').length > {robot}", timeout=120_000)
+        said = page.eval_on_selector_all("#log .robot", "els => els.map(e => e.textContent)")
+        assert page.query_selector("#log .err") is None
+        assert said[-1].startswith("Robot: Sorry.")
+        assert (
+            page.query_selector(".bar.grasped") is None
+            or page.get_attribute(".bar.grasped", "data-object") != "cup-red"
+        )
+        browser.close()

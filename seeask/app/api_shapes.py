@@ -92,12 +92,18 @@ class SessionOut(BaseModel):
     belief: dict[str, float]
     action: ActionOut | None
     history: list[dict[str, str]]
+    words: dict[str, list[str]] = Field(
+        default_factory=dict, description="words taught so far: {word: ids of the objects it names}"
+    )
 
 
 class StepOut(BaseModel):
     action: ActionOut
     belief: dict[str, float]
     finished: bool
+    words: dict[str, list[str]] = Field(
+        default_factory=dict, description="words taught so far: {word: ids of the objects it names}"
+    )
 
 
 class TranscriptOut(BaseModel):
@@ -105,6 +111,7 @@ class TranscriptOut(BaseModel):
     source: str
     scene: dict[str, Any]
     config: dict[str, Any]
+    words: dict[str, list[str]]  # words taught before the session began (kept from earlier sessions)
     turns: list[dict[str, Any]]
     dialogues: list[dict[str, Any]]  # the turns split per instruction, in the JSONL schema
     executions: list[dict[str, Any]]  # each grasp executed or reported, with the turn count it followed
@@ -114,12 +121,29 @@ class ExamplesOut(BaseModel):
     examples: list[str]
 
 
+class KeptWordOut(BaseModel):
+    word: str
+    label: str  # what the detector called the object the word was taught for
+    color: str | None  # and the colour read of it
+    learned: float  # when it was first kept (Unix time)
+
+
+class WordsOut(BaseModel):
+    words: list[KeptWordOut]
+
+
+class ForgotOut(BaseModel):
+    word: str
+    forgot: int  # how many kept entries were dropped
+
+
 def action_out(action: Action) -> ActionOut:
     return ActionOut(**action.to_dict())
 
 
 def step_out(step: Step) -> StepOut:
-    return StepOut(action=action_out(step.action), belief=step.belief, finished=step.finished)
+    words = step.words or {}
+    return StepOut(action=action_out(step.action), belief=step.belief, finished=step.finished, words=words)
 
 
 def objects_out(scene: Scene) -> list[ObjectOut]:
@@ -172,4 +196,5 @@ def session_out(session: Session) -> SessionOut:
         belief=session.agent.belief,
         action=action_out(session.last_action) if session.last_action else None,
         history=[{"speaker": t.speaker, "text": t.text} for t in session.agent.history],
+        words=session.agent.words,
     )

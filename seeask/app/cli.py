@@ -31,6 +31,7 @@ for command in (scenes.ground, scenes.perceive, chat.chat, serving.demo, serving
 app.add_typer(bench.bench_app, name="bench")
 app.add_typer(sim.sim_app, name="sim")
 app.add_typer(serving.sessions_app, name="sessions")
+app.add_typer(serving.words_app, name="words")
 
 
 def _print_version(value: bool) -> None:

@@ -10,6 +10,8 @@
     POST /api/sessions/{id}/execute    {} | {"target": ...} | {"report": {...}} -> the GraspResult, frame URLs
     GET  /api/sessions/{id}/frames/{k} frame k of the simulated arm's grasp (PNG)
     DELETE /api/sessions/{id}
+    GET  /api/words                    the kept words (`seeask demo --remember-words`)
+    DELETE /api/words/{word}           forget a kept word
 
 Actions have the shape of the Python ``Action`` (kind, text, question, target, args); objects come both
 as SeeAsk boxes and as ROS 2 ``vision_msgs/Detection2D`` (centre and size in pixels). Limits: a request
@@ -44,10 +46,12 @@ from seeask.app.api_errors import errors
 from seeask.app.api_shapes import (
     CreateSession,
     ExamplesOut,
+    ForgotOut,
     SessionOut,
     StepOut,
     TextIn,
     TranscriptOut,
+    WordsOut,
     objects_out,
     session_out,
     step_out,
@@ -262,6 +266,7 @@ def create_app(
             source=data.source,
             scene=data.scene,
             config=data.config,
+            words=data.words,
             turns=[t.model_dump(mode="json") for t in data.turns],
             dialogues=[d.model_dump(mode="json", by_alias=True) for d in data.dialogues()],
             executions=data.executions,
@@ -287,6 +292,25 @@ def create_app(
         store = app.state.store
         step = await dialogue_pool.run(store.step, session_id, "answer", body.text, idempotency_key)
         return step_out(step)
+
+    no_words = "this server keeps no words: start it with `seeask demo --remember-words`"
+
+    @app.get("/api/words", response_model=WordsOut, responses=errors(404))
+    def kept_words() -> WordsOut:
+        words = app.state.store.word_store
+        if words is None:
+            return _error(404, no_words)
+        return WordsOut(words=[e.to_dict() for e in words.entries()])
+
+    @app.delete("/api/words/{word}", response_model=ForgotOut, responses=errors(404))
+    def forget_word(word: str) -> ForgotOut:
+        words = app.state.store.word_store
+        if words is None:
+            return _error(404, no_words)
+        try:
+            return ForgotOut(word=word, forgot=words.forget(word.strip().lower()))
+        except SeeAskError as exc:  # no such kept word
+            return _error(404, str(exc))
 
     add_grasp_routes(app)
     return app

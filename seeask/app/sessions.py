@@ -12,6 +12,10 @@ session's version: two answers sent at once to one session, through one worker o
 one after the other, the loser of the race rebuilding from the winner's state and trying again. A turn
 sent with an idempotency key is applied once; a retry with the same key gets the first reply back.
 Ids are 192-bit random tokens from ``secrets``; an id is the only way to reach a session.
+
+Words taught in a session are in its transcript (each turn's ``words``), so a replay keeps them. A store
+given a ``WordStore`` (``--remember-words``) also starts every session with the kept words that name its
+objects, stored with the session as the words it began with, and keeps each word a stored turn teaches.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from pydantic import BaseModel, ConfigDict
 from seeask.action import Action
 from seeask.agent import Agent
 from seeask.app.session_errors import IdempotencyConflict, SessionBusy, SessionNotFound, TooManySessions
+from seeask.app.word_store import WordStore
 from seeask.config import AgentConfig
 from seeask.dialogue_log import Dialogue, DialogueRecord, TurnRecord, dialogues
 from seeask.errors import SeeAskError
@@ -60,12 +65,13 @@ class SessionData(BaseModel):
     scene: dict[str, Any]
     config: dict[str, Any]
     has_image: bool = False
+    words: dict[str, list[str]] = {}  # words taught before the session began (a kept lexicon's)
     turns: list[TurnRecord] = []
     keys: dict[str, KeyUse] = {}
     executions: list[dict[str, Any]] = []  # grasps executed or reported, with the turn count then
 
     def dialogues(self) -> list[DialogueRecord]:
-        return dialogues(self.id, self.source, self.scene, self.config, self.turns)
+        return dialogues(self.id, self.source, self.scene, self.config, self.turns, words=self.words)
 
 
 class SessionBackend(Protocol):
@@ -160,6 +166,7 @@ class Step:
     belief: dict[str, float]
     finished: bool
     repeated: bool = False
+    words: dict[str, list[str]] | None = None  # the words taught so far, {word: object ids}
 
 
 class SessionStore:
@@ -170,8 +177,10 @@ class SessionStore:
         backend: SessionBackend | None = None,
         ttl_s: float = DEFAULT_TTL_S,
         max_sessions: int = DEFAULT_MAX_SESSIONS,
+        word_store: WordStore | None = None,
     ):
         self.backend = backend if backend is not None else MemoryBackend()
+        self.word_store = word_store  # None: taught words stay in their session
         self.ttl_s = ttl_s
         self.max_sessions = max_sessions
         self._agents: OrderedDict[str, tuple[int, Dialogue]] = OrderedDict()  # sid -> (version, dialogue)
@@ -196,11 +205,12 @@ class SessionStore:
             scene=scene.to_dict(),
             config=config.model_dump(mode="json"),
             has_image=image_png is not None,
+            words=self.word_store.words_for(scene) if self.word_store is not None else {},
         )
         self.backend.insert(
             data.id, data.model_dump_json(), image_png, time.time(), self.ttl_s, self.max_sessions
         )
-        dialogue = Dialogue(scene, config, scorer)
+        dialogue = Dialogue(scene, config, scorer, data.words)
         self._keep(data.id, 1, dialogue)
         return self._session(data, 1, dialogue)
 
@@ -220,12 +230,20 @@ class SessionStore:
             if key is not None and key in data.keys:
                 return self._stored_reply(data, key, kind, text), None
             dialogue = self._dialogue(data, version, take=True)  # kept again only once stored
+            before = data.turns[-1].words if data.turns else data.words
             action = dialogue.say(kind, text)  # a SeeAskError leaves nothing stored
             data.turns.append(dialogue.turns[-1])
             if key is not None:
                 data.keys[key] = KeyUse(kind=kind, text=text, turn=len(data.turns) - 1)
-            step = Step(action, dialogue.agent.belief, dialogue.agent.finished)
-            return step, lambda stored: self._keep(session_id, stored, dialogue)
+            step = Step(action, dialogue.agent.belief, dialogue.agent.finished, words=dialogue.agent.words)
+            taught = _taught(before, dialogue.turns[-1].words)
+
+            def once_stored(stored: int) -> None:
+                self._keep(session_id, stored, dialogue)
+                if taught and self.word_store is not None:
+                    self.word_store.keep(dialogue.agent.scene, taught)
+
+            return step, once_stored
 
         return self._update(session_id, apply, "send the turn again")
 
@@ -307,7 +325,8 @@ class SessionStore:
         scene = Scene.from_dict(data.scene, source=f"session {data.id}")
         image = self.backend.image(data.id) if data.has_image else None
         scorer = self.scorer_for(scene, image) if image is not None else None
-        dialogue = Dialogue.replay(scene, AgentConfig.model_validate(data.config), data.turns, scorer)
+        config = AgentConfig.model_validate(data.config)
+        dialogue = Dialogue.replay(scene, config, data.turns, scorer, data.words)
         self.replays += 1
         if not take:
             self._keep(data.id, version, dialogue)
@@ -343,7 +362,13 @@ class SessionStore:
             )
         turn = data.turns[use.turn]
         action = Action(**turn.action)
-        return Step(action, turn.belief, action.kind == "grasp", repeated=True)
+        return Step(action, turn.belief, action.kind == "grasp", repeated=True, words=turn.words)
+
+
+def _taught(before: dict[str, list[str]], after: dict[str, list[str]]) -> dict[str, list[str]]:
+    """The objects each word names after a turn and did not before it."""
+    out = {w: sorted(set(ids) - set(before.get(w, []))) for w, ids in after.items()}
+    return {w: ids for w, ids in out.items() if ids}
 
 
 def open_store(
@@ -351,9 +376,10 @@ def open_store(
     data_dir: Path | None = None,
     ttl_s: float = DEFAULT_TTL_S,
     max_sessions: int = DEFAULT_MAX_SESSIONS,
+    remember_words: bool = False,
 ) -> SessionStore:
     """The store named on the command line: ``sqlite`` (one file under ``data_dir``), ``memory``, or a
-    ``redis://`` URL."""
+    ``redis://`` URL; ``remember_words`` keeps taught words in ``data_dir`` (``seeask.app.word_store``)."""
     if store == "memory":
         backend: SessionBackend = MemoryBackend()
     elif store == "sqlite":
@@ -366,4 +392,11 @@ def open_store(
         backend = RedisBackend(store)
     else:
         raise SeeAskError(f"unknown session store {store!r}: use sqlite, memory or a redis:// URL")
-    return SessionStore(backend, ttl_s, max_sessions)
+    return SessionStore(backend, ttl_s, max_sessions, kept_words(data_dir) if remember_words else None)
+
+
+def kept_words(data_dir: Path | None) -> WordStore:
+    """The kept lexicon of ``data_dir`` (default: the per-user data folder)."""
+    from seeask.app.session_sqlite import default_data_dir
+
+    return WordStore(data_dir if data_dir is not None else default_data_dir())

@@ -24,6 +24,7 @@ from seeask.errors import SeeAskError
 HEALTHCHECK_S = 120
 STORE_ENV = "SEEASK_STORE"
 DATA_DIR_ENV = "SEEASK_DATA_DIR"
+WORDS_ENV = "SEEASK_REMEMBER_WORDS"  # "1": keep taught words in the data folder (--remember-words)
 SUPERVISOR_ENV = "SEEASK_SUPERVISOR_PID"
 WORKER_HEADER = "X-SeeAsk-Worker"
 PR_SET_PDEATHSIG = 1  # linux/prctl.h
@@ -33,7 +34,8 @@ def app_from_environment() -> FastAPI:
     if os.environ.get(SUPERVISOR_ENV):
         _die_with_supervisor(int(os.environ[SUPERVISOR_ENV]))
     data_dir = os.environ.get(DATA_DIR_ENV)
-    app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), Path(data_dir) if data_dir else None))
+    folder, remember = Path(data_dir) if data_dir else None, os.environ.get(WORDS_ENV) == "1"
+    app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), folder, remember_words=remember))
     pid = str(os.getpid())
 
     @app.middleware("http")
@@ -55,16 +57,20 @@ def _die_with_supervisor(supervisor_pid: int) -> None:
         os.kill(os.getpid(), signal.SIGTERM)
 
 
-def serve(host: str, port: int, workers: int, store: str, data_dir: Path | None) -> None:
-    """Run the app on ``workers`` processes sharing ``store`` (checked here first, for a clear error)."""
+def serve(
+    host: str, port: int, workers: int, store: str, data_dir: Path | None, remember_words: bool = False
+) -> None:
+    """Run the app on ``workers`` processes sharing ``store`` (checked here first, for a clear error);
+    ``remember_words`` keeps taught words in ``data_dir`` for later sessions."""
     import uvicorn
 
     if workers < 1:
         raise SeeAskError(f"--workers must be at least 1, got {workers}")
     if workers > 1 and store == "memory":
         raise SeeAskError("several workers cannot share the memory store: use --store sqlite or redis://...")
-    open_store(store, data_dir)
+    open_store(store, data_dir, remember_words=remember_words)
     os.environ[STORE_ENV] = store
+    os.environ[WORDS_ENV] = "1" if remember_words else "0"
     if workers > 1:
         os.environ[SUPERVISOR_ENV] = str(os.getpid())
     if data_dir is not None:

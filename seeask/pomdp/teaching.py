@@ -28,8 +28,7 @@ from seeask.language.replies import Naming, word_forms
 from seeask.perception.unnamed import UNKNOWN
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.questions import YES_NO, Question
-
-SINGLED_OUT = 0.8  # share of a description's grounding on one object for a word to be bound to it
+from seeask.pomdp.referring import UNIQUE_LANDMARK
 
 
 @dataclass
@@ -134,7 +133,6 @@ class Nouns:
         belief: np.ndarray,
         antecedent: int | None,
         user_error: float,
-        sure: float,
     ) -> Reading:
         """Bind a naming's word, and read it as evidence: the target's own word says yes to the object it
         names (a description is evidence as an answer's is); another word for the object asked about
@@ -151,13 +149,13 @@ class Nouns:
                 fit = self.grounder.likelihood(described, antecedent, context=belief)
             except NothingMatchesError as exc:
                 raise AnswerError(f"could not tell which object {named.description!r} is ({exc})") from None
-            if own:
+            if own:  # the target's word: among what the target may be, the object the words pick out
                 out.likelihoods.append(description_likelihood(fit, user_error))
-                picked, needed = update(belief, *out.likelihoods), sure
-            else:
-                picked, needed = self.grounder.posterior(described, antecedent, context=belief), SINGLED_OUT
+                picked = update(belief, fit)
+            else:  # another object's word: the object the words pick out on the table
+                picked = self.grounder.posterior(described, antecedent, context=belief)
             target = int(np.argmax(picked))
-            if picked[target] >= needed:
+            if picked[target] >= UNIQUE_LANDMARK:  # the words single it out, as a landmark's name must
                 self.bind(word, target)
         else:
             if antecedent is None:

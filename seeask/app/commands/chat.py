@@ -20,6 +20,7 @@ from seeask.app.commands.scenes import (
     load_scene,
     perceive_photo,
 )
+from seeask.app.commands.serving import DataDirOpt, RememberWordsOpt
 from seeask.errors import SeeAskError
 
 
@@ -40,6 +41,8 @@ def chat(
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
     threshold: ThresholdOpt = None,
+    data_dir: DataDirOpt = None,
+    remember_words: RememberWordsOpt = False,
 ) -> None:
     """A dialogue on the terminal: type the instruction, then answer the robot until it grasps."""
     from seeask.config import AgentConfig
@@ -53,7 +56,12 @@ def chat(
         from seeask.perception.images import load_image
 
         load_image(image)  # an unreadable photo is an error now, not after the instruction is typed
-    session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold))
+    words = None
+    if remember_words:
+        from seeask.app.sessions import kept_words
+
+        words = kept_words(data_dir)
+    session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold), words)
     if scene is not None:
         session.start(load_scene(scene))
     console.print("[dim]Type help for what you can say; quit or Ctrl-D to leave.[/]")
@@ -70,7 +78,8 @@ def chat(
 CHAT_HELP = """\
 Tell the robot what you want, as you would a person: "give me the cup", "the red mug on the left".
 Then answer its questions in your own words: "yes", "no, the blue one", "the one behind the bowl",
-"I'm not sure". "what?" makes it repeat the question.
+"I'm not sure". "what?" makes it repeat the question. After a grasp, "no wait, the other one" or "not
+that one" goes on. Teach it a word it does not know: "that's a stapler", "the pencil is the black one".
 Commands: help (this text), new or restart (a new instruction on the same scene), quit or exit (leave;
 Ctrl-D and Ctrl-C too)."""
 
@@ -86,11 +95,12 @@ class Restart(Exception):
 class _ChatSession:
     """One terminal conversation: instructions and answers until the user leaves; the scene stays."""
 
-    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple):
+    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple, words=None):
         self.config = config
         self.show_belief = show_belief
         self.image = image
         self.perception_options = perception_options
+        self.word_store = words  # the kept words (--remember-words), or None
         self.scene = self.agent = None
 
     def start(self, scene, scorer=None) -> None:
@@ -98,8 +108,17 @@ class _ChatSession:
         from seeask.app.show import scene_summary
 
         self.scene = scene
-        self.agent = Agent(scene, self.config, scorer=scorer)
+        kept = self.word_store.words_for(scene) if self.word_store is not None else {}
+        self.agent = Agent(scene, self.config, scorer=scorer, words=kept)
         console.print(scene_summary(scene))
+        if kept:
+            console.print(f"[dim]Words I remember here: {escape(', '.join(kept))}[/]")
+
+    def said(self, action):
+        """The action, once any word it taught is kept (--remember-words)."""
+        if self.word_store is not None and self.agent.words:
+            self.word_store.keep(self.scene, self.agent.words)
+        return action
 
     def dialogue(self) -> None:
         """One instruction, the questions and answers, and the grasp."""
@@ -113,7 +132,7 @@ class _ChatSession:
                     perception = perceive_photo(self.image, text, *self.perception_options)
                     self.start(perception.scene, perception.scorer)
                 with console.status("Thinking (the first time loads the language models)..."):
-                    action = self.agent.instruct(text)
+                    action = self.said(self.agent.instruct(text))
             except SeeAskError as exc:
                 if self.agent is None:
                     raise
@@ -133,7 +152,7 @@ class _ChatSession:
                 reply = read_line("You: ")
                 try:
                     with console.status("Thinking..."):
-                        action = self.agent.answer(reply)
+                        action = self.said(self.agent.answer(reply))
                     break
                 except SeeAskError as exc:
                     err_console.print(str(exc), style="yellow", soft_wrap=True, markup=False)
