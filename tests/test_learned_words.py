@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import httpx
@@ -280,3 +282,25 @@ def test_the_page_learns_the_pencil_of_an_uploaded_photo_and_shows_the_word(monk
         assert page.get_attribute(".word", "data-word") == "pencil"
         assert page.get_attribute(".word", "data-objects") == grasped
         browser.close()
+
+
+def test_the_terminal_keeps_a_taught_word_for_the_next_chat_when_asked(desk, tmp_path):
+    scene = tmp_path / "desk.json"
+    desk.save(scene)
+
+    def chat(typed: str, *options: str) -> str:
+        args = [sys.executable, "-m", "seeask.app.cli", "chat", str(scene), *options]
+        proc = subprocess.run(args, input=typed, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+        return proc.stdout
+
+    kept = ("--data-dir", str(tmp_path), "--remember-words")
+    first = chat("give me the pencil\nyes\nquit\n", *kept)
+    assert (
+        "I don't know what a pencil looks like. Is it this one?" in first and "Grasping the pencil." in first
+    )
+    second = chat("give me the pencil\nquit\n", *kept)
+    assert "Words I remember here: pencil" in second
+    assert second.count("Robot:") == 1 and "Robot: Grasping the pencil." in second
+    forgetful = chat("give me the pencil\nquit\n")  # without --remember-words: a new session knows nothing
+    assert "I don't know what a pencil looks like." in forgetful

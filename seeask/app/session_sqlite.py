@@ -33,6 +33,18 @@ def default_data_dir() -> Path:
     return Path(user_data_dir("seeask", appauthor=False))
 
 
+def thread_connection(local: threading.local, path: Path) -> sqlite3.Connection:
+    """This thread's connection to ``path`` (sqlite3 connections are not shared between threads), in
+    autocommit mode with WAL journaling, opened on first use."""
+    db = getattr(local, "db", None)
+    if db is None:
+        db = sqlite3.connect(path, timeout=30, isolation_level=None)
+        db.execute("PRAGMA journal_mode=WAL")
+        db.execute("PRAGMA synchronous=NORMAL")  # WAL + NORMAL: a committed write survives a crash
+        local.db = db
+    return db
+
+
 class SqliteBackend:
     def __init__(self, data_dir: Path):
         self.path = Path(data_dir) / FILENAME
@@ -42,13 +54,7 @@ class SqliteBackend:
             db.executescript(SCHEMA)
 
     def _connection(self) -> sqlite3.Connection:
-        db = getattr(self._local, "db", None)
-        if db is None:
-            db = sqlite3.connect(self.path, timeout=30, isolation_level=None)
-            db.execute("PRAGMA journal_mode=WAL")
-            db.execute("PRAGMA synchronous=NORMAL")  # WAL + NORMAL: a committed turn survives a crash
-            self._local.db = db
-        return db
+        return thread_connection(self._local, self.path)
 
     def insert(self, sid: str, data: str, image: bytes | None, now: float, ttl_s: float, cap: int) -> None:
         db = self._connection()

@@ -19,6 +19,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from seeask.app.session_sqlite import thread_connection
 from seeask.errors import SeeAskError
 from seeask.perception.seen_as import SeenAs, seen_as, words_for
 from seeask.scene import Scene
@@ -64,12 +65,7 @@ class WordStore:
             db.executescript(SCHEMA)
 
     def _connection(self) -> sqlite3.Connection:
-        db = getattr(self._local, "db", None)
-        if db is None:
-            db = sqlite3.connect(self.path, timeout=30, isolation_level=None)
-            db.execute("PRAGMA journal_mode=WAL")
-            self._local.db = db
-        return db
+        return thread_connection(self._local, self.path)
 
     def entries(self) -> list[KeptWord]:
         rows = self._connection().execute(
