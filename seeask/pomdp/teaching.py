@@ -20,9 +20,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from seeask.errors import AnswerError, InstructionError
-from seeask.grounding import Grounder, NothingMatchesError
+from seeask.grounding import NOTHING_MATCHES, Grounder, NothingMatchesError
 from seeask.language.expression import Entity, drop_landmarks, parse_expression
-from seeask.language.kin import kin_labels, names_kind
+from seeask.language.kin import kin_labels
 from seeask.language.nouns import default_matcher
 from seeask.language.replies import Naming, word_forms
 from seeask.perception.unnamed import UNKNOWN
@@ -97,15 +97,15 @@ class Nouns:
         self.learning = self.noun if unknown else None
 
     def is_new_word(self, word: str) -> bool:
-        """True when a naming ("that's a stapler") teaches ``word``: the word of a target the robot does
-        not know, or a noun that names no label here ("that's a cup" on a table of cups only describes)."""
+        """True when a naming ("that's a stapler") teaches ``word``: the word being learned, one taught
+        before, or a noun that fits nothing here ("that's a mug" on a table of cups only describes)."""
         forms = word_forms(word)
         if not forms:
             return False
-        if self.learning is not None and self.learning in forms:
+        if self.learning in forms or any(f in self.grounder.taught for f in forms):
             return True
-        matcher = default_matcher()
-        return matcher.wordnet.knows(forms[0]) and not names_kind(forms[0], self.labels, matcher)
+        fits = self.grounder.scorer.match([forms[0]])[0]
+        return default_matcher().wordnet.knows(forms[0]) and float(fits.max()) < NOTHING_MATCHES
 
     def bind(self, word: str, target: int) -> None:
         """Teach ``word`` as a name of object ``target`` for the rest of the session."""
