@@ -3,8 +3,9 @@ rendered from templates (docs/templates/) and the JSON the benchmarks wrote.
 
 A template is Markdown with placeholders:
 
-* ``{{ SOURCE:PATH | FORMAT }}``: a value of a JSON source. PATH is dot-separated keys; a list is
-  narrowed by ``[key=value]`` filters until one element is left (``methods[method=SeeAsk].success.mean``).
+* ``{{ SOURCE:PATH | FORMAT }}``: a value of a JSON source. PATH is dot-separated keys or list
+  positions; a list is narrowed by ``[key=value]`` filters until one element is left
+  (``methods[method=SeeAsk].success.mean``).
 * ``{{ SOURCE:PATH - SOURCE:PATH | FORMAT }}``: the difference of two values (or ``+``, their sum).
 * ``{{ table:SOURCE }}``, ``{{ paired:SOURCE }}``, ``{{ ambiguity:SOURCE }}``: a benchmark summary's
   tables, as its summary.md has them.
@@ -100,6 +101,9 @@ def lookup(data, path: str, where: str):
         while isinstance(value, dict) and segment.split("[")[0] not in value and segments:
             segment += "." + segments.pop(0)  # a key with a dot in it, such as a rate "0.05"
         key, *filters = re.findall(r"[^\[\]]+", segment)
+        if isinstance(value, list) and key.isdigit() and int(key) < len(value):
+            value = value[int(key)]  # a list's element by position
+            continue
         if not isinstance(value, dict) or key not in value:
             raise TemplateError(f"{where}: no {key!r} in {path!r}")
         value = value[key]

@@ -119,9 +119,7 @@ class SeeAskEnv(gym.Env):
         self.instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
         self.user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=self.user_error)
         self.seen = perception_of(spec, self.noise, self.method.closed_vocabulary)
-        self.agent = Agent(
-            self.seen.scene, self.method.config.model_copy(update={"max_questions": self.max_questions})
-        )
+        self.agent = Agent(self.seen.scene, self.method.agent_config(self.max_questions))
         self.answer_text = ""
         slots = ((_slot(q), i) for i, q in enumerate(self.agent.questions))
         self._slots = {slot: i for slot, i in slots if slot is not None}

@@ -150,7 +150,7 @@ def run_episode(
     seen = perception_of(spec, noise, method.closed_vocabulary)
     scene = seen.scene
     target = seen.index_of(spec.target)
-    config = method.config.model_copy(update={"max_questions": max_questions})
+    config = method.agent_config(max_questions)
     dialogue = Dialogue(scene, config)
     agent = dialogue.agent
     category = world.objects[world.index(spec.target)].category.name

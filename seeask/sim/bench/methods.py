@@ -40,6 +40,14 @@ class Method:
     closed_vocabulary: bool = False
     ablation: bool = False
 
+    def agent_config(self, max_questions: int) -> AgentConfig:
+        """The agent's settings for one episode. KnowNo's threshold is read from its calibration here,
+        not at import, so that ``seeask bench knowno`` can calibrate it before there is one."""
+        update: dict = {"max_questions": max_questions}
+        if self.config.policy == "conformal":
+            update["conformal_threshold"] = threshold()
+        return self.config.model_copy(update=update)
+
 
 METHODS: tuple[Method, ...] = (
     Method("ReCLIP", AgentConfig(interaction=False, grounding_location=False)),
@@ -57,7 +65,7 @@ METHODS: tuple[Method, ...] = (
     Method("Open Attr-POMDP", AgentConfig(question_types=ATTRIBUTES, relations=False, pointing=False)),
     Method(
         KNOWNO,
-        AgentConfig(policy="conformal", conformal_threshold=threshold(), question_types=CONFIRM_ONLY),
+        AgentConfig(policy="conformal", question_types=CONFIRM_ONLY),
     ),
     Method("SeeAsk", AgentConfig()),
     Method("SeeAsk w/o interaction", AgentConfig(interaction=False), ablation=True),
