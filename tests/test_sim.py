@@ -250,7 +250,7 @@ def test_users_give_both_instruction_kinds_and_vary_their_answers():
             texts.add(
                 user.reply(
                     Action("point", "Is it this one?", target=pointed, args={"options": ["yes", "no"]}),
-                    Gesture(world.box(world.index(pointed))),
+                    Gesture(world.objects[world.index(pointed)].position),
                 )
             )
     assert len(PROFILES) >= 10 and len(texts) >= 4

@@ -311,20 +311,24 @@ def test_a_notice_before_the_question_never_changes_the_answer():
     assert compared > 500
 
 
-def _empty_box(world: World) -> tuple[float, float, float, float]:
-    """A 20-pixel box on the image that overlaps no object's box (a false detection's)."""
-    boxes = [world.box(i) for i in range(len(world.objects))]
-    for x in range(0, 620, 10):
-        for y in range(0, 460, 10):
-            box = (x, y, x + 20.0, y + 20.0)
-            if all(b[2] <= box[0] or box[2] <= b[0] or b[3] <= box[1] or box[3] <= b[1] for b in boxes):
-                return box
-    raise AssertionError("no free spot on the image")
+def _bare_table(world: World) -> Gesture:
+    """A gesture at a spot of the table 5 cm or more from every object's outline (a false detection's)."""
+    for x in np.arange(TABLE_X[0] + 0.02, TABLE_X[1], 0.01):
+        for y in np.arange(TABLE_Y[0] + 0.02, TABLE_Y[1], 0.01):
+            if all(
+                np.hypot(x - o.position[0], y - o.position[1]) > 0.05 + 0.5 * max(o.category.size[:2])
+                for o in world.objects
+            ):
+                return Gesture((float(x), float(y), 0.0))
+    raise AssertionError("no bare spot on the table")
 
 
-def _jittered(box, rng) -> tuple[float, float, float, float]:
-    w, h = box[2] - box[0], box[3] - box[1]
-    return tuple(float(v + rng.normal(0, 0.05 * s)) for v, s in zip(box, (w, h, w, h), strict=True))
+def _pointing_at(world: World, i: int, rng: np.random.Generator | None = None) -> Gesture:
+    """The robot pointing at object ``i``'s footprint centre, 1 cm off with ``rng`` (a detection's error)."""
+    x, y, z = world.objects[i].position
+    if rng is not None:
+        x, y = x + rng.normal(0, 0.01), y + rng.normal(0, 0.01)
+    return Gesture((float(x), float(y), float(z)))
 
 
 def test_pointing_is_understood_from_the_gesture_not_the_id():
@@ -334,12 +338,12 @@ def test_pointing_is_understood_from_the_gesture_not_the_id():
         t = world.index(target_id)
         other = next(i for i, o in enumerate(world.objects) if i != t)
         for profile in PEOPLE:
-            user = SimulatedUser(world, target_id, profile, seed=k, error_rate=0.0)
+            user = SimulatedUser(world, target_id, profile, seed=k, error_rate=0.0, gesture_error=0.0)
             # the Action's id says the opposite of the gesture each time: only the gesture may count
             point = Action("point", "Is it this one?", target=world.objects[other].id)
-            at_target = user.reply(point, Gesture(_jittered(world.box(t), rng)))
-            at_other = user.reply(replace(point, target=target_id), Gesture(_jittered(world.box(other), rng)))
-            at_nothing = user.reply(replace(point, target=target_id), Gesture(_empty_box(world)))
+            at_target = user.reply(point, _pointing_at(world, t, rng))
+            at_other = user.reply(replace(point, target=target_id), _pointing_at(world, other, rng))
+            at_nothing = user.reply(replace(point, target=target_id), _bare_table(world))
             assert classify(at_target) in ("yes", "other"), at_target
             assert classify(at_other) in ("no", "other") and classify(at_nothing) in ("no", "other")
             if not off_topic(at_target) and not off_topic(at_other):
@@ -420,7 +424,7 @@ def test_the_literal_profile_speaks_the_old_templates():
                     )
                 )
                 replies.add(
-                    user.reply(Action("point", "Is it this one?"), Gesture(world.box(world.index(o.id))))
+                    user.reply(Action("point", "Is it this one?"), _pointing_at(world, world.index(o.id)))
                 )
             replies.add(
                 user.reply(
@@ -599,7 +603,20 @@ def test_profiles_and_bad_arguments():
 # -- the users' own phrase reading, as a property ---------------------------------------------------------
 
 _NOUNS = sorted(c.name for c in CATALOGUE)
-_COLOURS = ["red", "orange", "yellow", "green", "blue", "purple", "pink", "brown", "black", "white", "grey"]
+_COLOURS = [
+    "red",
+    "orange",
+    "yellow",
+    "green",
+    "blue",
+    "purple",
+    "pink",
+    "brown",
+    "black",
+    "white",
+    "grey",
+    "gray",
+]
 _PLACE_WORDS = {
     "": set(),
     "on the left": {"left"},
@@ -636,7 +653,7 @@ def test_a_phrase_is_split_into_the_parts_it_was_made_of(noun, colour, place, re
     elif relation:
         text += f" {relation} {named(*landmarks[0])}"
     phrase = parse_phrase(text)
-    grey = {"grey": "gray"}
+    grey = {"gray": "grey"}  # the users spell it as the colour survey does
     assert (phrase.noun, phrase.color) == (noun, grey.get(colour, colour) or None), text
     assert set(phrase.places) == _PLACE_WORDS[place], text
     expected_relation = {"": None, "between": "between", **_RELATION_WORDS}[relation]
@@ -672,8 +689,8 @@ def _judged_reply(world: World, t: int, action: Action, reply: str) -> bool | No
     said = classify(reply)
     if kind == "is_color":
         return said == ("yes" if world.objects[t].color == action.args["color"] else "no")
-    if kind == "what_color":
-        return world.objects[t].color in reply.lower()
+    if kind == "what_color":  # a plain namer says the painted colour's own word (the survey spells it grey)
+        return world.objects[t].color.replace("gray", "grey") in reply.lower()
     if kind == "is_location":
         places = action.args["location"].split()
         if not set(places) <= set(_SIDES):
@@ -736,7 +753,7 @@ def _scrambled(action: Action, world: World) -> Action:
 
 
 def test_users_answer_every_agent_question_from_its_text_alone():
-    faithful = replace(BY_NAME["formal"], synonym_rate=0.0)
+    faithful = replace(BY_NAME["formal"], synonym_rate=0.0, color_names=0)
     judged: dict[str, list[bool]] = {}
     for world in worlds(16, start=300):
         agent = seeask.Agent(world.scene())
@@ -745,9 +762,9 @@ def test_users_answer_every_agent_question_from_its_text_alone():
         for target_id in world.ambiguous_ids[:2]:
             t = world.index(target_id)
             for k, action in enumerate(actions):
-                gesture = Gesture(world.box(world.index(action.target))) if action.kind == "point" else None
-                a = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0)
-                b = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0)
+                gesture = _pointing_at(world, world.index(action.target)) if action.kind == "point" else None
+                a = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0, gesture_error=0.0)
+                b = SimulatedUser(world, target_id, faithful, seed=k, error_rate=0.0, gesture_error=0.0)
                 reply = a.reply(action, gesture)
                 assert reply == b.reply(_scrambled(action, world), gesture), action.text
                 verdict = _judged_reply(world, t, action, reply)

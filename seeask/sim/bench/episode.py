@@ -17,11 +17,12 @@ import numpy as np
 
 from seeask.action import Action
 from seeask.dialogue_log import Dialogue, dialogues
-from seeask.errors import AnswerError, InstructionError
+from seeask.errors import AnswerError, InstructionError, SceneError
 from seeask.scene import Scene
 from seeask.sim.bench.methods import Method
 from seeask.sim.bench.simulated_perception import perceive
-from seeask.sim.users.simulated_user import Gesture, SimulatedUser
+from seeask.sim.users.simulated_user import SimulatedUser
+from seeask.sim.users.user_pointing import PUBLISHED_ERROR_DEG, Gesture
 from seeask.sim.users.user_profiles import PROFILES
 from seeask.sim.world.tabletop import World, generate_world
 
@@ -106,11 +107,16 @@ def perceived_scene(spec: EpisodeSpec, noise: str, closed_vocabulary: bool) -> S
 
 
 def gesture_of(action: Action, scene: Scene) -> Gesture | None:
-    """What the user sees when the robot points: the pointed detection's outline in the image (the user
-    matches it to the real table; a false detection points at nothing there). None for a spoken question."""
+    """What the user sees when the robot points: the gripper pointing from its pointing origin toward the
+    pointed detection's 3D position (the user reads the direction against the real table; a false
+    detection on the bare table points at nothing there). None for a spoken question."""
     if action.kind != "point" or action.target not in scene.ids:
         return None
-    return Gesture(tuple(scene.objects[scene.ids.index(action.target)].box))
+    position = scene.objects[scene.ids.index(action.target)].position
+    if position is None:
+        raise SceneError(f"{action.target} has no 3D position for the robot to point at")
+    x, y, z = (float(v) for v in position)
+    return Gesture((x, y, max(z, 0.0)))  # a height measured under the tabletop is pointed at on it
 
 
 def entropy_bits(p: np.ndarray) -> float:
@@ -133,12 +139,16 @@ def run_episode(
     user_error: float | None = None,
     max_questions: int = 5,
     log: bool = False,
+    gesture_error: float = PUBLISHED_ERROR_DEG,
 ) -> EpisodeResult:
-    """One method on one episode; with ``log`` the result carries the dialogue as a JSONL line."""
+    """One method on one episode; with ``log`` the result carries the dialogue as a JSONL line.
+    ``gesture_error`` is the user's error in reading the robot's pointing, in degrees (0: exact)."""
     world = world_of(spec)
     profile = PROFILE_BY_NAME[spec.profile]
     instruction = SimulatedUser(world, spec.target, profile, seed=spec.seed).instruction(spec.kind)
-    user = SimulatedUser(world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error)
+    user = SimulatedUser(
+        world, spec.target, profile, seed=spec.seed + 1, error_rate=user_error, gesture_error=gesture_error
+    )
     scene = perceived_scene(spec, noise, method.closed_vocabulary)
     target = scene.ids.index(spec.target) if spec.target in scene.ids else None
     config = method.config.model_copy(update={"max_questions": max_questions})

@@ -7,9 +7,10 @@ their own sense of place (``user_language``, ``user_geometry``): a landmark or a
 resolved against the true scene, so an ambiguous phrase gets "which one?" and a phrase that names
 nothing gets "I don't see that". They hear only the robot's words (``Action.text``): the kind of
 question, its colour, place, landmark and options are read from the sentence, never from the Action's
-fields. A pointing gesture is seen (``Gesture``: the outline the robot points at, matched to the real
-table), so a pointed object is known. They never read the agent's belief, its ids or its code; nothing
-here imports the agent's packages.
+fields. A pointing gesture is seen (``Gesture``: the direction the robot points in, read with a person's
+angular error against the real table, ``user_pointing``), never the detection's id. Colours are seen as
+the renderer paints them and named with the XKCD survey's words (``user_colors``). They never read the
+agent's belief, its ids or its code; nothing here imports the agent's packages.
 
 How a person talks is their profile (``user_profiles``), in words of their own (``user_phrases``); the
 descriptions that single an object out are ``user_descriptions``.
@@ -19,15 +20,16 @@ from __future__ import annotations
 
 import re
 import zlib
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from seeask.action import Action
+from seeask.sim.users.user_colors import BASIC_TERMS, basic_rgb
 from seeask.sim.users.user_descriptions import Describer
 from seeask.sim.users.user_geometry import DIRECTIONS
 from seeask.sim.users.user_language import Phrase, Reader, Reading, heard_question, parse_phrase
-from seeask.sim.users.user_lexicon import COLOR_WORDS, HYPERNYMS, SYNONYMS, typo
+from seeask.sim.users.user_lexicon import HYPERNYMS, SYNONYMS, typo
 from seeask.sim.users.user_phrases import (
     CANNOT_TELL,
     COLOR_ANSWERS,
@@ -38,6 +40,7 @@ from seeask.sim.users.user_phrases import (
     LITERAL_CELLS,
     LITERAL_INSTRUCTIONS,
     LITERAL_RELATION,
+    LITERAL_WHICH,
     NO,
     NOT_THERE,
     OFF_TOPIC,
@@ -47,20 +50,17 @@ from seeask.sim.users.user_phrases import (
     YES,
     pick,
 )
+from seeask.sim.users.user_pointing import (
+    PUBLISHED_ERROR_DEG,
+    Gesture,
+    PointingReading,
+    perceived_direction,
+    read_pointing,
+)
 from seeask.sim.users.user_profiles import UserProfile
 from seeask.sim.world.tabletop import World
 
 INSTRUCTION_KINDS = ("self", "relational", "category")
-KNOWN_COLORS = tuple(dict.fromkeys(COLOR_WORDS.values()))  # the colours a person tells apart by name
-MIN_POINTED_OVERLAP = 0.3  # a pointed box overlapping no true object this much points at nothing
-
-
-@dataclass(frozen=True)
-class Gesture:
-    """What a person sees of the robot pointing: the outline of the thing it points at (a pixel box in
-    the robot's camera image, where the pointed detection lies), never the detection's id."""
-
-    box: tuple[float, float, float, float]
 
 
 class SimulatedUser:
@@ -73,18 +73,22 @@ class SimulatedUser:
         profile: UserProfile,
         seed: int = 0,
         error_rate: float | None = None,
+        gesture_error: float = PUBLISHED_ERROR_DEG,
     ):
         ids = [o.id for o in world.objects]
         if target_id not in ids:
             raise ValueError(f"target {target_id!r} is not in world {world.seed} (objects: {ids})")
         if error_rate is not None and not 0.0 <= error_rate <= 1.0:
             raise ValueError(f"error_rate must lie in [0, 1], got {error_rate}")
+        if not 0.0 <= gesture_error <= 90.0:
+            raise ValueError(f"gesture_error must lie in [0, 90] degrees, got {gesture_error}")
         self.world = world
         self.target = ids.index(target_id)
         self.profile = profile if error_rate is None else replace(profile, error_rate=error_rate)
+        self.gesture_error = float(gesture_error)
         self.reader = Reader(world)
         self._category = world.objects[self.target].category.name
-        self._color = world.objects[self.target].color
+        self._color = self.reader.colors[self.target]  # the basic colour this person sees it in
         self._kin = [i for i, o in enumerate(world.objects) if o.category.name == self._category]
         self.rng = np.random.default_rng([world.seed, seed, self.target, zlib.crc32(profile.name.encode())])
         self.words = Describer(world, self.reader, self.profile, self.rng, self.target, self._kin)
@@ -109,7 +113,7 @@ class SimulatedUser:
     def _literal_phrase(self, kind: str) -> str:
         phrase = f"the {self._category}"
         if kind == "self":
-            same_color = sum(o.color == self._color for o in self.world.objects)
+            same_color = self.reader.colors.count(self._color)
             if same_color > 1 and self.rng.random() < 0.3:
                 phrase = f"the {self._color} one"
         elif kind == "relational":
@@ -141,9 +145,9 @@ class SimulatedUser:
         form = self.rng.choice(["name", "color", "place", "color one"], p=[0.3, 0.35, 0.2, 0.15])
         noun = self._noun()
         if form == "color":
-            return f"the {self.words.say_color(self._color)} {noun}"
+            return f"the {self.words.say_color(self.target)} {noun}"
         if form == "color one":
-            return f"the {self.words.say_color(self._color)} one"
+            return f"the {self.words.say_color(self.target)} one"
         if form == "place":
             place = self.words.group_place()
             if place is not None:
@@ -175,8 +179,11 @@ class SimulatedUser:
         if not p.literal and self.rng.random() < p.off_topic_rate:
             return pick(self.rng, OFF_TOPIC)
         if heard.kind == "this_one":  # the gesture is seen; at a false detection it points at nothing
-            pointed = self.seen_pointing_at(gesture)
-            return self._yes_no(pointed == self.target, about=pointed)
+            seen = self.seen_pointing_at(gesture)
+            doubt = self.target in seen.in_cone and len(seen.in_cone) > 1
+            if doubt and self.rng.random() < p.gesture_doubt:
+                return pick(self.rng, LITERAL_WHICH) if p.literal else self._which("one")
+            return self._yes_no(seen.nearest == self.target, about=seen.nearest)
         if heard.kind == "do_you_mean":
             return self._do_you_mean(heard.words)
         if heard.kind == "what_color":
@@ -191,12 +198,10 @@ class SimulatedUser:
             return self._where_relative(heard.words)
         return self._is_relative(parse_phrase(heard.words))
 
-    def seen_pointing_at(self, gesture: Gesture) -> int | None:
-        """The true object a pointing gesture singles out: the one whose outline the pointed box covers
-        best (at least MIN_POINTED_OVERLAP of the union), else None (the robot points at nothing)."""
-        overlap = np.array([_iou(gesture.box, self.world.box(i)) for i in range(len(self.world.objects))])
-        best = int(np.argmax(overlap))
-        return best if overlap[best] >= MIN_POINTED_OVERLAP else None
+    def seen_pointing_at(self, gesture: Gesture) -> PointingReading:
+        """What this person takes a gesture to point at, seen with their angular error (``user_pointing``)."""
+        direction = perceived_direction(gesture, self.gesture_error, self.rng)
+        return read_pointing(self.reader.layout, gesture, direction, self.gesture_error)
 
     def _do_you_mean(self, words: str) -> str:
         reading = self.reader.read(words)
@@ -215,8 +220,10 @@ class SimulatedUser:
             return pick(self.rng, UNSURE)
         if self._color in p.unnamed_colors:
             return pick(self.rng, CANNOT_TELL)
-        color = self._maybe_wrong(self._color, list(KNOWN_COLORS))
-        return pick(self.rng, COLOR_ANSWERS).format(c=self.words.say_color(color))
+        color = self._maybe_wrong(self._color, list(BASIC_TERMS))
+        wrong = color != self._color
+        said = self.words.name(basic_rgb(color)) if wrong else self.words.say_color(self.target)
+        return pick(self.rng, COLOR_ANSWERS).format(c=said)
 
     def _is_color(self, color: str) -> str:
         if {color, self._color} & set(self.profile.unnamed_colors):
@@ -344,7 +351,7 @@ class SimulatedUser:
 
     def _unresolved_landmark(self, reading: Reading, landmark: str) -> str:
         if self.profile.literal:
-            return pick(self.rng, ["I'm not sure", "I don't know which one you mean"])
+            return pick(self.rng, LITERAL_WHICH)
         if reading.named:
             return pick(self.rng, WHICH).format(n=parse_phrase(landmark).noun or "one")
         return pick(self.rng, NOT_THERE).format(p=landmark, n=_without_article(landmark))
@@ -359,16 +366,6 @@ class SimulatedUser:
         if wrong and self.rng.random() < self.profile.error_rate:
             return pick(self.rng, wrong)
         return truth
-
-
-def _iou(a: tuple[float, ...], b: tuple[float, ...]) -> float:
-    """Intersection over union of two pixel boxes (x0, y0, x1, y1)."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    if w <= 0 or h <= 0:
-        return 0.0
-    inter = w * h
-    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
 
 
 def _landmark_words(phrase: Phrase) -> str:

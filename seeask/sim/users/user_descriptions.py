@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from seeask.sim.users.user_colors import nearest_names, seen_basic
 from seeask.sim.users.user_geometry import DIRECTIONS
 from seeask.sim.users.user_language import Reader
-from seeask.sim.users.user_lexicon import SAYS_COLOR
 from seeask.sim.users.user_phrases import (
     GROUP_PLACES,
     LITERAL_CELLS,
@@ -40,12 +40,17 @@ class Describer:
         self.world, self.reader, self.profile, self.rng = world, reader, profile, rng
         self.target, self.kin = target, kin
 
-    def say_color(self, color: str) -> str:
-        """The colour's name, or now and then this person's own word for it ("violet" for purple)."""
-        p = self.profile
-        if not p.literal and color in SAYS_COLOR and self.rng.random() < p.synonym_rate:
-            return pick(self.rng, list(SAYS_COLOR[color]))
-        return color
+    def say_color(self, i: int) -> str:
+        """What this person calls the colour of object ``i`` as they see it (``name``)."""
+        return self.name(self.world.objects[i].rgb)
+
+    def name(self, rgb: tuple[int, int, int]) -> str:
+        """What this person calls a colour they see: one of the survey's ``color_names`` names nearest to
+        it ("scarlet", "battleship grey"), or with a profile of 0 its basic term ("red", "grey")."""
+        k = 0 if self.profile.literal else self.profile.color_names
+        if k == 0:
+            return seen_basic(tuple(rgb))
+        return pick(self.rng, list(nearest_names(tuple(rgb), k)))
 
     def describe(self, i: int, kinds: tuple[str, ...] | None = None) -> str | None:
         """Words that single object ``i`` out on the table (checked with the user's own reading), or None."""
@@ -61,12 +66,11 @@ class Describer:
 
     def _candidates(self, i: int, kind: str) -> list[tuple[str, str]]:
         """(words to check, words to say) for one way of describing object ``i``."""
-        obj = self.world.objects[i]
         if kind == "color":
-            if obj.color in self.profile.unnamed_colors:
+            seen = self.reader.colors[i]
+            if seen in self.profile.unnamed_colors:
                 return []
-            said = f"the {self.say_color(obj.color)} one"
-            return [(f"the {obj.color} one", said)]
+            return [(f"the {seen} one", f"the {self.say_color(i)} one")]
         if kind == "location":
             if self.profile.literal:
                 cell = self.table_cell(i)
@@ -150,8 +154,8 @@ class Describer:
 
     def _landmark_name(self, y: int) -> str | None:
         """ "the bowl" or "the red bowl": the shortest name that the user's own reading pins on ``y``."""
-        obj = self.world.objects[y]
-        for words in (f"the {obj.category.name}", f"the {obj.color} {obj.category.name}"):
+        name = self.world.objects[y].category.name
+        for words in (f"the {name}", f"the {self.reader.colors[y]} {name}"):
             if self.reader.read(words).unique == y:
                 return words
         return None

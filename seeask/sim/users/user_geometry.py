@@ -30,13 +30,15 @@ REST_TOLERANCE = 0.01  # metres: a base this close above a top still rests on it
 
 
 class Layout:
-    """The table as it really is: footprint centres and radii of every object of a world."""
+    """The table as it really is: every object's footprint (centre, radius, half sides, yaw), base and top."""
 
     def __init__(self, world: World):
         self.xy = np.array([o.position[:2] for o in world.objects], dtype=float)
         self.radius = np.array([0.5 * max(o.category.size[:2]) for o in world.objects])
-        base = np.array([o.position[2] for o in world.objects], dtype=float)
-        top = base + np.array([o.category.size[2] for o in world.objects])
+        self.half = np.array([o.category.size[:2] for o in world.objects], dtype=float) / 2  # footprints
+        self.yaw = np.array([o.yaw for o in world.objects], dtype=float)
+        self.base = base = np.array([o.position[2] for o in world.objects], dtype=float)
+        self.top = top = base + np.array([o.category.size[2] for o in world.objects])
         over = np.linalg.norm(self.xy[:, None] - self.xy[None], axis=-1) < 0.5 * np.array(
             [min(o.category.size[:2]) for o in world.objects]
         )

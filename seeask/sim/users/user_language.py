@@ -19,8 +19,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from seeask.sim.users.user_colors import heard_basic, seen_basic
 from seeask.sim.users.user_geometry import Layout
-from seeask.sim.users.user_lexicon import COLOR_WORDS, heard_categories, nouns
+from seeask.sim.users.user_lexicon import heard_categories, nouns
 from seeask.sim.world.tabletop import World
 
 COMPARABLE = 0.6  # a second object fitting at least this share of the best fit makes a phrase ambiguous
@@ -164,7 +165,7 @@ def heard_question(text: str) -> HeardQuestion:
         words = (match.groupdict().get("w") or "").strip(" ,")
         if kind != "is":
             return HeardQuestion(kind, words)
-        color = COLOR_WORDS.get(re.sub(r"[^a-z ]", "", words).strip())
+        color = heard_basic(re.sub(r"[^a-z ]", "", words))
         if color is not None:
             return HeardQuestion("is_color", words, color)
         return HeardQuestion("is_relative" if parse_phrase(words).relation else "is_location", words)
@@ -205,14 +206,14 @@ def parse_phrase(text: str) -> Phrase:
     noun = None
     if found:
         end, _, noun, start = max(found)
-        if noun in COLOR_WORDS and re.search(r"\bone\b", words):  # "the orange one": a colour
+        if heard_basic(noun) and re.search(r"\bone\b", words):  # "the orange one": a colour
             noun = None
         else:
             words = words[:start] + words[end:]
-    color = next((COLOR_WORDS[w] for w in words.split() if w in COLOR_WORDS), None)
+    color = next((c for w in words.split() if (c := heard_basic(w)) is not None), None)
     unknown = False
     if noun is None and not _ANY_NOUN.search(words):
-        content = [w for w in words.split() if w not in _FUNCTION_WORDS and w not in COLOR_WORDS]
+        content = [w for w in words.split() if w not in _FUNCTION_WORDS and heard_basic(w) is None]
         unknown = bool(content)
     return Phrase(noun, color, tuple(places), rank, relation, landmarks, unknown)
 
@@ -253,7 +254,7 @@ class Reader:
         self.world = world
         self.layout = Layout(world)
         self.categories = [o.category.name for o in world.objects]
-        self.colors = [o.color for o in world.objects]
+        self.colors = [seen_basic(o.rgb) for o in world.objects]  # the basic colour each is seen in
 
     def read(self, phrase: Phrase | str) -> Reading:
         if isinstance(phrase, str):

@@ -3,7 +3,7 @@
 Kept apart from the agent's vocabulary on purpose: a person does not share the robot's word lists. A word
 the robot says ("cup", "sports ball") is heard as a set of catalogue categories with how well the word
 suits each (a person accepts "cup" for a mug, reluctantly); a user names things by the catalogue name, a
-synonym ("soda" for a can), or a hypernym ("something to eat").
+synonym ("soda" for a can), or a hypernym ("something to eat"). Their colour words are ``user_colors``.
 """
 
 from __future__ import annotations
@@ -55,38 +55,6 @@ HEARD_AS: dict[str, dict[str, float]] = {
     "bowl": {"bowl": 1.0, "plate": 0.2},
     "plate": {"plate": 1.0, "bowl": 0.2},
     "fruit": {c: 0.8 for c in HYPERNYMS["some fruit"]},
-}
-
-COLOR_WORDS: dict[str, str] = {  # colour word heard -> the colour a person sees
-    **{
-        c: c
-        for c in (
-            "red",
-            "orange",
-            "yellow",
-            "green",
-            "blue",
-            "purple",
-            "pink",
-            "brown",
-            "black",
-            "white",
-            "gray",
-            "beige",
-            "silver",
-        )
-    },
-    "grey": "gray",
-    "violet": "purple",
-    "cream": "beige",
-    "tan": "beige",
-}
-# what a person calls a colour, plainly or loosely
-SAYS_COLOR: dict[str, tuple[str, ...]] = {
-    "gray": ("gray", "grey"),
-    "purple": ("purple", "violet"),
-    "beige": ("beige", "cream"),
-    "silver": ("silver", "grey"),
 }
 
 

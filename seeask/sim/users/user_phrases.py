@@ -22,6 +22,7 @@ UNSURE = ["I'm not sure", "hmm, I don't know", "not sure"]
 CANNOT_TELL = ["I don't know", "hard to say", "I can't tell"]
 NOT_THERE = ["I don't see that", "I don't see {p} on the table", "there's no {n} here"]
 WHICH = ["which one?", "which {n}?", "I'm not sure which one you mean", "there are several, which one?"]
+LITERAL_WHICH = ["I'm not sure", "I don't know which one you mean"]  # the old users' words for it
 OFF_TOPIC = ["sorry, what was the question?", "can you hurry up a bit?", "hold on, my phone is ringing"]
 COLOR_ANSWERS = ["{c}", "it's {c}", "the {c} one", "{c}, I think", "it is {c}"]
 SAID_DIRECTION = {

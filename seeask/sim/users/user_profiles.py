@@ -2,8 +2,10 @@
 
 Profiles set how people talk: terse or chatty, synonyms and typos, fillers ("uh, yes"), descriptions
 without a yes or no, "I don't know" on a boundary or for a colour they would not name, off-topic
-remarks, and wrong answers at a rate. The "literal" profile speaks with the old users' templates (and
-is truthful), so results with the old phrasing and the new can be compared.
+remarks, wrong answers at a rate, how finely they name colours (basic words, or the XKCD survey's names:
+"scarlet", "battleship grey"), and whether they say "which one?" to a gesture they cannot place. The
+"literal" profile speaks with the old users' templates (and is truthful), so results with the old
+phrasing and the new can be compared.
 """
 
 from __future__ import annotations
@@ -26,14 +28,25 @@ class UserProfile:
     bare_rate: float = 0.0  # a description instead of a "no" ("it's the red one")
     off_topic_rate: float = 0.0  # a remark that answers nothing
     frame: str = "table"  # "Is it on the left?": of the table, or among the things of its kind ("group")
-    unnamed_colors: tuple[str, ...] = ()  # colours they would not put a name to
+    unnamed_colors: tuple[str, ...] = ()  # basic colours they would not put a name to
+    color_names: int = 0  # 0: basic colour words; k: one of the k survey names nearest the seen colour
+    gesture_doubt: float = 0.6  # "which one?" when a gesture's error cone holds the target and another
     literal: bool = False  # the old users' templates, nothing else
 
 
 PROFILES: tuple[UserProfile, ...] = (
     UserProfile("terse", 0.0, "terse", synonym_rate=0.1),
-    UserProfile("casual", 0.3, "casual", synonym_rate=0.2, typo_rate=0.05, filler_rate=0.2, frame="group"),
-    UserProfile("formal", 0.3, "formal", synonym_rate=0.1),
+    UserProfile(
+        "casual",
+        0.3,
+        "casual",
+        synonym_rate=0.2,
+        typo_rate=0.05,
+        filler_rate=0.2,
+        frame="group",
+        color_names=3,
+    ),
+    UserProfile("formal", 0.3, "formal", synonym_rate=0.1, color_names=1),
     UserProfile(
         "chatty",
         0.8,
@@ -44,9 +57,25 @@ PROFILES: tuple[UserProfile, ...] = (
         bare_rate=0.2,
         off_topic_rate=0.03,
         frame="group",
+        color_names=5,
     ),
-    UserProfile("describer", 1.0, "formal", prefers=("relation", "location", "color"), bare_rate=0.4),
-    UserProfile("colour-minded", 0.5, "casual", prefers=("color", "relation", "location"), synonym_rate=0.2),
+    UserProfile(
+        "describer",
+        1.0,
+        "formal",
+        prefers=("relation", "location", "color"),
+        bare_rate=0.4,
+        color_names=1,
+        gesture_doubt=0.8,
+    ),
+    UserProfile(
+        "colour-minded",
+        0.5,
+        "casual",
+        prefers=("color", "relation", "location"),
+        synonym_rate=0.2,
+        color_names=5,
+    ),
     UserProfile("place-minded", 0.5, "terse", prefers=("location", "relation", "color")),
     UserProfile(
         "hesitant",
@@ -54,9 +83,10 @@ PROFILES: tuple[UserProfile, ...] = (
         "casual",
         unsure_rate=0.15,
         filler_rate=0.5,
-        unnamed_colors=("beige", "gray", "silver"),
+        unnamed_colors=("beige", "grey", "silver"),
+        gesture_doubt=0.9,
     ),
-    UserProfile("hurried", 0.1, "terse", error_rate=0.03, typo_rate=0.15, frame="group"),
+    UserProfile("hurried", 0.1, "terse", error_rate=0.03, typo_rate=0.15, frame="group", gesture_doubt=0.3),
     UserProfile(
         "careless",
         0.4,
@@ -67,6 +97,8 @@ PROFILES: tuple[UserProfile, ...] = (
         typo_rate=0.1,
         off_topic_rate=0.05,
         frame="group",
+        color_names=3,
+        gesture_doubt=0.3,
     ),
     UserProfile("literal", 0.3, "casual", literal=True),
 )

@@ -28,6 +28,7 @@ import numpy as np
 
 from seeask.scene import Scene
 from seeask.sim.world.catalogue import BY_NAME, CATALOGUE, HOLDS_ONLY, IN_FLOOR, SUPPORTS, Category
+from seeask.vocabulary import COLOR_RGB
 
 IMAGE_W, IMAGE_H = 640, 480
 TABLE_X = (-0.5, 0.5)
@@ -35,11 +36,18 @@ TABLE_Y = (0.2, 0.9)
 CAMERA_POSITION = np.array([0.0, 0.0, 0.95])  # above the robot's base, looking down and forward
 CAMERA_TARGET = np.array([0.0, 0.55, 0.0])
 FOCAL = 560.0
+# where the robot's gripper points from: held 40 cm above the middle of the table's near edge
+POINTING_ORIGIN = (0.0, TABLE_Y[0], 0.40)
 HUDDLE = 0.18  # half-width of the patch where a severe world's look-alikes stand together
 STACKED_SHARE = 0.3  # share of worlds where one object rests on or in another
 STACK_STREAM = 4243  # tags the random stream of the stacking choice apart from the world's own
 FITS_ON = 0.8  # an object rests on a holder whose smaller side is at least 1 / FITS_ON of its larger one
 STACK_OFFSET = 0.15  # share of the holder's smaller side by which a resting object may stand off-centre
+
+
+def paint(color: str) -> tuple[int, int, int]:
+    """The sRGB the renderer paints a catalogue colour with (the vocabulary's prototype)."""
+    return COLOR_RGB[color]
 
 
 @dataclass(frozen=True)
@@ -50,6 +58,11 @@ class TrueObject:
     position: tuple[float, float, float]  # centre of the footprint; z: height of its base (0 on the table)
     yaw: float
     rests_on: str | None = None  # id of the object it stands on or lies in (a tray, a plate, a bowl)
+
+    @property
+    def rgb(self) -> tuple[int, int, int]:
+        """The sRGB the renderer paints the object with: the colour a person sees."""
+        return paint(self.color)
 
     @property
     def description(self) -> str:
