@@ -412,3 +412,29 @@ def test_ids_and_words_with_brackets_are_printed_as_typed(tmp_path):
         timeout=300,
     )
     assert "(grasped cup[red])" in chat.stdout, chat.stdout
+
+
+def test_bench_gestures_plots_success_and_questions_against_the_gesture_error(monkeypatch, capsys, tmp_path):
+    args = ("bench", "gestures", "--episodes", "2", "--errors", "0,15", "--methods", "SeeAsk")
+    code, out, err = run_main(monkeypatch, capsys, *args, "--workers", "1", "--out", str(tmp_path))
+    assert code == 0, err
+    assert "2 gesture errors x 2 episodes x 1 methods" in out
+    report = json.loads((tmp_path / "gestures.json").read_text())
+    assert report["setting"] == "gesture_error" and set(report["rows"]["SeeAsk"]) == {"0.0", "15.0"}
+    assert (tmp_path / "gestures.png").stat().st_size > 10_000
+    assert "gesture 15 deg: success % / questions" in (tmp_path / "gestures.md").read_text()
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("bench", "--gesture-error", "-2"),
+        ("bench", "gestures", "--errors", "0,95"),
+        ("bench", "gestures", "--errors", "a"),
+    ],
+)
+def test_a_bad_gesture_error_is_one_error_line(monkeypatch, capsys, tmp_path, args):
+    code, _, err = run_main(monkeypatch, capsys, *args, "--out", str(tmp_path))
+    assert code == 2 and err.startswith("error: ") and len(err.strip().splitlines()) == 1, err
+    assert "--gesture-error" in err or "--errors" in err
+    assert not any(tmp_path.iterdir())

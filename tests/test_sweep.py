@@ -124,14 +124,29 @@ def test_cells_of_one_point_share_episodes_and_a_profile_pool_is_one_profile(tmp
     assert any(e["questions"] > 0 for e in seeask)
 
 
+def test_the_gesture_error_is_an_axis_whose_cells_differ_only_in_how_users_read_pointing(tmp_path):
+    grid = grid_from_dict(
+        {"episodes": 3, "grid": {"methods": ["SeeAsk"], "gesture_error": [0, 15], "seeds": [8]}}
+    )
+    run = run_sweep(grid, tmp_path, "processes", workers=1)
+    exact, loose = (r["episodes"] for r in run.records)
+    assert [r["cell"]["gesture_error"] for r in run.records] == [0.0, 15.0]
+    same = ("world_seed", "target", "instruction")
+    assert [tuple(e[k] for k in same) for e in exact] == [tuple(e[k] for k in same) for e in loose]
+    rows = cell_rows(run.records)
+    assert [r["gesture_error"] for r in rows] == [0.0, 15.0]
+    paths = write_report(run.records, grid.grid, tmp_path)
+    assert tmp_path / "sweep_gesture_error.png" in paths
+
+
 def test_a_failing_cell_is_reported_not_stored_and_retried(tmp_path, monkeypatch):
     grid = grid_from_dict({"episodes": 1, "grid": {"methods": ["ReCLIP", "SeeAsk"], "seeds": [5]}})
     real = sweep.run_episode
 
-    def broken_for_seeask(spec, method, *args):
+    def broken_for_seeask(spec, method, *args, **kwargs):
         if method.name == "SeeAsk":
             raise RuntimeError("the worker ran out of memory")
-        return real(spec, method, *args)
+        return real(spec, method, *args, **kwargs)
 
     monkeypatch.setattr(sweep, "run_episode", broken_for_seeask)
     run = run_sweep(grid, tmp_path, "processes", workers=1)
@@ -165,6 +180,7 @@ def test_a_rerun_with_other_settings_is_refused(tmp_path):
             r"grid\.user_error: rates must lie in \[0, 0\.5\)",
         ),
         ('[grid]\nmethods = ["SeeAsk", "SeeAsk"]\n', r"grid\.methods: lists a value twice"),
+        ('[grid]\nmethods = ["SeeAsk"]\ngesture_error = [-3]\n', r"grid\.gesture_error"),
         ("[grid]\nmethods = []\n", r"grid\.methods"),
         ('[grid]\nmethods = ["SeeAsk"]\nprofiles = ["grumpy"]\n', r"grid\.profiles: unknown \['grumpy'\]"),
         ('[grid]\nmethods = ["SeeAsk"]\nseeds = [-1]\n', r"grid\.seeds"),
@@ -201,11 +217,18 @@ def test_a_cell_file_from_elsewhere_is_refused_by_name(tmp_path):
     cell = grid.cells()[0]
     path = sweep.CellStore(tmp_path, grid.settings).path(cell)
     path.parent.mkdir(parents=True)
-    path.write_text(json.dumps({"format": 1, "cell": {"method": "SeeAsk"}, "settings": {}}), encoding="utf-8")
+    path.write_text(
+        json.dumps({"format": sweep.CELL_FORMAT, "cell": {"method": "SeeAsk"}, "settings": {}}),
+        encoding="utf-8",
+    )
     with pytest.raises(SeeAskError, match="holds another cell"):
         run_sweep(grid, tmp_path, "processes", workers=1)
     path.write_text("not json", encoding="utf-8")
     with pytest.raises(SeeAskError, match="is not a sweep cell"):
+        run_sweep(grid, tmp_path, "processes", workers=1)
+    old = {"format": 1, "cell": {**cell.key}, "settings": grid.settings.model_dump(mode="json")}
+    path.write_text(json.dumps(old), encoding="utf-8")  # a cell of before the gesture error was an axis
+    with pytest.raises(SeeAskError, match="in cell format 1, not 2"):
         run_sweep(grid, tmp_path, "processes", workers=1)
 
 

@@ -1,9 +1,11 @@
-"""CLI glue for the simulated benchmarks: a protocol over several seeds, and the user-error sweep."""
+"""CLI glue for the simulated benchmarks: a protocol over several seeds, and sweeps of one user setting."""
 
 from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 from rich.console import Console
@@ -18,6 +20,7 @@ from seeask.sim.bench.metrics import summarise
 from seeask.sim.bench.protocol import protocol_episodes
 from seeask.sim.bench.simulated_perception import NOISE_LEVELS
 from seeask.sim.bench.strict_json import write_json
+from seeask.sim.users.user_pointing import PUBLISHED_ERROR_DEG
 
 # One episode of one method on one idle core, from docs/results/summary.json (1000 episodes x 10 methods in
 # 316 s on 2 workers); starting the workers (torch, spaCy, MiniLM) adds about this much per pool
@@ -82,6 +85,7 @@ def run_paper(
     users: str | None = None,
     log: Path | None = None,
     execute: bool = False,
+    gesture_error: float = PUBLISHED_ERROR_DEG,
 ) -> None:
     chosen = parse_methods(methods)
     specs = benchmark_specs(protocol, episodes, seeds, seed, kinds, users)
@@ -97,6 +101,7 @@ def run_paper(
         console=console,
         label=protocol,
         log=log is not None,
+        gesture_error=gesture_error,
     )
     elapsed = time.perf_counter() - start
     summaries = [summarise(m.name, results[m.name]) for m in chosen]
@@ -111,6 +116,7 @@ def run_paper(
         "noise": noise,
         "user_error": user_error,
         "user_error_label": "per profile" if user_error is None else f"{user_error:.0%}",
+        "gesture_error_deg": gesture_error,
         "max_questions": 5,
         "workers": workers,
         "wall_seconds": round(elapsed, 1),
@@ -136,68 +142,105 @@ def run_paper(
         report_execution(specs, results, chosen, noise, workers, out, console)
 
 
-def run_robustness(
+@dataclass(frozen=True)
+class SweptSetting:
+    """A setting of the simulated users swept one value at a time, everything else as in ``seeask bench``."""
+
+    keyword: str  # how run_benchmark takes it
+    values_name: str  # "error rates"
+    axis_label: str
+    stem: str  # the output files' name
+    methods: str  # the methods run by default
+    label: Callable[[float], str]
+
+
+USER_ERROR = SweptSetting(
+    "user_error",
+    "error rates",
+    "users' rate of wrong answers",
+    "robustness",
+    "Greedy Asking,Open Attr-POMDP,SeeAsk",
+    lambda v: f"error {v:.0%}",
+)
+GESTURE_ERROR = SweptSetting(
+    "gesture_error",
+    "gesture errors",
+    "users' error reading a gesture (degrees, standard deviation on each axis)",
+    "gestures",
+    "SeeAsk,SeeAsk w/o pointing,Open Attr-POMDP",
+    lambda v: f"gesture {v:g} deg",
+)
+
+
+def run_setting_sweep(
+    setting: SweptSetting,
+    values: list[float],
     protocol: str,
-    rates: list[float],
-    episodes: int,
+    episodes: int | None,
+    seeds: int,
+    seed: int,
     noise: str,
     methods: str | None,
     workers: int,
-    seed: int,
     out: Path,
     console: Console,
 ) -> None:
-    chosen = parse_methods(methods or "Greedy Asking,Open Attr-POMDP,SeeAsk")
-    specs = protocol_episodes(protocol, seed, episodes)
-    runs = len(rates) * len(specs) * len(chosen)
+    """Every value of ``setting`` on the same episodes: a table, JSON and a plot of success and questions."""
+    chosen = parse_methods(methods or setting.methods)
+    specs = benchmark_specs(protocol, episodes, seeds, seed, None, None)
+    runs = len(values) * len(specs) * len(chosen)
     console.print(
-        f"{len(rates)} error rates x {len(specs)} episodes x {len(chosen)} methods: "
-        f"{estimate(runs, workers, pools=len(rates))}"
+        f"{len(values)} {setting.values_name} x {len(specs)} episodes x {len(chosen)} methods: "
+        f"{estimate(runs, workers, pools=len(values))}"
     )
     rows: dict[str, dict[float, dict]] = {m.name: {} for m in chosen}
-    for rate in rates:
+    for value in values:
         results = run_benchmark(
             specs,
             chosen,
             check_noise(noise),
-            rate,
             workers=workers,
             console=console,
-            label=f"user error {rate:.0%}",
+            label=setting.label(value),
+            **{setting.keyword: value},
         )
         for m in chosen:
             s = summarise(m.name, results[m.name])
-            rows[m.name][rate] = {"success": s.success.to_dict(), "questions": s.questions.to_dict()}
-    table = Table(
-        title=f"success % / questions at user error rates ({len(specs)} episodes, noise '{noise}')",
-        title_justify="left",
-    )
+            rows[m.name][value] = {"success": s.success.to_dict(), "questions": s.questions.to_dict()}
+    title = f"success % / questions ({seeds} seeds from {seed}, {len(specs)} episodes, noise '{noise}')"
+    table = Table(title=title, title_justify="left")
     table.add_column("method")
-    for rate in rates:
-        table.add_column(f"{rate:.0%}", justify="right")
+    for value in values:
+        table.add_column(setting.label(value), justify="right")
     lines = [
-        "| method | " + " | ".join(f"error {r:.0%}: success % / questions" for r in rates) + " |",
-        "|---|" + "---:|" * len(rates),
+        "| method | " + " | ".join(f"{setting.label(v)}: success % / questions" for v in values) + " |",
+        "|---|" + "---:|" * len(values),
     ]
-    for name, by_rate in rows.items():
+    for name, by_value in rows.items():
         cells = [
-            f"{100 * by_rate[r]['success']['mean']:.1f} / {by_rate[r]['questions']['mean']:.2f}"
-            for r in rates
+            f"{100 * by_value[v]['success']['mean']:.1f} / {by_value[v]['questions']['mean']:.2f}"
+            for v in values
         ]
         table.add_row(name, *cells)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     console.print(table)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "robustness.md").write_text(
+    paths = [out / f"{setting.stem}.md", out / f"{setting.stem}.json"]
+    paths[0].write_text(
         f"<!-- generated by `{command_line()}` -->\n" + "\n".join(lines) + "\n", encoding="utf-8"
     )
     write_json(
-        out / "robustness.json",
+        paths[1],
         {
             "command": command_line(),
+            "setting": setting.keyword,
             "noise": noise,
+            "seeds": list(range(seed, seed + seeds)),
             "episodes": len(specs),
-            "rows": {n: {str(r): v for r, v in br.items()} for n, br in rows.items()},
+            "rows": {n: {str(v): r for v, r in by_value.items()} for n, by_value in rows.items()},
         },
     )
-    console.print(f"wrote {out / 'robustness.md'} and {out / 'robustness.json'}")
+    from seeask.sim.bench.plots import plot_against
+
+    paths.append(plot_against(rows, setting.axis_label, out / f"{setting.stem}.png", title))
+    console.print("wrote " + ", ".join(str(p) for p in paths))

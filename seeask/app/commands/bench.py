@@ -40,6 +40,12 @@ def bench(
     user_error: Annotated[
         float | None, typer.Option(help="Every user's rate of wrong answers (default: per profile).")
     ] = None,
+    gesture_error: Annotated[
+        float | None,
+        typer.Option(
+            help="Users' error reading a pointing gesture, degrees (0: exact; default: the published 3)."
+        ),
+    ] = None,
     methods: Annotated[str | None, typer.Option(help="Comma-separated method names (default: all).")] = None,
     workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
     seed: int = 0,
@@ -57,6 +63,7 @@ def bench(
     if episodes is not None and episodes < 1:
         raise SeeAskError("--episodes must be at least 1")
     from seeask.app.bench.dialogues import run_paper
+    from seeask.sim.users.user_pointing import PUBLISHED_ERROR_DEG
 
     with _stopped_by_ctrl_c():
         run_paper(
@@ -74,6 +81,9 @@ def bench(
             users,
             log,
             execute,
+            _gesture_errors(
+                [PUBLISHED_ERROR_DEG if gesture_error is None else gesture_error], "--gesture-error"
+            )[0],
         )
 
 
@@ -115,6 +125,7 @@ def bench_robustness(
     rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",
     protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
     episodes: int = 200,
+    seeds: Annotated[int, typer.Option(help="Independent seeds (disjoint worlds), from --seed on.")] = 1,
     noise: str = "paper",
     methods: Annotated[str | None, typer.Option(help="Comma-separated method names.")] = None,
     workers: int = 2,
@@ -122,16 +133,50 @@ def bench_robustness(
     out: Path = Path("bench-out"),
 ) -> None:
     """Success and questions of the asking methods as users err more often."""
-    from seeask.app.bench.dialogues import run_robustness
+    from seeask.app.bench.dialogues import USER_ERROR, run_setting_sweep
 
-    try:
-        values = [float(r) for r in rates.split(",") if r.strip()]
-    except ValueError:
-        raise SeeAskError(f"--rates must be comma-separated numbers, got {rates!r}") from None
-    if not values or any(not 0 <= r < 0.5 for r in values):
+    values = _floats(rates, "--rates")
+    if any(not 0 <= r < 0.5 for r in values):
         raise SeeAskError("--rates must lie in [0, 0.5)")
     with _stopped_by_ctrl_c():
-        run_robustness(protocol, values, episodes, noise, methods, workers, seed, out, console)
+        run_setting_sweep(
+            USER_ERROR, values, protocol, episodes, seeds, seed, noise, methods, workers, out, console
+        )
+
+
+@bench_app.command("gestures")
+def bench_gestures(
+    errors: Annotated[
+        str, typer.Option(help="Comma-separated gesture reading errors, degrees.")
+    ] = "0,2,4,6,8,10,15",
+    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    episodes: Annotated[
+        int | None, typer.Option(help="Episodes per seed (default: the protocol's 200).")
+    ] = None,
+    seeds: Annotated[int, typer.Option(help="Independent seeds (disjoint worlds), from --seed on.")] = 1,
+    noise: str = "paper",
+    methods: Annotated[str | None, typer.Option(help="Comma-separated method names.")] = None,
+    workers: int = 2,
+    seed: int = 0,
+    out: Path = Path("bench-out"),
+) -> None:
+    """Success and questions as users read the robot's pointing less exactly (gestures.md, .json, .png)."""
+    from seeask.app.bench.dialogues import GESTURE_ERROR, run_setting_sweep
+
+    with _stopped_by_ctrl_c():
+        run_setting_sweep(
+            GESTURE_ERROR,
+            _gesture_errors(_floats(errors, "--errors"), "--errors"),
+            protocol,
+            episodes,
+            seeds,
+            seed,
+            noise,
+            methods,
+            workers,
+            out,
+            console,
+        )
 
 
 @bench_app.command("sessions")
@@ -189,6 +234,26 @@ def bench_perception(
             f"perception of a 640x480 frame, median of 5: {t['total']:.3f} s (detection "
             f"{t['detection']:.3f} s, colours of its {t['objects']} objects {t['colours']:.3f} s)"
         )
+
+
+@bench_app.command("colour-words")
+def bench_colour_words(
+    out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every reading beside it).")] = Path(
+        "bench-out/colour-words.md"
+    ),
+) -> None:
+    """Whether the agent reads the users' colour words (XKCD survey names) as the colour they name."""
+    from seeask.app.bench.provenance import command_line
+    from seeask.sim.bench.colour_words import markdown, read_words, to_json
+    from seeask.sim.bench.strict_json import write_json
+
+    readings = read_words()
+    report = markdown(readings, command_line())
+    console.print(report, markup=False, highlight=False)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(report, encoding="utf-8")
+    write_json(out.with_suffix(".json"), to_json(readings, command_line()))
+    console.print(f"wrote {out} and {out.with_suffix('.json')}")
 
 
 @bench_app.command("planner")
@@ -257,6 +322,22 @@ def bench_sweep(
         compare(grid, out, workers, console)
     else:
         run_sweep_command(grid, out, backend, address, workers, max_cells, console)
+
+
+def _floats(text: str, option: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise SeeAskError(f"{option} must be comma-separated numbers, got {text!r}") from None
+    if not values:
+        raise SeeAskError(f"{option} needs at least one number")
+    return values
+
+
+def _gesture_errors(values: list[float], option: str) -> list[float]:
+    if any(not 0 <= v <= 90 for v in values):
+        raise SeeAskError(f"{option} must lie in [0, 90] degrees, got {', '.join(f'{v:g}' for v in values)}")
+    return values
 
 
 def _int_list(text: str) -> list[int]:

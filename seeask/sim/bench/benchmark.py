@@ -45,6 +45,7 @@ from seeask.sim.bench.metrics import (
     difference_text,
 )
 from seeask.sim.bench.strict_json import write_json
+from seeask.sim.users.user_pointing import PUBLISHED_ERROR_DEG
 
 AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's first belief
 
@@ -81,8 +82,12 @@ def _run_spec(
     user_error: float | None,
     max_questions: int,
     log: bool = False,
+    gesture_error: float = PUBLISHED_ERROR_DEG,
 ) -> list[EpisodeResult]:
-    return [run_episode(spec, BY_NAME[name], noise, user_error, max_questions, log) for name in method_names]
+    return [
+        run_episode(spec, BY_NAME[name], noise, user_error, max_questions, log, gesture_error)
+        for name in method_names
+    ]
 
 
 def run_benchmark(
@@ -95,9 +100,10 @@ def run_benchmark(
     console: Console | None = None,
     label: str = "episodes",
     log: bool = False,
+    gesture_error: float = PUBLISHED_ERROR_DEG,
 ) -> dict[str, list[EpisodeResult]]:
     """Run every method on every episode; results per method, in episode order (with ``log``, each
-    carries its dialogue as a JSONL line)."""
+    carries its dialogue as a JSONL line; ``gesture_error``: the users' error reading a gesture, degrees)."""
     names = tuple(m.name for m in methods)
     results: dict[str, list[EpisodeResult]] = defaultdict(list)
     columns = (
@@ -123,7 +129,7 @@ def run_benchmark(
 
         if workers <= 1:
             for spec in specs:
-                done(_run_spec(spec, names, noise, user_error, max_questions, log))
+                done(_run_spec(spec, names, noise, user_error, max_questions, log, gesture_error))
         else:
             run = partial(
                 _run_spec,
@@ -132,6 +138,7 @@ def run_benchmark(
                 user_error=user_error,
                 max_questions=max_questions,
                 log=log,
+                gesture_error=gesture_error,
             )
             # leaving the block (finished, failed or interrupted) terminates and joins the workers
             with _pool_deaf_to_ctrl_c(workers) as pool:

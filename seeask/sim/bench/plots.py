@@ -117,3 +117,36 @@ def plot_ablations(summaries: Sequence[MethodSummary], path: Path) -> Path | Non
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_against(rows: dict[str, dict[float, dict]], axis_label: str, path: Path, title: str) -> Path:
+    """Success and questions of each method against one swept setting (``rows[method][value]`` holds the
+    summary's "success" and "questions" estimates), with world-clustered 95% CIs as bands."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    for method, by_value in rows.items():
+        values = sorted(by_value)
+        color = "tab:red" if method == "SeeAsk" else None
+        for ax, key, scale in ((left, "success", 100.0), (right, "questions", 1.0)):
+            est = [by_value[v][key] for v in values]
+            mean = [scale * e["mean"] for e in est]
+            (line,) = ax.plot(values, mean, "o-", label=method, color=color)
+            ax.fill_between(
+                values,
+                [scale * e["low"] for e in est],
+                [scale * e["high"] for e in est],
+                alpha=0.15,
+                color=line.get_color(),
+            )
+    left.set_ylabel("success rate (%)")
+    right.set_ylabel("questions per episode")
+    for ax in (left, right):
+        ax.set_xlabel(axis_label)
+        ax.grid(alpha=0.3)
+    left.set_ylim(0, 100)
+    right.set_ylim(bottom=0)
+    left.legend(fontsize=8)
+    fig.suptitle(title + " (bands: world-clustered 95% CIs)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

@@ -1,6 +1,7 @@
-"""Sweeps: a grid of methods x noise levels x user-error rates x user profiles x seeds, one cell at a time.
+"""Sweeps: a grid of methods x noise x user-error rates x gesture errors x profiles x seeds, cell by cell.
 
-A cell is one point of the grid: one method, noise level, user-error rate, profile pool and seed, run on
+A cell is one point of the grid: one method, noise level, user-error rate, gesture error (how far users
+misread the robot's pointing, degrees), profile pool and seed, run on
 ``episodes`` episodes of the protocol (``seeask.sim.bench.protocol``) by the benchmark's own episode runner
 (``seeask.sim.bench.episode.run_episode``). Cells that differ only in the method share their episodes, so
 methods are compared on the same worlds, targets and users, as in ``seeask bench``.
@@ -39,6 +40,7 @@ from seeask.sim.bench.episode import PROFILE_BY_NAME, run_episode
 from seeask.sim.bench.methods import BY_NAME
 from seeask.sim.bench.protocol import PROTOCOLS, protocol_episodes
 from seeask.sim.bench.simulated_perception import NOISE_LEVELS
+from seeask.sim.users.user_pointing import PUBLISHED_ERROR_DEG
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -47,7 +49,7 @@ else:  # pragma: no cover - Python 3.10
 
 PEOPLE = "people"  # a profile pool: the protocol's rotation through the people-like profiles
 PER_PROFILE = "profile"  # a user-error rate: each profile's own rate
-CELL_FORMAT = 1
+CELL_FORMAT = 2  # 2: cells have a gesture error
 
 
 class Settings(BaseModel):
@@ -76,10 +78,11 @@ class Axes(BaseModel):
     methods: tuple[str, ...] = Field(min_length=1)
     noise: tuple[str, ...] = ("paper",)
     user_error: tuple[float | Literal["profile"], ...] = (PER_PROFILE,)
+    gesture_error: tuple[Annotated[float, Field(ge=0, le=90)], ...] = (PUBLISHED_ERROR_DEG,)
     profiles: tuple[str, ...] = (PEOPLE,)
     seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0,)
 
-    @field_validator("methods", "noise", "user_error", "profiles", "seeds")
+    @field_validator("methods", "noise", "user_error", "gesture_error", "profiles", "seeds")
     @classmethod
     def _distinct(cls, values: tuple) -> tuple:
         if not values:
@@ -132,9 +135,9 @@ class Grid(Settings):
         """Every cell, seeds outermost so that a stopped sweep has whole seeds of results first."""
         g = self.grid
         return [
-            Cell(method, noise, None if error == PER_PROFILE else float(error), profiles, seed)
-            for seed, profiles, noise, error, method in itertools.product(
-                g.seeds, g.profiles, g.noise, g.user_error, g.methods
+            Cell(method, noise, None if error == PER_PROFILE else float(error), profiles, seed, gesture)
+            for seed, profiles, noise, error, gesture, method in itertools.product(
+                g.seeds, g.profiles, g.noise, g.user_error, g.gesture_error, g.methods
             )
         ]
 
@@ -183,6 +186,7 @@ class Cell:
     user_error: float | None  # None: each profile's own rate
     profiles: str  # a profile name, or "people" for the protocol's rotation
     seed: int
+    gesture_error: float = PUBLISHED_ERROR_DEG  # degrees; 0: users read a gesture exactly
 
     @property
     def key(self) -> dict:
@@ -193,7 +197,9 @@ class Cell:
         """Readable, and unique by a hash of the whole key (two method names may slug alike)."""
         k = self.key
         slug = re.sub(
-            r"[^a-z0-9]+", "-", f"{k['method']} {k['noise']} e{k['user_error']} {k['profiles']}".lower()
+            r"[^a-z0-9]+",
+            "-",
+            f"{k['method']} {k['noise']} e{k['user_error']} g{k['gesture_error']} {k['profiles']}".lower(),
         )
         digest = hashlib.sha1(json.dumps(k, sort_keys=True).encode()).hexdigest()[:10]
         return f"s{self.seed}-{slug.strip('-')}-{digest}.json"
@@ -207,7 +213,16 @@ def run_cell(cell: Cell, settings: Settings) -> dict:
     results, seconds = [], []
     for spec in specs:
         start = time.perf_counter()
-        results.append(run_episode(spec, method, cell.noise, cell.user_error, settings.max_questions))
+        results.append(
+            run_episode(
+                spec,
+                method,
+                cell.noise,
+                cell.user_error,
+                settings.max_questions,
+                gesture_error=cell.gesture_error,
+            )
+        )
         seconds.append(time.perf_counter() - start)  # the first of a fresh worker includes loading models
     return {
         "format": CELL_FORMAT,

@@ -18,10 +18,15 @@ import numpy as np
 
 from seeask.sim.bench.sweep import Axes
 
-AXES = ("methods", "noise", "user_error", "profiles", "seeds")
-CELL_COLUMNS = ("method", "noise", "user_error", "profiles", "seed")
+AXES = ("methods", "noise", "user_error", "gesture_error", "profiles", "seeds")
+CELL_COLUMNS = ("method", "noise", "user_error", "gesture_error", "profiles", "seed")
 SUMMARY_COLUMNS = ("episodes", "success", "questions", "reward", "unusable_answers", "failures")
-PLOTTED = ("noise", "user_error", "profiles")  # x axes; methods are the lines, seeds the error bars
+PLOTTED = (
+    "noise",
+    "user_error",
+    "gesture_error",
+    "profiles",
+)  # x axes; methods are the lines, seeds the error bars
 TIMING_COLUMNS = ("decision_ms",)
 
 
