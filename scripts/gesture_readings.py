@@ -46,7 +46,8 @@ def main() -> None:
     args = parser.parse_args()
     errors = [float(e) for e in args.errors.split(",")]
     rng = np.random.default_rng(0)
-    counts = {e: {"real": 0, "other": 0, "doubt": 0, "false": 0, "nothing": 0, "agree": 0} for e in errors}
+    keys = ("real", "other", "doubt", "agree_real", "false", "nothing", "agree_false")
+    counts = {e: dict.fromkeys(keys, 0) for e in errors}
     for seed in range(args.worlds):
         world = world_for_seed(seed, "severe")
         layout = Layout(world)
@@ -59,15 +60,16 @@ def main() -> None:
                 for error in errors:
                     seen = read_pointing(layout, gesture, perceived_direction(gesture, error, rng), error)
                     c = counts[error]
-                    c["agree"] += seen.nearest == before
                     if detection.id in ids:
                         t = ids.index(detection.id)
                         c["real"] += 1
                         c["other"] += seen.nearest != t
                         c["doubt"] += t in seen.in_cone and len(seen.in_cone) > 1
+                        c["agree_real"] += seen.nearest == before
                     else:
                         c["false"] += 1
                         c["nothing"] += seen.nearest is None
+                        c["agree_false"] += seen.nearest == before
     out = {
         "command": f"python3 scripts/gesture_readings.py --worlds {args.worlds} --draws {args.draws} "
         f"--errors {args.errors}",

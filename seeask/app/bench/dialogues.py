@@ -165,7 +165,7 @@ USER_ERROR = SweptSetting(
 GESTURE_ERROR = SweptSetting(
     "gesture_error",
     "gesture errors",
-    "users' error reading a gesture (degrees, standard deviation on each axis)",
+    "gesture reading error (degrees, SD per axis)",
     "gestures",
     "SeeAsk,SeeAsk w/o pointing,Open Attr-POMDP",
     lambda v: f"gesture {v:g} deg",
