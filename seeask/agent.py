@@ -9,7 +9,8 @@
 the pending question, updates the belief from its response and its description, and plans again. Every
 Action carries structured fields (question type, target, args) so a program can answer without reading
 the text, and the belief is always available as {object_id: probability}. A grasp below
-``AgentConfig.sure_belief`` says it is a guess, with its odds ("I'm not sure; I'll try the red cup (33%).").
+``AgentConfig.sure_belief`` says it is a guess, with its odds and why the robot asks no more ("I've used
+up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason.
 """
 
 from __future__ import annotations
@@ -41,6 +42,19 @@ from seeask.vocabulary import REGIONS
 RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 HEDGED_WEIGHT = 0.5  # share of a response's contrast kept when the user says they are not sure
 MAX_REPEATS = 3  # a question said again on request at most this often, then the robot moves on
+# why a grasp ends the dialogue (Action.args["stop"]) and how the robot says it: the belief is at
+# AgentConfig.sure_belief, or it is below and the robot may not ask, has used up its questions, has no
+# question left that tells the candidates apart, or expects no question to gain more than it costs (the
+# planner's look-ahead weighs a question's cost against the wrong grasps it would prevent)
+STOP_WORDS = {
+    "sure": "Grasping {it}.",
+    "no_asking": "I'm not sure; I'll try {it} ({odds}).",
+    "questions_spent": "I've used up my questions and I'm not sure; I'll try {it} ({odds}).",
+    "no_useful_question": "I'm not sure, and no question I could ask would tell them apart; "
+    "I'll try {it} ({odds}).",
+    "not_worth_asking": "I'm not sure, but another question is unlikely to help enough; "
+    "I'll try {it} ({odds}).",
+}
 
 
 @dataclass(frozen=True)
@@ -178,11 +192,15 @@ class Agent:
         Returns the parsed answer; one that is unsure or asks for the question again changes nothing.
         """
         if self._belief is None:
-            raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
-        if self._grasped is not None:
             raise DialogueError(
-                f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); "
-                "call instruct() to start anew"
+                "no instruction yet: call instruct() first, e.g. instruct('give me the cup')", "not_started"
+            )
+        if self._grasped is not None:
+            grasped = self.scene.ids[self._grasped]
+            raise DialogueError(
+                f"the dialogue is over (grasped {grasped!r}); call instruct() to start anew",
+                "finished",
+                grasped,
             )
         if self._pending is None:
             raise DialogueError("no question is pending: the robot has not asked anything to answer")
@@ -222,25 +240,30 @@ class Agent:
         self._pending = None
         expression = self.referring.describe(target).text
         confidence = float(self.belief_vector[target])
+        stop = self._stop_reason(confidence)
         action = Action(
             "grasp",
-            self._grasp_text(expression, confidence),
+            _grasp_text(stop, expression, confidence),
             target=self.scene.ids[target],
-            args={"expression": expression, "confidence": confidence},
+            args={"expression": expression, "confidence": confidence, "stop": stop},
         )
         self.history.append(Turn("robot", action.text))
         return action
 
     # -- internals ------------------------------------------------------------------------------------
 
-    def _grasp_text(self, expression: str, confidence: float) -> str:
-        """A sure grasp says so plainly; an unsure one says it is a try and how likely it is right, so a
-        grasp forced by the spent question budget never sounds as confident as one the belief supports."""
-        if confidence >= self.config.sure_belief:
-            return f"Grasping {expression}."
-        spent = self.config.interaction and 0 < self.config.max_questions <= len(self._asked)
-        why = "I've used up my questions and " if spent else ""
-        return f"{why}I'm not sure; I'll try {expression} ({percent(confidence)})."
+    def _stop_reason(self, confidence: float) -> str:
+        """Why the robot grasps now (a key of STOP_WORDS): sure enough, or why it asks nothing more."""
+        c = self.config
+        if confidence >= c.sure_belief:
+            return "sure"
+        if not c.interaction or c.max_questions == 0:
+            return "no_asking"
+        if len(self._asked) >= c.max_questions:
+            return "questions_spent"
+        if self.last_plan is not None and not np.isfinite(self.last_plan.question_values).any():
+            return "no_useful_question"  # every question left is asked, odd now, or the same for all
+        return "not_worth_asking"  # the planner's look-ahead: no question gains more than it costs
 
     def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
         """Likelihood vectors of the response and the description (``described``, parsed); AnswerError
@@ -321,6 +344,13 @@ class Agent:
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+
+def _grasp_text(stop: str, expression: str, confidence: float) -> str:
+    """A sure grasp says so plainly; an unsure one says it is a try, how likely it is right and why the
+    robot asks no more, so a grasp below ``sure_belief`` never sounds as sure as one the belief supports,
+    nor like one the robot could have avoided by asking."""
+    return STOP_WORDS[stop].format(it=expression, odds=percent(confidence))
 
 
 def _described(parsed: Answer) -> Entity | None:

@@ -235,6 +235,6 @@ def first_divergence(record: DialogueRecord, config: AgentConfig) -> Divergence 
 
 
 def _decision(action: dict[str, Any]) -> tuple:
-    """What the robot decided, apart from its wording."""
-    args = {k: v for k, v in action["args"].items() if k != "expression"}
+    """What the robot decided, apart from its wording (the expression said, the reason given for a grasp)."""
+    args = {k: v for k, v in action["args"].items() if k not in ("expression", "stop")}
     return action["kind"], action["question"], action["target"], json.dumps(args, sort_keys=True)

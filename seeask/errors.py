@@ -23,7 +23,17 @@ class AnswerError(SeeAskError, ValueError):
 
 
 class DialogueError(SeeAskError, RuntimeError):
-    """The agent was used out of order: an answer before an instruction, or after the grasp."""
+    """The agent was used out of order: an answer before an instruction, or after the grasp.
+
+    ``problem`` names which ("not_started", "finished", or "" for any other misuse), so a face that is
+    not Python (the HTTP API) can say what to send instead in its own words; ``grasped`` is the object
+    of a finished dialogue.
+    """
+
+    def __init__(self, message: str, problem: str = "", grasped: str | None = None):
+        super().__init__(message)
+        self.problem = problem
+        self.grasped = grasped
 
 
 class ModelNotFoundError(SeeAskError, FileNotFoundError):

@@ -195,3 +195,30 @@ def test_a_sure_grasp_sounds_sure_and_no_asking_admits_doubt(three_cups):
     assert action.text.startswith("Grasping") and "not sure" not in action.text
     reclip = seeask.Agent(three_cups, AgentConfig(interaction=False)).instruct("the cup")
     assert reclip.text.startswith("I'm not sure; I'll try")  # doubt, but no budget to blame
+
+
+def test_a_grasp_with_questions_left_says_why_it_asks_no_more(three_cups):
+    """When a question costs more than the wrong grasp it might prevent, the robot stops unsure with all
+    its questions left, and says that it is the cost, not a spent budget."""
+    assert seeask.Agent(three_cups).instruct("give me the cup").kind == "ask"  # at the usual cost it asks
+    agent = seeask.Agent(three_cups, AgentConfig(ask_cost=15, point_cost=15))
+    action = agent.instruct("give me the cup")
+    assert action.kind == "grasp" and agent.questions_asked == 0
+    assert action.args["stop"] == "not_worth_asking"
+    assert action.text.startswith(
+        "I'm not sure, but another question is unlikely to help enough; I'll try the"
+    )
+    assert action.text.endswith("(33%).")
+
+
+def test_a_grasp_no_question_can_help_says_so():
+    """Two red cups in one place, and no pointing: no question can tell them apart, and the robot says so."""
+    cups = [{"id": f"cup-{k}", "label": "cup", "box": [100, 100, 200, 200], "color": "red"} for k in "ab"]
+    agent = seeask.Agent(seeask.Scene.from_dict({"objects": cups}), AgentConfig(pointing=False))
+    action = agent.instruct("give me the cup")
+    assert action.kind == "grasp" and agent.questions_asked == 0
+    assert action.args["stop"] == "no_useful_question"
+    assert (
+        action.text
+        == "I'm not sure, and no question I could ask would tell them apart; I'll try the cup (50%)."
+    )

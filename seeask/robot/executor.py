@@ -8,15 +8,16 @@ from its own sensors and report it back through the HTTP API.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from typing import Any, Literal, Protocol
+from typing import Any, Literal, Protocol, get_args
 
 from seeask.scene import Scene
 
 LIFT_FOR_SUCCESS_M = 0.05  # the target must be this far above where it stood after the hold
 
-# what happened, from best to worst; a failure names its cause so a benchmark can classify it
-REASONS = ("lifted", "picked_neighbour", "slipped", "missed", "collision", "unreachable", "too_wide")
+# what happened, from best to worst; a failure names its cause so a benchmark can classify it. The one
+# list of the reasons (README's "reason" values are checked against it)
 Reason = Literal["lifted", "picked_neighbour", "slipped", "missed", "collision", "unreachable", "too_wide"]
+REASONS: tuple[str, ...] = get_args(Reason)
 
 
 @dataclass(frozen=True)
