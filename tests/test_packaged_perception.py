@@ -308,10 +308,11 @@ def test_chat_on_a_real_photo_detects_names_colours_and_asks_its_way_to_the_obje
         dimensions=(50, 400),
     )
     child.logfile_read = io.StringIO()
-    child.expect_exact("You (instruction): ")
-    child.sendline(instruction)
+    # the packaged detector takes no queries: the robot has looked before the person says a word
     child.expect(r"Scene: \d+ objects \(([^)]*)\)")
     assert all(name in child.match.group(1) for name in objects)
+    child.expect_exact("You (instruction): ")
+    child.sendline(instruction)
     for _ in range(6):
         child.expect(ROBOT_TURN)  # the whole turn, so a pointing is read with its question
         line = " ".join(child.match.group(1).split())  # rich wraps a dumb terminal's lines at 80
@@ -350,7 +351,7 @@ def test_a_photo_uploaded_to_the_page_shows_its_boxes_the_tier_and_the_belief(co
         page.goto(url)
         page.set_input_files("#photo", str(coffee))
         page.wait_for_function(
-            "document.getElementById('status').textContent.includes('photo')", timeout=120_000
+            "document.getElementById('status').textContent.startsWith('photo, ')", timeout=120_000
         )
         assert "packaged COCO detector" in page.text_content("#status")
         bars = page.eval_on_selector_all(".bar", "els => els.map(e => e.dataset.object)")
@@ -374,6 +375,27 @@ def test_a_photo_uploaded_to_the_page_shows_its_boxes_the_tier_and_the_belief(co
     assert shot.stat().st_size > 10_000
     Path("test-artifacts").mkdir(exist_ok=True)
     shutil.copy(shot, Path("test-artifacts") / "photo-demo.png")
+
+
+def test_a_try_with_questions_left_on_the_fruit_photo_says_why_it_asks_no_more(tmp_path, monkeypatch):
+    """Issue 22's photo chat: "give me the green one", "the one at the back on the right". After one of
+    five questions the robot is not sure of the lime: it asks again, or its words say why it does not."""
+    from seeask.agent import Agent
+    from seeask.perception.pipeline import Perceiver
+
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+    monkeypatch.setenv("HF_HOME", str(tmp_path / "hf-home"))
+    perception = Perceiver().perceive(FRUITS, "give me the green one")
+    agent = Agent(perception.scene, scorer=perception.scorer)
+    assert agent.instruct("give me the green one").kind != "grasp"
+    action = agent.answer("the one at the back on the right")
+    unsure = action.kind == "grasp" and action.args["confidence"] < agent.config.sure_belief
+    if unsure and agent.questions_asked < agent.config.max_questions:
+        assert action.args["stop"] in ("not_worth_asking", "no_useful_question")
+        why = r"I'm not sure, (but another question|and no question) [^;]+; I'll try"
+        assert re.match(why, action.text), action.text
+    else:
+        assert action.kind != "grasp" or action.text.startswith("Grasping"), action.text
 
 
 @settings(max_examples=25, deadline=None)

@@ -8,6 +8,7 @@
     GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
     GET  /api/sessions/{id}/transcript the session as data: scene, config, turns (seeask.dialogue_log)
     POST /api/sessions/{id}/execute    {} | {"target": ...} | {"report": {...}} -> the GraspResult, frame URLs
+                                       (Accept: application/x-ndjson: each frame as it is rendered, then that)
     GET  /api/sessions/{id}/frames/{k} frame k of the simulated arm's grasp (PNG)
     DELETE /api/sessions/{id}
 
@@ -21,7 +22,8 @@ Perception and the dialogue run in bounded worker pools (``work_pool``), so over
 Errors are JSON ``{"error": message}`` with 400 (bad input), 404 (no such session), 413 (too large),
 409 (a turn lost too many races), 415 (an image format that is not accepted), 422 (an Idempotency-Key
 reused for another request), 429 (too many sessions) or 503 (perception weights missing, or the server
-busy: then with Retry-After). Instruct and answer take an optional ``Idempotency-Key`` header: a retried
+busy: then with Retry-After). An answer before the instruction, or after the grasp, is a 400 that names
+the route to call instead. Instruct and answer take an optional ``Idempotency-Key`` header: a retried
 request with the same key is applied once and gets the first reply. OpenAPI at /openapi.json.
 """
 
@@ -52,11 +54,13 @@ from seeask.app.api_shapes import (
     session_out,
     step_out,
 )
+from seeask.app.chat_words import HELP_WORDS, NEW_WORDS, help_text
 from seeask.app.grasping import add_grasp_routes
+from seeask.app.preload import Preload, language_models
 from seeask.app.session_errors import IdempotencyConflict, SessionBusy, SessionNotFound, TooManySessions
 from seeask.app.sessions import SessionStore
 from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
-from seeask.errors import ModelNotFoundError, SeeAskError
+from seeask.errors import DialogueError, ModelNotFoundError, SeeAskError
 from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
 from seeask.scene import Scene, unused_keys_note
 
@@ -78,9 +82,14 @@ IdempotencyKey = Annotated[
 
 
 def create_app(
-    store: SessionStore | None = None, *, pools: tuple[WorkPool, WorkPool] | None = None
+    store: SessionStore | None = None,
+    *,
+    pools: tuple[WorkPool, WorkPool] | None = None,
+    preload: bool = False,
 ) -> FastAPI:
-    """The app; ``pools`` is (perception, dialogue), by default sized from the environment."""
+    """The app; ``pools`` is (perception, dialogue), by default sized from the environment. ``preload``
+    (`seeask demo`) loads the language models and the photo detector in the background from the start,
+    so the page's first instruction finds them loaded rather than waiting for them."""
     app = FastAPI(
         title="SeeAsk",
         version="0.1.0",
@@ -89,8 +98,9 @@ def create_app(
     app.state.store = store if store is not None else SessionStore()
     app.state.perceiver = None
     perceiver_lock = threading.Lock()
-    if pools is None:
-        limit_torch_threads()
+    jobs: dict = {}
+    if pools is None:  # importing torch takes seconds: with preload, after the port is open
+        jobs["torch threads"] = limit_torch_threads
     perception_pool, dialogue_pool = pools if pools is not None else pools_from_env()
     app.state.perception_pool, app.state.dialogue_pool = perception_pool, dialogue_pool
 
@@ -111,7 +121,9 @@ def create_app(
         return _error(422, problem)
 
     @app.exception_handler(SeeAskError)
-    async def _seeask_error(_, exc: SeeAskError):
+    async def _seeask_error(request: Request, exc: SeeAskError):
+        if isinstance(exc, DialogueError) and exc.problem:
+            return _error(400, _dialogue_problem(exc, request.path_params.get("session_id", "{id}")))
         for kind, status in ((ModelNotFoundError, 503), (ImageTooLarge, 413), (UnsupportedImageFormat, 415)):
             if isinstance(exc, kind):
                 return _error(status, str(exc))
@@ -241,6 +253,26 @@ def create_app(
 
     app.state.store.scorer_for = _photo_scorer
 
+    def _photo_models() -> None:
+        """The photo tier's models, unless choosing it would download weights nobody asked for yet."""
+        from seeask.perception.tiers import downloads_weights
+
+        if not downloads_weights():
+            _perceiver()
+
+    if preload:
+        jobs |= {"language": language_models, "photo models": _photo_models}
+        app.state.preload = Preload(jobs)
+    else:
+        for job in jobs.values():
+            job()
+        app.state.preload = None
+
+    def _step(session_id: str, kind: str, text: str, key: str | None):
+        if app.state.preload is not None:  # the models are loading: wait for them, never load them twice
+            app.state.preload.result("language")
+        return app.state.store.step(session_id, kind, text, key)
+
     @app.get("/api/sessions/{session_id}", response_model=SessionOut, responses=errors(404))
     def get_session(session_id: str) -> SessionOut:
         return session_out(app.state.store.get(session_id))
@@ -276,16 +308,14 @@ def create_app(
         "/api/sessions/{session_id}/instruct", response_model=StepOut, responses=errors(400, 404, 409, 503)
     )
     async def instruct(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
-        store = app.state.store
-        step = await dialogue_pool.run(store.step, session_id, "instruct", body.text, idempotency_key)
+        step = await dialogue_pool.run(_step, session_id, "instruct", body.text, idempotency_key)
         return step_out(step)
 
     @app.post(
         "/api/sessions/{session_id}/answer", response_model=StepOut, responses=errors(400, 404, 409, 503)
     )
     async def answer(session_id: str, body: TextIn, idempotency_key: IdempotencyKey = None) -> StepOut:
-        store = app.state.store
-        step = await dialogue_pool.run(store.step, session_id, "answer", body.text, idempotency_key)
+        step = await dialogue_pool.run(_step, session_id, "answer", body.text, idempotency_key)
         return step_out(step)
 
     add_grasp_routes(app)
@@ -324,6 +354,14 @@ def _request_problem(
     if kind == "extra_forbidden":
         return f"unknown field {where!r}"
     return f"field {where!r}: {first['msg']}" if where else first["msg"]
+
+
+def _dialogue_problem(exc: DialogueError, session_id: str) -> str:
+    """An answer out of order, in the API's words: the route to call, not the Python method."""
+    route = f"POST /api/sessions/{session_id}/instruct"
+    if exc.problem == "finished":
+        return f"the dialogue is over (grasped {exc.grasped!r}): {route} with a new instruction to start anew"
+    return f'no instruction yet: {route} first, with a body such as {{"text": "give me the cup"}}'
 
 
 def _error(status: int, message: str) -> JSONResponse:
@@ -365,6 +403,8 @@ def _page(example: str) -> str:
         "image": {"width": scene.image.width, "height": scene.image.height} if scene.image else None,
         "objects": [o.model_dump() for o in objects_out(scene)],
         "belief": Agent(scene).belief,  # what a new session starts from
+        "help": help_text("page"),  # the chat's help and its own words, read where the terminal reads them
+        "commands": {"help": HELP_WORDS, "new": NEW_WORDS},
     }
     inline = json.dumps(initial).replace("</", "<\\/")  # never closes the script element early
     return (STATIC / "index.html").read_text(encoding="utf-8").replace("/*INITIAL*/null", inline)

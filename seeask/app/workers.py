@@ -33,7 +33,8 @@ def app_from_environment() -> FastAPI:
     if os.environ.get(SUPERVISOR_ENV):
         _die_with_supervisor(int(os.environ[SUPERVISOR_ENV]))
     data_dir = os.environ.get(DATA_DIR_ENV)
-    app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), Path(data_dir) if data_dir else None))
+    store = open_store(os.environ.get(STORE_ENV, "sqlite"), Path(data_dir) if data_dir else None)
+    app = create_app(store, preload=True)
     pid = str(os.getpid())
 
     @app.middleware("http")

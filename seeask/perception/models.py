@@ -116,7 +116,7 @@ def why_unloadable(name: str) -> str | None:
         if not where.is_dir():
             return "a file, not a folder saved with save_pretrained()" if where.exists() else "no such folder"
         return _folder_problem(where / "config.json")
-    if _cached(name):
+    if is_cached(name):
         return None
     if hub_offline():
         return "not in the local Hugging Face cache and HF_HUB_OFFLINE forbids downloading"
@@ -144,7 +144,8 @@ def _short(text: str, limit: int = 120) -> str:
     return text if len(text) <= limit else text[:limit].rsplit(" ", 1)[0] + " ..."
 
 
-def _cached(name: str) -> bool:
+def is_cached(name: str) -> bool:
+    """Whether the hub id's weights are in the local Hugging Face cache (its config.json is)."""
     try:
         from huggingface_hub import try_to_load_from_cache
     except ImportError:
@@ -182,7 +183,7 @@ def load_pretrained(name: str, role: str, variable: str, flag: str, *loaders):
     reason = why_unloadable(name)
     if reason is not None:
         raise WeightsNotFound([(role, name, reason, flag, variable)])
-    local_only = looks_like_path(name) or (_cached(name) and (hub_offline() or not hub_reachable()))
+    local_only = looks_like_path(name) or (is_cached(name) and (hub_offline() or not hub_reachable()))
     path = str(Path(name).expanduser()) if looks_like_path(name) else name
     try:
         return tuple(loader.from_pretrained(path, local_files_only=local_only) for loader in loaders)

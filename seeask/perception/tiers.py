@@ -8,13 +8,16 @@
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass
 from typing import Any
 
 from seeask.perception.models import (
     DEFAULT_CLIP,
     DEFAULT_DETECTOR,
+    ModelChoice,
     WeightsNotFound,
+    is_cached,
     looks_like_path,
     model_choice,
     why_unloadable,
@@ -45,25 +48,47 @@ def packaged_tier(threshold: float | None = None, why: str = "") -> Tier:
     return Tier(PACKAGED, label, summary + (f" - {why}" if why else ""), detector, None)
 
 
-def choose_tier(
-    detector: str | None = None, clip: str | None = None, device: str = "auto", threshold: float | None = None
-) -> Tier:
-    """The open-vocabulary tier if its models load, else the packaged one (only when both are defaults)."""
+def _roles(detector: str | None, clip: str | None) -> list[tuple[str, ModelChoice, str, str]]:
     det = model_choice(detector, "SEEASK_DETECTOR", DEFAULT_DETECTOR)
     vlm = model_choice(clip, "SEEASK_CLIP", DEFAULT_CLIP)
-    roles = [("detector", det, "--detector", "SEEASK_DETECTOR"), ("CLIP", vlm, "--clip", "SEEASK_CLIP")]
+    return [("detector", det, "--detector", "SEEASK_DETECTOR"), ("CLIP", vlm, "--clip", "SEEASK_CLIP")]
+
+
+def _unloadable(roles) -> list[tuple[str, str, str, str, str]]:
+    """(role, name, why, flag, variable) of each model that cannot load, seen without loading any."""
+    if importlib.util.find_spec("transformers") is None:
+        why = "transformers is not installed (pip install transformers)"
+        return [(role, choice.name, why, flag, variable) for role, choice, flag, variable in roles]
     missing = []
     for role, choice, flag, variable in roles:
         reason = why_unloadable(choice.name)
         if reason is not None:
             missing.append((role, choice.name, reason, flag, variable))
-    try:
-        import transformers  # noqa: F401
-    except ImportError:
-        missing = [
-            (role, choice.name, "transformers is not installed (pip install transformers)", flag, variable)
-            for role, choice, flag, variable in roles
-        ]
+    return missing
+
+
+def expected_tier(detector: str | None = None, clip: str | None = None) -> str:
+    """The tier ``choose_tier`` picks, told without loading a model (OPEN_VOCABULARY or PACKAGED), so a
+    caller knows whether the instruction's nouns will be queries before it perceives. Weights that are
+    there but fail to load still fall back to the packaged tier when chosen."""
+    return PACKAGED if _unloadable(_roles(detector, clip)) else OPEN_VOCABULARY
+
+
+def downloads_weights(detector: str | None = None, clip: str | None = None) -> bool:
+    """Whether choosing the tier now would first download weights (a hub id not cached, the hub there)."""
+    roles = _roles(detector, clip)
+    return not _unloadable(roles) and any(
+        not looks_like_path(choice.name) and not is_cached(choice.name) for _, choice, _, _ in roles
+    )
+
+
+def choose_tier(
+    detector: str | None = None, clip: str | None = None, device: str = "auto", threshold: float | None = None
+) -> Tier:
+    """The open-vocabulary tier if its models load, else the packaged one (only when both are defaults)."""
+    roles = _roles(detector, clip)
+    (_, det, _, _), (_, vlm, _, _) = roles
+    missing = _unloadable(roles)
     explicit = det.explicit or vlm.explicit
     if missing and explicit:
         raise WeightsNotFound(missing)

@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
+from seeask.app.chat_words import command_of, help_text
 from seeask.app.commands.console import console, err_console
 from seeask.app.commands.scenes import (
     ClipOpt,
@@ -19,7 +20,9 @@ from seeask.app.commands.scenes import (
     checked_viewpoint,
     load_scene,
     perceive_photo,
+    photo_perceiver,
 )
+from seeask.app.preload import Preload, language_models
 from seeask.errors import SeeAskError
 
 
@@ -49,13 +52,22 @@ def chat(
     config = AgentConfig(
         viewpoint=checked_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing
     )
+    options = (detector, clip, device, threshold)
+    loaded = load_scene(scene) if scene is not None else None
+    jobs = {"language": language_models}  # loaded while the person reads the prompt and types
     if image is not None:
         from seeask.perception.images import load_image
+        from seeask.perception.tiers import PACKAGED, expected_tier
 
         load_image(image)  # an unreadable photo is an error now, not after the instruction is typed
-    session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold))
-    if scene is not None:
-        session.start(load_scene(scene))
+        if expected_tier(detector, clip) != PACKAGED:  # its detector takes the instruction's nouns
+            jobs["perceiver"] = lambda: photo_perceiver(*options)
+    session = _ChatSession(config, show_belief, image, options, Preload(jobs))
+    if loaded is not None:
+        session.start(loaded)
+    elif "perceiver" not in jobs:  # the packaged detector takes no queries: it looks at the photo now
+        perception = perceive_photo(image, None, *options)
+        session.start(perception.scene, perception.scorer)
     console.print("[dim]Type help for what you can say; quit or Ctrl-D to leave.[/]")
     try:
         while True:
@@ -65,14 +77,6 @@ def chat(
                 console.print("[dim]Starting over on the same scene.[/]")
     except EndChat:
         console.print("Goodbye.")
-
-
-CHAT_HELP = """\
-Tell the robot what you want, as you would a person: "give me the cup", "the red mug on the left".
-Then answer its questions in your own words: "yes", "no, the blue one", "the one behind the bowl",
-"I'm not sure". "what?" makes it repeat the question.
-Commands: help (this text), new or restart (a new instruction on the same scene), quit or exit (leave;
-Ctrl-D and Ctrl-C too)."""
 
 
 class EndChat(Exception):
@@ -86,11 +90,12 @@ class Restart(Exception):
 class _ChatSession:
     """One terminal conversation: instructions and answers until the user leaves; the scene stays."""
 
-    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple):
+    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple, preload):
         self.config = config
         self.show_belief = show_belief
         self.image = image
         self.perception_options = perception_options
+        self.preload = preload
         self.scene = self.agent = None
 
     def start(self, scene, scorer=None) -> None:
@@ -110,9 +115,14 @@ class _ChatSession:
             text = read_line("You (instruction): ")
             try:
                 if self.agent is None:  # perceive with the instruction's nouns among the queries
-                    perception = perceive_photo(self.image, text, *self.perception_options)
+                    with console.status("Looking at the photo..."):
+                        perceiver = self.preload.result("perceiver")
+                        perception = perceive_photo(
+                            self.image, text, *self.perception_options, perceiver=perceiver
+                        )
                     self.start(perception.scene, perception.scorer)
-                with console.status("Thinking (the first time loads the language models)..."):
+                with console.status("Thinking..."):
+                    self.preload.result("language")
                     action = self.agent.instruct(text)
             except SeeAskError as exc:
                 if self.agent is None:
@@ -149,11 +159,11 @@ def read_line(prompt: str) -> str:
             raise EndChat from None
         if not sys.stdin.isatty():  # piped lines are not echoed by a terminal: show them, as typed
             console.print(text, markup=False, highlight=False)
-        command = text.strip().lower().rstrip(".!")
-        if command in ("quit", "exit", "bye", "goodbye"):
+        command = command_of(text)
+        if command == "quit":
             raise EndChat
-        if command in ("new", "restart"):
+        if command == "new":
             raise Restart
-        if command not in ("help", "?"):
+        if command is None:
             return text
-        console.print(CHAT_HELP, markup=False, highlight=False)
+        console.print(help_text("terminal"), markup=False, highlight=False)

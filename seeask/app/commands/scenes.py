@@ -40,14 +40,30 @@ def checked_viewpoint(value: str) -> str:
     return value
 
 
-def perceive_photo(
-    image: Path, instruction: str | None, detector, clip, device, threshold, depth=None, intrinsics=None
-):
-    from seeask.perception.images import load_image
+def photo_perceiver(detector, clip, device, threshold):
+    """The Perceiver of the options: the tier chosen and its models loaded (seconds)."""
     from seeask.perception.pipeline import Perceiver
 
+    return Perceiver(detector, clip, device=device, threshold=threshold)
+
+
+def perceive_photo(
+    image: Path,
+    instruction: str | None,
+    detector,
+    clip,
+    device,
+    threshold,
+    depth=None,
+    intrinsics=None,
+    perceiver=None,
+):
+    """The photo perceived (by ``perceiver``, else a new one of the options), after one line naming
+    the tier."""
+    from seeask.perception.images import load_image
+
     load_image(image)  # a bad file is its one error line, before any model loads
-    perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
+    perceiver = perceiver or photo_perceiver(detector, clip, device, threshold)
     err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
     return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)  # keeps the path
 
