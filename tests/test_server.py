@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import shutil
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -20,6 +21,7 @@ from seeask.app.sessions import SessionStore
 from seeask.errors import SceneWarning
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+README = Path(__file__).resolve().parent.parent / "README.md"
 
 
 @pytest.fixture(scope="module")
@@ -68,6 +70,52 @@ def test_a_grasp_after_unhelpful_answers_admits_it_is_a_guess_over_http(client):
     assert asked == 5 and action["kind"] == "grasp"
     assert action["text"].startswith("I've used up my questions and I'm not sure; I'll try the")
     assert action["text"].endswith("(33%).") and action["args"]["confidence"] < 0.34
+
+
+def test_an_answer_out_of_order_names_the_route_to_call_not_a_python_method(client):
+    sid = new_session(client, example="three_cups")["session_id"]
+    early = client.post(f"/api/sessions/{sid}/answer", json={"text": "yes"})
+    assert early.status_code == 400
+    assert early.json()["error"] == (
+        f'no instruction yet: POST /api/sessions/{sid}/instruct first, with a body such as {{"text": "give me'
+        ' the cup"}'
+    )
+    client.post(f"/api/sessions/{sid}/instruct", json={"text": "give me the blue cup"})
+    late = client.post(f"/api/sessions/{sid}/answer", json={"text": "yes"})
+    assert late.status_code == 400
+    assert late.json()["error"] == (
+        f"the dialogue is over (grasped 'cup-blue'): POST /api/sessions/{sid}/instruct with a new instruction"
+        " to start anew"
+    )
+    assert "()" not in early.json()["error"] + late.json()["error"]
+
+
+def test_the_readmes_http_example_is_what_the_api_answers(client):
+    """The README's curl dialogue, replayed: each reply's kind, text, question and target as shown."""
+    block = README.read_text().split("## HTTP API", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    said = re.findall(r"-d '(\{\"text\": [^']+\})'", block)
+    shown = re.findall(
+        r'# \{"action": \{"kind": "(\w+)", "text": "([^"]+)", "question": ([^,]+), "target": ([^,]+),', block
+    )
+    assert len(said) == len(shown) == 2, block
+    sid = new_session(client, example=re.search(r'"example": "(\w+)"', block).group(1))["session_id"]
+    for k, (body, (kind, text, question, target)) in enumerate(zip(said, shown, strict=True)):
+        route = "instruct" if k == 0 else "answer"
+        action = client.post(f"/api/sessions/{sid}/{route}", json=json.loads(body)).json()["action"]
+        assert (action["kind"], action["text"]) == (kind, text)
+        assert (action["question"], action["target"]) == (json.loads(question), json.loads(target))
+
+
+def test_the_readme_lists_the_reasons_a_grasp_report_may_give(client):
+    from seeask.robot.executor import REASONS
+
+    listed = re.search(
+        r"`reason` of a GraspResult, and of a robot's `report` over HTTP, is one of (.*?) \(",
+        " ".join(README.read_text().split()),
+    )
+    assert listed and re.findall(r"`(\w+)`", listed.group(1)) == list(REASONS)
+    schema = client.get("/openapi.json").json()["components"]["schemas"]["GraspReport"]
+    assert schema["properties"]["reason"]["enum"] == list(REASONS)
 
 
 def test_a_scene_json_and_a_generated_world(client):
@@ -405,7 +453,7 @@ def test_the_page_draws_each_kind_of_object_as_it_looks(server):
         page.goto(f"{server}/?scene=three_cups", wait_until="domcontentloaded")
         pixels = page.evaluate(
             """(objects) => {
-                session = {image: null, objects: objects}; draw();
+                shown = newView({image: null, objects: objects, belief: {}}, "x"); draw();
                 const c = document.getElementById('canvas').getContext('2d');
                 const out = {};
                 for (const o of objects) {

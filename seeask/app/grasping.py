@@ -1,32 +1,43 @@
 """The HTTP routes that close the loop: execute the chosen grasp, or hear a robot report its own.
 
     POST /api/sessions/{id}/execute                {} | {"target": "mug-2"} | {"report": {GraspResult fields}}
+                                                   (Accept: application/x-ndjson: the grasp as it happens)
     GET  /api/sessions/{id}/frames/{k}?execution=n frame k of the session's execution n (PNG)
 
 With no report, a session made from a seed (a simulated table) runs the simulated Panda on its world and
-returns the GraspResult with the URLs of the arm's frames. A robot stack that grasped for real sends what
-happened as ``report`` instead, checked against the scene (a success holds the target 5 cm up; the ids it
-names are the scene's). The session keeps every outcome (``executions`` in its transcript), so the
-dialogue and what the arm did stay together. The target is the session's last grasp unless the body names
-one.
+returns the GraspResult with the URLs of the arm's frames. A client that sends ``Accept:
+application/x-ndjson`` gets the grasp as it happens instead, one JSON object a line: ``started``, a
+``frame`` (a JPEG data URL) as each image of the arm is rendered, then ``result`` (the same fields) or
+``error`` (status and message); the page shows the arm moving this way rather than a still table for
+the seconds the physics takes. A robot stack that grasped for real sends what happened as ``report``
+instead, checked against the scene (a success holds the target 5 cm up; the ids it names are the
+scene's). The session keeps every outcome (``executions`` in its transcript), so the dialogue and what
+the arm did stay together. The target is the session's last grasp unless the body names one.
 """
 
 from __future__ import annotations
 
+import asyncio
+import base64
 import io
+import json
 import threading
 from collections import OrderedDict
-from typing import Literal
+from collections.abc import AsyncIterator
 
-from fastapi import FastAPI
-from fastapi.responses import JSONResponse, Response
+from fastapi import FastAPI, Request
+from fastapi.responses import JSONResponse, Response, StreamingResponse
 from pydantic import BaseModel, ConfigDict, Field
 
 from seeask.app.api_errors import errors
+from seeask.app.session_errors import SessionNotFound
+from seeask.app.work_pool import Overloaded
 from seeask.errors import SeeAskError
-from seeask.robot.executor import REASONS, GraspResult
+from seeask.robot.executor import GraspResult, Reason
+from seeask.scene import Scene
 
 WEB_FRAMES = 40
+STREAM = "application/x-ndjson"  # an Accept header naming it gets the grasp as it happens
 WEB_FRAME_SIZE = (400, 300)
 
 
@@ -39,7 +50,7 @@ class GraspReport(BaseModel):
     lifted_m: float = Field(ge=-1.0, le=2.0)
     picked_id: str | None = Field(None, max_length=128)
     disturbed_ids: list[str] = Field(default_factory=list, max_length=60)
-    reason: Literal[REASONS]  # type: ignore[valid-type]
+    reason: Reason
     detail: str = Field("", max_length=2048)
 
 
@@ -100,21 +111,36 @@ class GraspFrames:
 def add_grasp_routes(app: FastAPI) -> None:
     frames_kept = GraspFrames(app.state.store.max_sessions)
 
-    @app.post("/api/sessions/{session_id}/execute", response_model=GraspOut, responses=errors(400, 404, 503))
-    async def execute(session_id: str, body: ExecuteIn | None = None) -> GraspOut:
+    @app.post(
+        "/api/sessions/{session_id}/execute",
+        response_model=GraspOut,
+        responses={200: {"content": {STREAM: {}}}, **errors(400, 404, 503)},
+    )
+    async def execute(session_id: str, request: Request, body: ExecuteIn | None = None):
+        body = body or ExecuteIn()
+        if body.report is None and STREAM in request.headers.get("accept", ""):
+            chosen = await app.state.dialogue_pool.run(_chosen, session_id, body)  # errors before the stream
+            return StreamingResponse(_live(session_id, *chosen), media_type=STREAM)
         # a simulated grasp is seconds of physics: it queues with perception, never with the dialogue
-        return await app.state.perception_pool.run(_execute, session_id, body or ExecuteIn())
+        return await app.state.perception_pool.run(_execute, session_id, body)
 
-    def _execute(session_id: str, body: ExecuteIn) -> GraspOut:
+    def _chosen(session_id: str, body: ExecuteIn) -> tuple[Scene, str]:
+        """The scene and the object to grasp; SeeAskError when there is none, or nothing can run it."""
         session = app.state.store.get(session_id)
         target = body.target or _last_grasp(session)
         scene = session.agent.scene
         if target not in scene.ids:
             raise SeeAskError(f"no object {target!r} in this session's scene to grasp")
+        if body.report is None:
+            _world_seed(scene)
+        return scene, target
+
+    def _execute(session_id: str, body: ExecuteIn, on_frame=None) -> GraspOut:
+        scene, target = _chosen(session_id, body)
         if body.report is not None:
             result, frames = _checked_report(body.report, target, scene.ids), []
         else:
-            result, frames = _simulate(scene, target)
+            result, frames = _simulate(scene, target, on_frame)
         simulated = body.report is None
         out = result.to_dict()
         n = app.state.store.record_execution(session_id, {"target": target, "simulated": simulated, **out})
@@ -128,6 +154,33 @@ def add_grasp_routes(app: FastAPI) -> None:
             frames=[f"/api/sessions/{session_id}/frames/{k}?execution={n}" for k in range(len(frames))],
             **out,
         )
+
+    async def _live(session_id: str, scene: Scene, target: str) -> AsyncIterator[str]:
+        """The simulated grasp as NDJSON lines: "started", a "frame" (a JPEG data URL) as each image of
+        the arm is rendered, then "result" (the GraspOut) or "error" (its status and message)."""
+        loop = asyncio.get_running_loop()
+        frames: asyncio.Queue[str] = asyncio.Queue()
+
+        def on_frame(image) -> None:  # on the physics thread: encode there, hand over to the event loop
+            loop.call_soon_threadsafe(frames.put_nowait, _jpeg_data_url(image))
+
+        body = ExecuteIn(target=target)
+        job = asyncio.ensure_future(app.state.perception_pool.run(_execute, session_id, body, on_frame))
+        yield _line(event="started", target=target)
+        k = 0
+        while not (job.done() and frames.empty()):
+            waiting = asyncio.ensure_future(frames.get())
+            await asyncio.wait({waiting, job}, return_when=asyncio.FIRST_COMPLETED)
+            if not waiting.done():
+                waiting.cancel()
+                continue
+            yield _line(event="frame", k=k, image=waiting.result())
+            k += 1
+        try:
+            yield _line(event="result", **job.result().model_dump())
+        except Exception as exc:  # the stream has begun (200): the failure travels as its last line
+            status, message = _status_of(exc)
+            yield _line(event="error", status=status, error=message)
 
     @app.get(
         "/api/sessions/{session_id}/frames/{k}",
@@ -170,20 +223,27 @@ def _last_grasp(session) -> str:
     return action.target
 
 
-def _simulate(scene, target: str) -> tuple[GraspResult, list[bytes]]:
-    """The simulated Panda on the world the session's scene came from."""
+def _world_seed(scene: Scene) -> int:
+    """The seed of the simulated world the session's scene came from; SeeAskError for any other scene."""
     seed = (scene.model_extra or {}).get("world_seed")
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         raise SeeAskError(
             "only a session made from a seed (a simulated table) can be executed here; "
             "a robot stack sends what happened as 'report'"
         )
+    return seed
+
+
+def _simulate(scene: Scene, target: str, on_frame=None) -> tuple[GraspResult, list[bytes]]:
+    """The simulated Panda on the world the session's scene came from."""
+    seed = _world_seed(scene)
     from PIL import Image
 
     from seeask.sim.arm.grasp import PandaExecutor
     from seeask.sim.world.tabletop import generate_world
 
-    with PandaExecutor(generate_world(seed), frames=WEB_FRAMES, frame_size=WEB_FRAME_SIZE) as executor:
+    world = generate_world(seed)
+    with PandaExecutor(world, frames=WEB_FRAMES, frame_size=WEB_FRAME_SIZE, on_frame=on_frame) as executor:
         result = executor.execute(scene, target)
     frames = []
     for image in result.frames:
@@ -191,3 +251,26 @@ def _simulate(scene, target: str) -> tuple[GraspResult, list[bytes]]:
         Image.fromarray(image).save(buffer, format="PNG")
         frames.append(buffer.getvalue())
     return result, frames
+
+
+def _jpeg_data_url(image) -> str:
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(image).save(buffer, format="JPEG", quality=80)
+    return "data:image/jpeg;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _line(**fields) -> str:
+    return json.dumps(fields) + "\n"
+
+
+def _status_of(exc: Exception) -> tuple[int, str]:
+    """The status and message a failed grasp would have had as a plain response."""
+    if isinstance(exc, SessionNotFound):
+        return 404, "no such session (it may have expired); create one with POST /api/sessions"
+    if isinstance(exc, Overloaded):
+        return 503, str(exc)
+    if isinstance(exc, SeeAskError):
+        return 400, str(exc)
+    raise exc

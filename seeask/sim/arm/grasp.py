@@ -15,6 +15,7 @@ in the hand instead is ``picked_neighbour`` with its id.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,13 +57,22 @@ OBSERVER_EYE, OBSERVER_TARGET = (1.05, -0.15, 0.85), (0.0, 0.5, 0.05)  # where t
 
 class PandaExecutor:
     """The GraspExecutor of the simulated table; up to ``frames`` images of the motion, evenly spaced, come
-    back with the result (0: none, and no time spent rendering them)."""
+    back with the result (0: none, and no time spent rendering them). ``on_frame`` sees every image as
+    it is rendered, so a page can show the arm moving while the grasp is still running."""
 
-    def __init__(self, world: World, frames: int = 0, frame_size=(400, 300), hold_s: float = 1.0):
+    def __init__(
+        self,
+        world: World,
+        frames: int = 0,
+        frame_size=(400, 300),
+        hold_s: float = 1.0,
+        on_frame: Callable[[np.ndarray], None] | None = None,
+    ):
         self.world = world
         self.frames = frames
         self.frame_size = frame_size
         self.hold_s = hold_s
+        self.on_frame = on_frame
         self._rig: _Rig | None = None
 
     def execute(self, scene: Scene, target_id: str) -> GraspResult:
@@ -333,6 +343,8 @@ class _Attempt:
                         self.arm_hit.add(self.by_body[c[2]])
         if self.executor.frames and self.steps % FRAME_EVERY == 0:
             self.images.append(self._frame())
+            if self.executor.on_frame is not None:
+                self.executor.on_frame(self.images[-1])
 
     @property
     def by_body(self) -> dict[int, str]:
