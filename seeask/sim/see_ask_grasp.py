@@ -77,10 +77,10 @@ def run(
         def reply(action):
             return person.reply(action, gesture_of(action, scene))  # a pointing gesture is seen, not read
     else:
-        instruction = instruction or ask("you: ")
+        instruction = instruction or ask("You (instruction): ")  # the prompts of `seeask chat`
 
         def reply(action):
-            return ask("you: ")
+            return ask("You: ")
 
     if user == "scripted":  # a person's own words are already on their terminal
         say("user", instruction)

@@ -69,8 +69,9 @@ def sim_run(
     from seeask.app.bench.dialogues import check_noise
     from seeask.sim.see_ask_grasp import run
 
-    def say(who: str, text: str) -> None:
-        console.print(f"[bold]{who}:[/bold] {escape(text)}", highlight=False)
+    def say(who: str, text: str) -> None:  # as `seeask chat` shows its turns; a scripted person is "User"
+        speaker = "[bold cyan]Robot:[/]" if who == "robot" else "[bold]User:[/]"
+        console.print(f"{speaker} {escape(text)}", highlight=False)
 
     check_out_folder(out)
     try:

@@ -13,6 +13,8 @@ with the world's projected boxes; the scene JSON takes its boxes from the masks.
 from __future__ import annotations
 
 import os
+import sys
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -58,12 +60,27 @@ class Rendering:
 
 def _pybullet():
     try:
-        import pybullet
+        with _c_stderr_hidden():  # pybullet's C code prints "pybullet build time: ..." when it loads
+            import pybullet
     except ImportError:
         raise ModelNotFoundError(
             "rendering needs pybullet and the YCB meshes: pip install -e '.[render]'"
         ) from None
     return pybullet
+
+
+@contextmanager
+def _c_stderr_hidden():
+    """File descriptor 2 sent to /dev/null for the block: what C code prints bypasses sys.stderr."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
 
 
 def _ycb_folder() -> Path:
