@@ -10,7 +10,8 @@ the pending question, updates the belief from its response and its description, 
 Action carries structured fields (question type, target, args) so a program can answer without reading
 the text, and the belief is always available as {object_id: probability}. A grasp below
 ``AgentConfig.sure_belief`` says it is a guess, with its odds and why the robot asks no more ("I've used
-up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason (``pomdp.stopping``).
+up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason
+(``pomdp.stopping``).
 """
 
 from __future__ import annotations
