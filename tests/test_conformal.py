@@ -54,3 +54,21 @@ def test_knowno_asks_while_the_set_holds_two_objects_and_grasps_once_it_holds_on
     assert action.target == "cup-blue" and len(prediction_set(agent.belief_vector, 0.2)) <= 1
     sure = seeask.Agent(three_cups, config.model_copy(update={"conformal_threshold": 0.95}))
     assert sure.instruct("give me the cup").kind == "grasp"  # a set of at most one: no question
+
+
+def test_knowno_reads_the_committed_threshold_and_says_how_to_make_a_missing_one(monkeypatch, tmp_path):
+    from seeask.errors import SeeAskError
+    from seeask.sim.bench import knowno
+    from seeask.sim.bench.methods import BY_NAME
+
+    method = BY_NAME[knowno.KNOWNO]
+    assert method.agent_config(3).conformal_threshold == knowno.threshold()
+    assert method.agent_config(3).max_questions == 3
+    monkeypatch.setattr(knowno, "DATA", tmp_path / "knowno.json")
+    knowno.threshold.cache_clear()
+    try:
+        with pytest.raises(SeeAskError, match="seeask bench knowno"):
+            method.agent_config(3)
+        assert BY_NAME["SeeAsk"].agent_config(3).policy == "pomdp"  # the others need no threshold
+    finally:
+        knowno.threshold.cache_clear()

@@ -48,6 +48,7 @@ FORMATS: dict[str, Callable] = {
     "f2": lambda v: f"{v:.2f}",
     "f3": lambda v: f"{v:.3f}",
     "f4": lambda v: f"{v:.4f}",
+    "g6": lambda v: f"{v:.6g}",
     "sf2": lambda v: f"{v:+.2f}",
     "int": lambda v: f"{round(v):d}",
     "min": lambda v: f"{v / 60:.1f}",
@@ -59,6 +60,7 @@ FORMATS: dict[str, Callable] = {
     "str": str,
     "range": lambda v: f"{100 * v['min']:.1f} - {100 * v['max']:.1f}",
     "len": lambda v: str(len(v)),
+    "span": lambda v: f"{v[0]}-{v[-1]}" if len(v) > 1 else str(v[0]),
     "family": lambda paired: str(sum(not c["primary"] and c["holm_adjusted_p"] is not None for c in paired)),
 }
 TABLES: dict[str, Callable[[dict], str]] = {
