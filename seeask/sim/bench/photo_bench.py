@@ -1,0 +1,206 @@
+"""How well perception sees the hand-labelled tabletop photos (``seeask.perception.tabletop``).
+
+A photo's result is what a perception reported for it: its boxes with their scores, the colour it named
+for each box, and the colour it names on each hand-drawn box. The scores, per part of the split and
+separately for the photos with depth and those without:
+
+* class-agnostic recall and precision at IoU 0.5: a detection finds an object when their boxes overlap
+  by IoU >= 0.5, whatever either is called (greedy, best score first, each box used once, as COCO
+  matches); every reported box that finds nothing is a false positive, scenery included;
+* COCO-style average precision (pycocotools, one category "object"): AP over IoU 0.50-0.95 and AP at
+  0.5, from the same boxes ranked by their scores;
+* colour top-1 where a person named one colour (not "multicolored" or "transparent"): the colour the
+  scene gives each object that was found (what the robot would say of it), and the colour named on the
+  hand-drawn box (the colour code alone, the box given).
+
+Results are saved and read as JSON (``save_results``, ``load_results``) so that another checkout's
+perception (the code before a change) is scored on the same labels by the same code.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from seeask.errors import LabelsError
+from seeask.perception.detector import _iou
+from seeask.perception.tabletop import TabletopPhoto
+from seeask.vocabulary import COLORS
+
+IOU = 0.5
+GROUPS = ("with depth", "RGB only")
+
+
+@dataclass(frozen=True)
+class PhotoResult:
+    """What a perception reported for one photo."""
+
+    photo: str
+    boxes: np.ndarray  # (K, 4) x0 y0 x1 y1 pixels
+    scores: np.ndarray  # (K,)
+    colours: tuple[str, ...]  # the top colour of each reported box
+    hand_colours: tuple[str, ...]  # the top colour named on each hand-drawn box, in the labels' order
+    used_depth: bool = False
+
+
+def matches(truth: np.ndarray, boxes: np.ndarray, scores: np.ndarray) -> np.ndarray:
+    """(N,) the index of the detection that finds each true box, -1 for none (greedy, best score first)."""
+    found = np.full(len(truth), -1)
+    for k in np.argsort(-scores, kind="stable"):
+        if not len(truth):
+            break
+        overlap = np.where(found < 0, _iou(boxes[k], truth), 0.0)
+        if overlap.max() >= IOU:
+            found[int(overlap.argmax())] = k
+    return found
+
+
+def coco_average_precision(
+    photos: list[TabletopPhoto], results: dict[str, PhotoResult]
+) -> tuple[float, float]:
+    """(AP over IoU 0.50:0.95, AP at IoU 0.5), class-agnostic, by pycocotools' COCOeval."""
+    from pycocotools.coco import COCO
+    from pycocotools.cocoeval import COCOeval
+
+    images, annotations, detections = [], [], []
+    for i, photo in enumerate(photos, start=1):
+        width, height = _size(photo)
+        images.append({"id": i, "width": width, "height": height})
+        for box in photo.boxes():
+            annotations.append(_coco_box(box, i, len(annotations) + 1, area=True))
+        result = results[photo.name]
+        for box, score in zip(result.boxes, result.scores, strict=True):
+            detections.append({**_coco_box(box, i), "score": float(score)})
+    if not detections:
+        return 0.0, 0.0
+    with contextlib.redirect_stdout(io.StringIO()):  # pycocotools prints its progress
+        truth = COCO()
+        truth.dataset = {
+            "images": images,
+            "annotations": annotations,
+            "categories": [{"id": 1, "name": "object"}],
+        }
+        truth.createIndex()
+        evaluation = COCOeval(truth, truth.loadRes(detections), "bbox")
+        evaluation.evaluate()
+        evaluation.accumulate()
+        evaluation.summarize()
+    return float(evaluation.stats[0]), float(evaluation.stats[1])
+
+
+def _coco_box(box, image_id: int, annotation_id: int | None = None, area: bool = False) -> dict:
+    x0, y0, x1, y1 = (float(v) for v in box)
+    out = {"image_id": image_id, "category_id": 1, "bbox": [x0, y0, x1 - x0, y1 - y0]}
+    if annotation_id is not None:
+        out["id"] = annotation_id
+    if area:
+        out.update(area=(x1 - x0) * (y1 - y0), iscrowd=0)
+    return out
+
+
+def _size(photo: TabletopPhoto) -> tuple[int, int]:
+    from PIL import Image
+
+    with Image.open(photo.file) as image:
+        return image.size
+
+
+def score(photos: list[TabletopPhoto], results: dict[str, PhotoResult]) -> dict:
+    """The scores of ``results`` on ``photos`` (module docstring), overall, by group and per photo."""
+    missing = [p.name for p in photos if p.name not in results]
+    if missing:
+        raise LabelsError(f"no result for photo(s) {', '.join(missing)}")
+    per_photo = {p.name: _photo_counts(p, results[p.name]) for p in photos}
+    groups = {"all": photos}
+    for group in GROUPS:
+        groups[group] = [p for p in photos if (p.depth is not None) == (group == GROUPS[0])]
+    out = {}
+    for name, members in groups.items():
+        if not members:
+            continue
+        counts = {key: sum(per_photo[p.name][key] for p in members) for key in per_photo[members[0].name]}
+        ap, ap50 = coco_average_precision(members, results)
+        out[name] = {
+            "photos": len(members),
+            **_rates(counts),
+            "photo_mean_recall": round(
+                float(np.mean([per_photo[p.name]["found"] / per_photo[p.name]["objects"] for p in members])),
+                3,
+            ),
+            "ap": round(ap, 3),
+            "ap50": round(ap50, 3),
+        }
+    out["per_photo"] = {
+        name: {**_rates(c), "depth": results[name].used_depth} for name, c in per_photo.items()
+    }
+    return out
+
+
+def _photo_counts(photo: TabletopPhoto, result: PhotoResult) -> dict[str, int]:
+    found = matches(photo.boxes(), result.boxes, result.scores)
+    coloured = [k for k, o in enumerate(photo.objects) if o.color in COLORS]
+    boxed = [k for k in coloured if found[k] >= 0]
+    return {
+        "objects": len(photo.objects),
+        "found": int((found >= 0).sum()),
+        "reported": len(result.boxes),
+        "coloured": len(coloured),
+        "hand_colour_right": sum(result.hand_colours[k] == photo.objects[k].color for k in coloured),
+        "boxed_coloured": len(boxed),
+        "scene_colour_right": sum(result.colours[found[k]] == photo.objects[k].color for k in boxed),
+    }
+
+
+def _rates(c: dict[str, int]) -> dict:
+    def ratio(a: int, b: int) -> float | None:
+        return round(a / b, 3) if b else None
+
+    return {
+        **c,
+        "recall": ratio(c["found"], c["objects"]),
+        "precision": ratio(c["found"], c["reported"]),
+        "colour_top1_hand_box": ratio(c["hand_colour_right"], c["coloured"]),
+        "colour_top1_scene": ratio(c["scene_colour_right"], c["boxed_coloured"]),
+    }
+
+
+def save_results(results: dict[str, PhotoResult], path: Path, about: str) -> None:
+    """Write ``results`` as JSON, with a line saying which perception made them."""
+    doc = {
+        "about": about,
+        "photos": {
+            name: {
+                "boxes": np.round(r.boxes, 2).tolist(),
+                "scores": np.round(r.scores, 5).tolist(),
+                "colours": list(r.colours),
+                "hand_colours": list(r.hand_colours),
+                "used_depth": r.used_depth,
+            }
+            for name, r in results.items()
+        },
+    }
+    Path(path).write_text(json.dumps(doc, indent=1) + "\n")
+
+
+def load_results(path: Path) -> dict[str, PhotoResult]:
+    """Results written by ``save_results`` (or scripts/tabletop_results.py in another checkout)."""
+    try:
+        doc = json.loads(Path(path).read_text())
+        return {
+            name: PhotoResult(
+                name,
+                np.array(r["boxes"], float).reshape(-1, 4),
+                np.array(r["scores"], float),
+                tuple(r["colours"]),
+                tuple(r["hand_colours"]),
+                bool(r.get("used_depth", False)),
+            )
+            for name, r in doc["photos"].items()
+        }
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise LabelsError(f"{Path(path).name}: not a results file of the tabletop photos ({exc})") from None
