@@ -32,6 +32,8 @@ from pydantic import (
 from seeask.errors import SceneError, SceneWarning
 from seeask.vocabulary import COLORS, canonical_color, color_weights, shade
 
+UNKNOWN = "unknown"  # reserved label: the share of a detection that no kind explains (docs/scene-format.md)
+
 
 class ImageInfo(BaseModel):
     """Size of the camera image the boxes live in; ``path`` is relative to the scene file."""
@@ -159,10 +161,16 @@ class SceneObject(BaseModel):
 
     @property
     def name(self) -> str:
-        """The most likely label: what the robot calls this object."""
+        """The most likely label that names a kind: what the robot calls this object."""
         if self.label is not None:
             return self.label
-        return max(self.label_distribution.items(), key=lambda kv: kv[1])[0]
+        return spoken_name(self.label_distribution)
+
+
+def spoken_name(labels: dict[str, float]) -> str:
+    """The most likely of ``labels`` that names a kind, or "object" when only ``UNKNOWN`` has mass."""
+    named = {label: p for label, p in labels.items() if label != UNKNOWN}
+    return max(named, key=named.get) if named else "object"
 
 
 class Scene(BaseModel):

@@ -26,8 +26,9 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from seeask.perception.centernet import COCO_CLASSES, SCENERY, PackagedDetector, decode, run_network
-from seeask.perception.detector import _iou
+from seeask.perception.detector import _iou, non_max_suppression
 from seeask.perception.pixel_colors import color_distributions
+from seeask.scene import spoken_name
 from seeask.vocabulary import COLOR_RGB, COLORS
 
 skimage_data = pytest.importorskip("skimage.data", reason="real photos come from scikit-image's data")
@@ -99,23 +100,27 @@ def test_a_wide_or_tall_photo_is_not_squashed_the_cup_is_found_where_it_is(shape
     assert _iou(cup, found.boxes[:1])[0] > 0.4
 
 
-def test_the_decoder_agrees_with_the_graphs_own_decoding(coffee):
-    """SeeAsk's heatmap decoding gives the boxes, scores and classes of the network's built-in top-k."""
+def test_every_objectness_peak_is_one_of_the_graphs_own_detections(coffee):
+    """Objectness peaks are the cells whose best class is a centre peak of that class, so each one is in
+    the network's built-in per-class top-k decoding with the same box and score, as its best class."""
     out, _ = run_network(Image.open(coffee))
-    boxes, scores, labels = decode(out["heatmap"], out["sides"], threshold=0.02, nms_iou=1.0)
-    reference = out["detections"][out["detections"][:, 4] >= 0.02]
-    assert len(reference) >= 5
-    for x0, y0, x1, y1, score, cls in reference:
-        k = int(np.argmin(np.abs(scores - score)))
-        assert scores[k] == pytest.approx(score, abs=1e-5)
-        assert np.allclose(boxes[k], [x0, y0, x1, y1], atol=1e-3)
-        assert labels[k, int(cls)] > 0
+    reference = out["detections"]
+    lowest = reference[:, 4].min()  # the graph keeps its top 100: compare above its lowest score
+    boxes, scores, classes = decode(out["heatmap"], out["sides"], threshold=lowest + 1e-4)
+    assert len(scores) >= 5
+    for box, score, row in zip(boxes, scores, classes, strict=True):
+        k = int(np.argmin(np.abs(reference[:, 4] - score)))
+        assert reference[k, 4] == pytest.approx(score, abs=1e-5)
+        assert np.allclose(reference[k, :4], box, atol=1e-3)
+        assert int(reference[k, 5]) == int(row.argmax())
 
 
 @pytest.mark.parametrize("canvas", [None, ((400, 1200), (300, 0)), ((1200, 600), (0, 400))],
                          ids=["photo", "3:1", "1:2"])  # fmt: skip
 def test_the_tfjs_reference_finds_the_same_boxes(canvas, tmp_path):
-    """The npm model run under Node (@tensorflow/tfjs, wasm backend), as Human runs it but letterboxed."""
+    """The npm model run under Node (@tensorflow/tfjs, wasm backend), as Human runs it but letterboxed,
+    finds what the converted ONNX network finds (its built-in per-class decoding, which the objectness
+    decoding agrees with: the test above)."""
     folder = os.environ.get("SEEASK_TFJS_REFERENCE")
     if not shutil.which("node") or not folder:
         pytest.skip(
@@ -140,14 +145,19 @@ def test_the_tfjs_reference_finds_the_same_boxes(canvas, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     reference = json.loads(proc.stdout)
-    ours = PackagedDetector(threshold=0.05, nms_iou=0.4).detect(Image.fromarray(pixels))
-    assert len(reference) >= 2 and len(ours) == len(reference)
+    # the same decoding of the converted network: its own per-class detections, scenery dropped, NMS
+    out, letterbox = run_network(Image.fromarray(pixels))
+    graph = out["detections"][~np.isin(out["detections"][:, 5], [int(c) for c in scenery.split(",")])]
+    graph = graph[graph[:, 4] >= 0.05]
+    graph = graph[non_max_suppression(graph[:, :4], graph[:, 4], 0.4)]
+    boxes = letterbox.to_image(graph[:, :4])
+    assert len(reference) >= 2 and len(graph) == len(reference)
     for ref in reference:
-        k = int(np.argmax(_iou(np.array(ref["box"]), ours.boxes)))
-        assert _iou(np.array(ref["box"]), ours.boxes[k : k + 1])[0] > 0.85
-        assert np.abs(ours.boxes[k] - ref["box"]).max() < 0.02 * max(w, h)
-        assert ours.scores[k] == pytest.approx(ref["score"], abs=0.03)
-        assert ours.labels(k).get(COCO_CLASSES[ref["class"]], 0) > 0
+        k = int(np.argmax(_iou(np.array(ref["box"]), boxes)))
+        assert _iou(np.array(ref["box"]), boxes[k : k + 1])[0] > 0.85
+        assert np.abs(boxes[k] - ref["box"]).max() < 0.02 * max(w, h)
+        assert graph[k, 4] == pytest.approx(ref["score"], abs=0.03)
+        assert int(graph[k, 5]) == ref["class"]
 
 
 def test_colours_come_from_the_objects_pixels_not_the_table():
@@ -250,7 +260,8 @@ KIWI = np.array([0.0, 278.0, 108.0, 480.0])
 
 def test_the_fruit_of_a_real_photo_is_found_and_its_colours_named():
     """OpenCV's fruits photo: both oranges are found as oranges and named orange; the lime and the kiwi
-    are found (COCO has no lime or kiwi: the nearest fruit it knows is the label) and named green."""
+    are found (COCO has no lime or kiwi: the nearest fruit it knows is their likeliest kind, and a good
+    share of them is "unknown") and named green."""
     image = Image.open(FRUITS)
     found = PackagedDetector().detect(image)
     colours = color_distributions(image, found.boxes)
@@ -262,8 +273,10 @@ def test_the_fruit_of_a_real_photo_is_found_and_its_colours_named():
     ]:
         k = int(np.argmax(_iou(box, found.boxes)))
         assert _iou(box, found.boxes[k : k + 1])[0] > 0.5
-        assert max(found.labels(k), key=found.labels(k).get) in labels
+        assert spoken_name(found.labels(k)) in labels
         assert COLORS[int(colours[k].argmax())] == colour
+        if "apple" in labels:
+            assert found.labels(k)["unknown"] > 0.2
 
 
 ROBOT_TURN = re.compile(r"Robot: (.*?)\r?\n(?=You|Say another)", re.DOTALL)

@@ -11,12 +11,19 @@ fit, keeping its aspect ratio, and centred on black, as the model's training rep
 610265158/mobilenetv3_centernet does at inference; stretching a 3:1 photo squashes a cup into something
 the network calls scissors), the network gives a 128x128 class heatmap (sigmoid, one channel per class)
 and, at every cell, the distances from the cell to the box's left, top, right and bottom sides in input
-pixels. An object is a cell whose score is the maximum of its 3x3 neighbourhood in its class channel (the
-centre peak); its box is the cell's centre minus / plus the four sides. Peaks above the threshold go
-through class-agnostic greedy NMS. A kept box's label distribution is its own class and score plus those
-of the peaks of other classes with nearly the same box (IoU > SAME_OBJECT: the network unsure whether it
-is a cup or a bowl), normalised; a neighbour's heatmap score at the centre (the table under the cup) is
-not a label of the cup.
+pixels.
+
+Objects are found class-agnostically, by objectness: the heatmap's maximum over the tabletop classes at
+each cell. An object is a cell whose objectness is the maximum of its 3x3 neighbourhood (the centre
+peak) and at least the threshold; its box is the cell's centre minus / plus the four sides. A peak
+where COCO's dining table scores higher than every tabletop class is the table (any scenery class in
+its place drops real objects of rendered worlds), and a box covering more than ``MAX_AREA`` of the
+photo is the table or the room, not a thing on it; both are dropped. The rest go through
+class-agnostic greedy NMS. A kept box's class scores are those of its cell, merged (maximum) with those
+of the peaks it suppressed that have nearly the same box (IoU > SAME_OBJECT: the network unsure
+whether it is a cup or a bowl), and become a label distribution flattened toward "unknown" where the
+best class score is low (``seeask.perception.unknown``). Wide photos and photos of small objects are
+looked at again in overlapping squares (``seeask.perception.tiling``).
 """
 
 from __future__ import annotations
@@ -31,13 +38,17 @@ from PIL import Image
 
 from seeask.errors import ModelNotFoundError
 from seeask.perception.detector import Detections, _iou, non_max_suppression
+from seeask.perception.tiling import tiles_for
+from seeask.perception.unknown import UNKNOWN, toward_unknown
 
 MODEL = Path(__file__).parent / "data" / "centernet.onnx"
 NAME = "centernet-mobilenetv3-coco (packaged)"
 INPUT = 512  # the network's square input, in pixels
 STRIDE = 4  # input pixels per heatmap cell
 CANDIDATES = 100  # peaks considered per image (the graph's own decoder keeps 100 too)
-SAME_OBJECT = 0.7  # a peak of another class whose box overlaps this much is an alternative label
+SAME_OBJECT = 0.7  # a suppressed peak whose box overlaps this much is the same object: its classes count
+MAX_AREA = 0.5  # a box covering more of the photo than this is the table or the room
+MIN_SIDE = 2.0  # pixels
 
 COCO_CLASSES: tuple[str, ...] = (
     "person", "bicycle", "car", "motorcycle", "airplane", "bus", "train", "truck", "boat", "traffic light",
@@ -60,6 +71,7 @@ SCENERY = frozenset({
     "refrigerator",
 })  # fmt: skip
 TABLETOP = np.array([name not in SCENERY for name in COCO_CLASSES])
+TABLE = COCO_CLASSES.index("dining table")
 
 
 @lru_cache(maxsize=1)
@@ -133,27 +145,25 @@ def centre_peaks(heatmap: np.ndarray) -> np.ndarray:
 
 
 def decode(
-    heatmap: np.ndarray, sides: np.ndarray, threshold: float, nms_iou: float, candidates: int = CANDIDATES
+    heatmap: np.ndarray,
+    sides: np.ndarray,
+    threshold: float,
+    counted: np.ndarray | None = None,
+    candidates: int = CANDIDATES,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Boxes (K, 4) in network-input pixels, scores (K,) and label distributions (K, 80), best first."""
-    peaks = centre_peaks(heatmap).reshape(-1)
+    """The objectness peaks of a heatmap: boxes (K, 4) in network-input pixels, objectness (K,) and every
+    class's score (K, classes) at each peak, best first. Objectness is the maximum over the ``counted``
+    classes (default all)."""
+    objectness = heatmap.max(axis=2) if counted is None else heatmap[..., counted].max(axis=2)
+    peaks = centre_peaks(objectness[..., None]).reshape(-1)
     top = np.argpartition(-peaks, min(candidates, peaks.size - 1))[:candidates]
     top = top[peaks[top] >= threshold]
-    n_classes = heatmap.shape[2]
-    cells = top // n_classes
-    rows, cols = cells // heatmap.shape[1], cells % heatmap.shape[1]
+    top = top[np.argsort(-peaks[top], kind="stable")]
+    rows, cols = np.divmod(top, heatmap.shape[1])
     left, up, right, down = sides[rows, cols].T
     x, y = cols * STRIDE, rows * STRIDE
     boxes = np.stack([x - left, y - up, x + right, y + down], axis=1).astype(float)
-    scores = peaks[top].astype(float)
-    labels = np.zeros((len(top), n_classes))
-    labels[np.arange(len(top)), top % n_classes] = scores
-    keep = non_max_suppression(boxes, scores, nms_iou)
-    merged = np.zeros((len(keep), n_classes))
-    for row, k in enumerate(keep):
-        same = (_iou(boxes[k], boxes) > SAME_OBJECT) | (np.arange(len(top)) == k)
-        merged[row] = labels[same].max(axis=0)
-    return boxes[keep], scores[keep], merged / merged.sum(axis=1, keepdims=True).clip(1e-12)
+    return boxes, peaks[top].astype(float), heatmap[rows, cols].astype(float)
 
 
 class PackagedDetector:
@@ -162,7 +172,7 @@ class PackagedDetector:
     name = NAME
     closed_vocabulary = COCO_CLASSES
 
-    def __init__(self, threshold: float = 0.08, nms_iou: float = 0.4, max_detections: int = 40):
+    def __init__(self, threshold: float = 0.06, nms_iou: float = 0.4, max_detections: int = 40):
         self.threshold = threshold
         self.nms_iou = nms_iou
         self.max_detections = max_detections
@@ -172,13 +182,37 @@ class PackagedDetector:
         _session()
 
     def detect(self, image: Image.Image, queries: Sequence[str] = ()) -> Detections:
-        """Detections of COCO's classes; ``queries`` cannot widen a closed vocabulary and are not used."""
+        """Objects of any kind, labelled with COCO's tabletop classes and "unknown" (the last query);
+        ``queries`` cannot widen a closed vocabulary and are not used."""
+        image = image.convert("RGB")
+        boxes, scores, classes = self._look(image, image.size)
+        squares = tiles_for(image.width, image.height, boxes, Letterbox.of(*image.size).scale)
+        if squares:  # each square keeps what lies whole inside it; the whole photo keeps the rest
+            left_to_squares = np.any([square.holds(boxes) for square in squares], axis=0)
+            looks = [(boxes[~left_to_squares], scores[~left_to_squares], classes[~left_to_squares])]
+            for square in squares:
+                b, s, c = self._look(image.crop(square.box), image.size)
+                b += [square.x0, square.y0] * 2
+                whole = ~square.cuts(b, *image.size)
+                looks.append((b[whole], s[whole], c[whole]))
+            boxes, scores, classes = (np.concatenate(parts) for parts in zip(*looks, strict=True))
+        keep = non_max_suppression(boxes, scores, self.nms_iou)[: self.max_detections]
+        merged = np.zeros((len(keep), len(COCO_CLASSES)))
+        for row, k in enumerate(keep):
+            same = (_iou(boxes[k], boxes) > SAME_OBJECT) | (np.arange(len(boxes)) == k)
+            merged[row] = classes[same].max(axis=0)
+        return Detections(boxes[keep], scores[keep], toward_unknown(merged), (*COCO_CLASSES, UNKNOWN))
+
+    def _look(self, image: Image.Image, photo: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One pass of the network over ``image`` (the photo, or a square of it): boxes in ``image``'s
+        pixels, objectness and tabletop class scores (scenery zeroed), with the table's peaks, boxes larger
+        than MAX_AREA of the ``photo`` (width, height) and slivers dropped."""
         out, letterbox = run_network(image)
-        heatmap = out["heatmap"] * TABLETOP  # scenery classes (the table itself, people) are never objects
-        boxes, scores, probs = decode(heatmap, out["sides"], self.threshold, self.nms_iou)
+        boxes, scores, classes = decode(out["heatmap"], out["sides"], self.threshold, TABLETOP)
         boxes = letterbox.to_image(boxes)
         boxes[:, [0, 2]] = boxes[:, [0, 2]].clip(0, image.width)
         boxes[:, [1, 3]] = boxes[:, [1, 3]].clip(0, image.height)
-        sizeable = (boxes[:, 2] - boxes[:, 0] >= 2) & (boxes[:, 3] - boxes[:, 1] >= 2)
-        keep = np.flatnonzero(sizeable)[: self.max_detections]
-        return Detections(boxes[keep], scores[keep], probs[keep], COCO_CLASSES)
+        w, h = boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]
+        table = classes[:, TABLE] > scores
+        keep = ~table & (w * h <= MAX_AREA * photo[0] * photo[1]) & (w >= MIN_SIDE) & (h >= MIN_SIDE)
+        return boxes[keep], scores[keep], classes[keep] * TABLETOP

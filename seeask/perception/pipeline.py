@@ -26,12 +26,13 @@ from PIL import Image
 from seeask.errors import ImageError, InstructionError, SeeAskError
 from seeask.language.expression import parse_expression, walk
 from seeask.perception.clip_scorer import ClipScorer
+from seeask.perception.depth_objects import DEPTH_SCORE, stand_out
 from seeask.perception.images import load_image
 from seeask.perception.pixel_colors import color_distributions
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.perception.tiers import PACKAGED, choose_tier
-from seeask.scene import Scene
+from seeask.scene import UNKNOWN, Scene, spoken_name
 from seeask.vocabulary import COLORS, HOUSEHOLD_OBJECTS
 
 COLORS_KEPT = 3
@@ -81,21 +82,33 @@ class Perceiver:
         self.vocabulary = list(vocabulary or HOUSEHOLD_OBJECTS)
 
     def perceive(self, image, instruction: str | None = None, depth=None, intrinsics=None) -> Perception:
+        """The Scene of a photo; with ``depth`` (an array or image registered with the photo, growing with
+        distance, in any unit) also the things that stand out from the table that no detection found,
+        and with ``intrinsics`` (fx, fy, cx, cy; depth in metres or millimetres) 3D positions."""
         img = load_image(image)
         queries = list(dict.fromkeys(instruction_nouns(instruction) + self.vocabulary))
         detections = self.detector.detect(img, queries)
+        boxes, scores = detections.boxes, detections.scores
+        labels = [detections.labels(k) for k in range(len(detections))]
+        if depth is not None:
+            depth = depth_array(depth, img.size)
+            found = stand_out(depth, boxes)
+            boxes, scores = (
+                np.vstack([boxes, found]),
+                np.concatenate([scores, np.full(len(found), DEPTH_SCORE)]),
+            )
+            labels += [{UNKNOWN: 1.0}] * len(found)
         objects = []
         counts: dict[str, int] = {}
-        for k in range(len(detections)):
-            labels = detections.labels(k)
-            top = max(labels, key=labels.get)
+        for box, score, label in zip(boxes, scores, labels, strict=True):
+            top = spoken_name(label)
             counts[top] = counts.get(top, 0) + 1
             objects.append(
                 {
                     "id": f"{top.replace(' ', '-')}-{counts[top]}",
-                    "labels": labels,
-                    "box": [round(float(v), 1) for v in detections.boxes[k]],
-                    "score": round(float(np.clip(detections.scores[k], 1e-3, 1.0)), 4),
+                    "labels": label,
+                    "box": [round(float(v), 1) for v in box],
+                    "score": round(float(np.clip(score, 1e-3, 1.0)), 4),
                 }
             )
         if not objects:
@@ -116,14 +129,14 @@ class Perceiver:
         )
         if self.tier.name == PACKAGED:
             scorer = None
-            colors = color_distributions(img, scene.boxes)
+            colors = color_distributions(img, scene.boxes, [obj.name for obj in scene.objects])
         else:
             scorer = ClipScorer(scene, img, self.clip, vocabulary=queries)
             colors = scorer.attribute_distribution("color", COLORS)
         for obj, row in zip(objects, colors, strict=True):
             best = np.argsort(-row)[:COLORS_KEPT]
             obj["attributes"] = {"color": {COLORS[c]: round(float(row[c]), 4) for c in best}}
-        if depth is not None:
+        if depth is not None and intrinsics is not None:
             for obj, position in zip(objects, table_positions(depth, intrinsics, scene.boxes), strict=True):
                 obj["position"] = [round(float(v), 4) for v in position]
         scene = Scene.from_dict({**scene.to_dict(), "objects": objects})
@@ -146,6 +159,24 @@ def perceive(
     return perceiver.perceive(image, instruction, depth, intrinsics).scene
 
 
+def depth_array(depth, size: tuple[int, int]) -> np.ndarray:
+    """A depth image (a path or an array) as an (H, W) float array, checked against the photo's size."""
+    try:
+        d = np.asarray(Image.open(depth) if isinstance(depth, str | Path) else depth, dtype=float)
+    except (OSError, ValueError, TypeError) as exc:
+        raise ImageError(
+            f"cannot read the depth image {depth if isinstance(depth, str | Path) else ''}: {exc}"
+        ) from None
+    if d.ndim != 2:
+        raise ImageError(f"a depth image must be one channel, got shape {d.shape}")
+    if d.shape != (size[1], size[0]):
+        raise ImageError(
+            f"the depth image is {d.shape[1]} x {d.shape[0]} pixels but the photo {size[0]} x {size[1]}: "
+            "depth must be registered with the photo, pixel for pixel"
+        )
+    return d
+
+
 def table_positions(depth, intrinsics, boxes: np.ndarray) -> np.ndarray:
     """(N, 3) object positions in a table frame from a depth image (metres) and fx, fy, cx, cy.
 
@@ -155,6 +186,7 @@ def table_positions(depth, intrinsics, boxes: np.ndarray) -> np.ndarray:
     d = np.asarray(Image.open(depth) if isinstance(depth, str | Path) else depth, dtype=float)
     if d.ndim != 2:
         raise ImageError(f"a depth image must be one channel, got shape {d.shape}")
+    d = np.nan_to_num(d, nan=0.0)
     if intrinsics is None or len(intrinsics) != 4:
         raise ImageError("a depth image needs camera intrinsics fx, fy, cx, cy")
     if d.max() > 50:  # millimetres, as most RGB-D cameras write them
