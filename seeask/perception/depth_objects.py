@@ -66,8 +66,26 @@ def stand_out(depth: np.ndarray, boxes: np.ndarray) -> np.ndarray:
         rise = (inverse - expected) / np.abs(expected)
     inliers = table & (np.abs(rise) < RANSAC_RISE)
     spread = 1.4826 * np.median(np.abs(rise[inliers] - np.median(rise[inliers])))
-    above = np.nan_to_num(rise, nan=-1.0) > max(MIN_RISE, SPREAD * spread)
-    return _parts(_closed(above) & ~_steps(small), boxes, step, (h, w))
+    threshold = max(MIN_RISE, SPREAD * spread)
+    above = np.nan_to_num(rise, nan=-1.0) > threshold
+    parts = _parts(_closed(above) & ~_steps(small), boxes, step, (h, w))
+    return np.array([_full_resolution(d, box, plane, threshold, step) for box in parts]).reshape(-1, 4)
+
+
+def _full_resolution(depth: np.ndarray, box: np.ndarray, plane: np.ndarray, threshold: float, step: int):
+    """The box of what rises above the plane around a part found at low resolution, in full pixels."""
+    h, w = depth.shape
+    x0, y0 = int(max(0, box[0] - step)), int(max(0, box[1] - step))
+    x1, y1 = int(min(w, box[2] + step)), int(min(h, box[3] + step))
+    rows, cols = np.mgrid[y0:y1, x0:x1]
+    patch = depth[y0:y1, x0:x1]
+    expected = plane[0] * cols + plane[1] * rows + plane[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rise = (1.0 / patch - expected) / np.abs(expected)
+    ys, xs = np.nonzero(np.nan_to_num(rise, nan=-1.0) > threshold)
+    if not len(xs):
+        return box
+    return np.array([x0 + xs.min(), y0 + ys.min(), x0 + xs.max() + 1, y0 + ys.max() + 1], float)
 
 
 def _closed(above: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ ALTERNATIVE = 0.5  # classes scoring at least this fraction of the best are alte
 
 def toward_unknown(class_scores: np.ndarray) -> np.ndarray:
     """(K, C) class scores in [0, 1] -> (K, C + 1) label distributions, the last column ``UNKNOWN``."""
-    scores = np.asarray(class_scores, float).reshape(len(class_scores), -1)
+    scores = np.asarray(class_scores, float)
     best = scores.max(axis=1, keepdims=True, initial=0.0)
     guesses = np.where(scores >= ALTERNATIVE * best, scores, 0.0)
     shares = guesses / guesses.sum(axis=1, keepdims=True).clip(1e-12)

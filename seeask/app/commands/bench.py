@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
@@ -189,6 +190,38 @@ def bench_perception(
             f"perception of a 640x480 frame, median of 5: {t['total']:.3f} s (detection "
             f"{t['detection']:.3f} s, colours of its {t['objects']} objects {t['colours']:.3f} s)"
         )
+
+
+@bench_app.command("photos")
+def bench_photos(
+    split: Annotated[str, typer.Option(help="Part of the labelled photos: report, tune or all.")] = "report",
+    results: Annotated[
+        Path | None, typer.Option(help="Score this results file (scripts/tabletop_results.py) instead.")
+    ] = None,
+    depth: Annotated[bool, typer.Option(help="Give perception each photo's depth, where it has one.")] = True,
+    save: Annotated[Path | None, typer.Option(help="Write this checkout's results here.")] = None,
+    out: Annotated[Path | None, typer.Option(help="Write the scores here as JSON.")] = None,
+) -> None:
+    """Perception on the hand-labelled tabletop photos: class-agnostic recall and precision at IoU 0.5,
+    COCO-style AP, colour top-1; photos with depth and RGB-only photos apart."""
+    from seeask.perception.tabletop import tabletop
+    from seeask.sim.bench.photo_bench import load_results, markdown, perceive_photos, save_results, score
+
+    if split not in ("report", "tune", "all"):
+        raise SeeAskError(f"--split must be report, tune or all, got {split!r}")
+    photos = list(tabletop(None if split == "all" else split))
+    if results is not None:
+        found = load_results(results)
+    else:
+        found = perceive_photos(photos, use_depth=depth)
+        if save is not None:
+            save_results(found, save, f"seeask bench photos --split {split}{'' if depth else ' --no-depth'}")
+    scores = score(photos, found)
+    console.print(markdown(scores), markup=False)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(scores, indent=1) + "\n", encoding="utf-8")
+        console.print(f"wrote {out}")
 
 
 @bench_app.command("planner")

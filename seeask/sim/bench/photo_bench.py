@@ -204,3 +204,68 @@ def load_results(path: Path) -> dict[str, PhotoResult]:
         }
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise LabelsError(f"{Path(path).name}: not a results file of the tabletop photos ({exc})") from None
+
+
+def perceive_photos(
+    photos: list[TabletopPhoto], use_depth: bool = True, perceiver=None
+) -> dict[str, PhotoResult]:
+    """What this checkout's perception reports on each photo (with its relative depth, where it has one
+    and ``use_depth``), and the colours it names on the hand-drawn boxes."""
+    from PIL import Image
+
+    from seeask.errors import ImageError
+    from seeask.perception.pipeline import Perceiver
+    from seeask.perception.pixel_colors import color_distributions
+
+    perceiver = perceiver or Perceiver()
+    results = {}
+    for photo in photos:
+        image = Image.open(photo.file).convert("RGB")
+        depth = photo.relative_depth() if use_depth else None
+        try:
+            objects = perceiver.perceive(image, depth=depth).scene.to_dict()["objects"]
+        except ImageError:  # nothing found
+            objects = []
+        named = color_distributions(image, photo.boxes()).argmax(axis=1)
+        results[photo.name] = PhotoResult(
+            photo.name,
+            np.array([o["box"] for o in objects], float).reshape(-1, 4),
+            np.array([o["score"] for o in objects], float),
+            tuple(max(o["attributes"]["color"], key=o["attributes"]["color"].get) for o in objects),
+            tuple(COLORS[c] for c in named),
+            depth is not None,
+        )
+    return results
+
+
+def markdown(scores: dict) -> str:
+    """The tables of docs/perception.md: by group, then per photo."""
+    lines = [
+        "| photos | n | objects | reported | recall | precision | AP | AP50 | colour top-1 (scene) | "
+        "colour top-1 (hand box) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for group in ("all", *GROUPS):
+        if group in scores:
+            s = scores[group]
+            lines.append(
+                f"| {group} | {s['photos']} | {s['objects']} | {s['reported']} | {_cell(s['recall'])} | "
+                f"{_cell(s['precision'])} | {s['ap']:.3f} | {s['ap50']:.3f} | "
+                f"{_cell(s['colour_top1_scene'])} ({s['boxed_coloured']}) | "
+                f"{_cell(s['colour_top1_hand_box'])} ({s['coloured']}) |"
+            )
+    lines += [
+        "",
+        "| photo | depth used | objects | found | reported | recall | precision |",
+        "|---|---|---:|---:|---:|---:|---:|",
+    ]
+    for name, s in scores["per_photo"].items():
+        lines.append(
+            f"| {name} | {'yes' if s['depth'] else 'no'} | {s['objects']} | {s['found']} | {s['reported']} | "
+            f"{_cell(s['recall'])} | {_cell(s['precision'])} |"
+        )
+    return "\n".join(lines)
+
+
+def _cell(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
