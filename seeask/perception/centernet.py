@@ -17,13 +17,17 @@ Objects are found class-agnostically, by objectness: the heatmap's maximum over 
 each cell. An object is a cell whose objectness is the maximum of its 3x3 neighbourhood (the centre
 peak) and at least the threshold; its box is the cell's centre minus / plus the four sides. A peak
 where COCO's dining table scores higher than every tabletop class is the table (any scenery class in
-its place drops real objects of rendered worlds), and a box covering more than ``MAX_AREA`` of the
-photo is the table or the room, not a thing on it; both are dropped. The rest go through
-class-agnostic greedy NMS. A kept box's class scores are those of its cell, merged (maximum) with those
-of the peaks it suppressed that have nearly the same box (IoU > SAME_OBJECT: the network unsure
-whether it is a cup or a bowl), and become a label distribution flattened toward "unknown" where the
-best class score is low (``seeask.perception.unknown``). Wide photos and photos of small objects are
-looked at again in overlapping squares (``seeask.perception.tiling``).
+its place drops real objects of rendered worlds) and is dropped. The rest go through class-agnostic
+greedy NMS, after which a box covering more than ``MAX_AREA`` of the photo that holds another kept box
+whole is the table or the room the things stand in, and is dropped too (the desk photo's box round the
+whole desk, "scissors 0.09"); one that holds nothing is a thing seen close, and stays (dropping every
+box over half the photo lost 55 of 59 close-ups cut from the tuning photos, docs/perception.md).
+
+A kept box's class scores are those of its cell, merged (maximum) with those of the peaks it suppressed
+that have nearly the same box (IoU > SAME_OBJECT: the network unsure whether it is a cup or a bowl),
+and become a label distribution flattened toward "unknown" where the best class score is low
+(``seeask.perception.unknown``). Wide photos and photos of small objects are looked at again in
+overlapping squares (``seeask.perception.tiling``).
 """
 
 from __future__ import annotations
@@ -47,7 +51,7 @@ INPUT = 512  # the network's square input, in pixels
 STRIDE = 4  # input pixels per heatmap cell
 CANDIDATES = 100  # peaks considered per image (the graph's own decoder keeps 100 too)
 SAME_OBJECT = 0.7  # a suppressed peak whose box overlaps this much is the same object: its classes count
-MAX_AREA = 0.5  # a box covering more of the photo than this is the table or the room
+MAX_AREA = 0.5  # a box covering more of the photo than this, round other things, is the table or the room
 MIN_SIDE = 2.0  # pixels
 
 COCO_CLASSES: tuple[str, ...] = (
@@ -172,7 +176,7 @@ class PackagedDetector:
     name = NAME
     closed_vocabulary = COCO_CLASSES
 
-    def __init__(self, threshold: float = 0.06, nms_iou: float = 0.4, max_detections: int = 40):
+    def __init__(self, threshold: float = 0.08, nms_iou: float = 0.4, max_detections: int = 40):
         self.threshold = threshold
         self.nms_iou = nms_iou
         self.max_detections = max_detections
@@ -185,28 +189,29 @@ class PackagedDetector:
         """Objects of any kind, labelled with COCO's tabletop classes and "unknown" (the last query);
         ``queries`` cannot widen a closed vocabulary and are not used."""
         image = image.convert("RGB")
-        boxes, scores, classes = self._look(image, image.size)
+        boxes, scores, classes = self._look(image)
         squares = tiles_for(image.width, image.height, boxes, Letterbox.of(*image.size).scale)
         if squares:  # each square keeps what lies whole inside it; the whole photo keeps the rest
             left_to_squares = np.any([square.holds(boxes) for square in squares], axis=0)
             looks = [(boxes[~left_to_squares], scores[~left_to_squares], classes[~left_to_squares])]
             for square in squares:
-                b, s, c = self._look(image.crop(square.box), image.size)
+                b, s, c = self._look(image.crop(square.box))
                 b += [square.x0, square.y0] * 2
                 whole = ~square.cuts(b, *image.size)
                 looks.append((b[whole], s[whole], c[whole]))
             boxes, scores, classes = (np.concatenate(parts) for parts in zip(*looks, strict=True))
-        keep = non_max_suppression(boxes, scores, self.nms_iou)[: self.max_detections]
+        keep = non_max_suppression(boxes, scores, self.nms_iou)
+        keep = keep[~_rooms(boxes[keep], image.width * image.height)][: self.max_detections]
         merged = np.zeros((len(keep), len(COCO_CLASSES)))
         for row, k in enumerate(keep):
             same = (_iou(boxes[k], boxes) > SAME_OBJECT) | (np.arange(len(boxes)) == k)
             merged[row] = classes[same].max(axis=0)
         return Detections(boxes[keep], scores[keep], toward_unknown(merged), (*COCO_CLASSES, UNKNOWN))
 
-    def _look(self, image: Image.Image, photo: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _look(self, image: Image.Image) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One pass of the network over ``image`` (the photo, or a square of it): boxes in ``image``'s
-        pixels, objectness and tabletop class scores (scenery zeroed), with the table's peaks, boxes larger
-        than MAX_AREA of the ``photo`` (width, height) and slivers dropped."""
+        pixels, objectness and tabletop class scores (scenery zeroed), the table's peaks and slivers
+        dropped."""
         out, letterbox = run_network(image)
         boxes, scores, classes = decode(out["heatmap"], out["sides"], self.threshold, TABLETOP)
         boxes = letterbox.to_image(boxes)
@@ -214,5 +219,14 @@ class PackagedDetector:
         boxes[:, [1, 3]] = boxes[:, [1, 3]].clip(0, image.height)
         w, h = boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]
         table = classes[:, TABLE] > scores
-        keep = ~table & (w * h <= MAX_AREA * photo[0] * photo[1]) & (w >= MIN_SIDE) & (h >= MIN_SIDE)
+        keep = ~table & (w >= MIN_SIDE) & (h >= MIN_SIDE)
         return boxes[keep], scores[keep], classes[keep] * TABLETOP
+
+
+def _rooms(boxes: np.ndarray, area: float) -> np.ndarray:
+    """(K,) whether each box covers more than MAX_AREA of a photo of ``area`` pixels and holds another."""
+    large = (boxes[:, 2] - boxes[:, 0]) * (boxes[:, 3] - boxes[:, 1]) > MAX_AREA * area
+    lo, hi = boxes[:, None, :2] - MIN_SIDE, boxes[:, None, 2:] + MIN_SIDE  # a little slack at the edges
+    holds = (boxes[None, :, :2] >= lo).all(axis=2) & (boxes[None, :, 2:] <= hi).all(axis=2)
+    np.fill_diagonal(holds, False)
+    return large & holds.any(axis=1)

@@ -27,7 +27,7 @@ from seeask.errors import ImageError
 from seeask.perception.detector import _iou
 
 SIDE = 160
-DEPTH_SCORE = 0.06  # the score of a thing found in depth alone: no surer than the least sure detection
+DEPTH_SCORE = 0.06  # a thing found in depth alone: under the detector threshold, less sure than any
 RANSAC_TRIES = 200
 RANSAC_RISE = 0.02  # inlier band of a candidate plane, as a fraction of its inverse depth
 RANSAC_SEED = 25

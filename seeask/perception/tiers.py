@@ -23,7 +23,7 @@ from seeask.perception.models import (
 OPEN_VOCABULARY = "open-vocabulary"
 PACKAGED = "packaged"
 OWL_THRESHOLD = 0.1
-PACKAGED_THRESHOLD = 0.06  # objectness; chosen on the tuning photos and rendered worlds (docs/perception.md)
+PACKAGED_THRESHOLD = 0.08  # objectness; chosen on the tuning photos and rendered worlds (docs/perception.md)
 
 
 @dataclass(frozen=True)

@@ -200,12 +200,23 @@ def bench_photos(
     ] = None,
     depth: Annotated[bool, typer.Option(help="Give perception each photo's depth, where it has one.")] = True,
     save: Annotated[Path | None, typer.Option(help="Write this checkout's results here.")] = None,
+    against: Annotated[
+        Path | None, typer.Option(help="Compare with these results (before a change), paired by photo.")
+    ] = None,
     out: Annotated[Path | None, typer.Option(help="Write the scores here as JSON.")] = None,
 ) -> None:
     """Perception on the hand-labelled tabletop photos: class-agnostic recall and precision at IoU 0.5,
     COCO-style AP, colour top-1; photos with depth and RGB-only photos apart."""
     from seeask.perception.tabletop import tabletop
-    from seeask.sim.bench.photo_bench import load_results, markdown, perceive_photos, save_results, score
+    from seeask.sim.bench.photo_bench import (
+        compare,
+        comparison_markdown,
+        load_results,
+        markdown,
+        perceive_photos,
+        save_results,
+        score,
+    )
 
     if split not in ("report", "tune", "all"):
         raise SeeAskError(f"--split must be report, tune or all, got {split!r}")
@@ -218,6 +229,10 @@ def bench_photos(
             save_results(found, save, f"seeask bench photos --split {split}{'' if depth else ' --no-depth'}")
     scores = score(photos, found)
     console.print(markdown(scores), markup=False)
+    if against is not None:
+        comparison = compare(photos, load_results(against), found)
+        scores["compared_with"] = {"results": str(against), **comparison}
+        console.print("\n" + comparison_markdown(comparison), markup=False)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(json.dumps(scores, indent=1) + "\n", encoding="utf-8")

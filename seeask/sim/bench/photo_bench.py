@@ -169,6 +169,48 @@ def _rates(c: dict[str, int]) -> dict:
     }
 
 
+def compare(
+    photos: list[TabletopPhoto],
+    before: dict[str, PhotoResult],
+    after: dict[str, PhotoResult],
+    draws: int = 4000,
+    seed: int = 0,
+) -> dict[str, dict[str, float]]:
+    """after - before for recall, precision and the two colour top-1s, pooled over ``photos``, with a 95%
+    interval from a paired bootstrap that resamples photos (the objects of one photo stand or fall
+    together: the coins photo holds 24 of the reporting part's 56)."""
+    pairs = {
+        "recall": ("found", "objects"),
+        "precision": ("found", "reported"),
+        "colour_top1_scene": ("scene_colour_right", "boxed_coloured"),
+        "colour_top1_hand_box": ("hand_colour_right", "coloured"),
+    }
+    counts = {
+        side: np.array(
+            [[_photo_counts(p, results[p.name])[k] for k in sum(pairs.values(), ())] for p in photos]
+        )
+        for side, results in (("before", before), ("after", after))
+    }
+    rng = np.random.default_rng(seed)
+    picks = np.vstack([np.arange(len(photos)), rng.integers(0, len(photos), (draws, len(photos)))])
+    out = {}
+    for m, name in enumerate(pairs):
+        rates = {}
+        for side, c in counts.items():
+            num, den = c[:, 2 * m][picks].sum(axis=1), c[:, 2 * m + 1][picks].sum(axis=1)
+            rates[side] = num / np.maximum(den, 1)
+        diff = rates["after"] - rates["before"]
+        low, high = np.percentile(diff[1:], [2.5, 97.5])
+        out[name] = {
+            "before": round(float(rates["before"][0]), 3),
+            "after": round(float(rates["after"][0]), 3),
+            "difference": round(float(diff[0]), 3),
+            "low": round(float(low), 3),
+            "high": round(float(high), 3),
+        }
+    return out
+
+
 def save_results(results: dict[str, PhotoResult], path: Path, about: str) -> None:
     """Write ``results`` as JSON, with a line saying which perception made them."""
     doc = {
@@ -236,6 +278,20 @@ def perceive_photos(
             depth is not None,
         )
     return results
+
+
+def comparison_markdown(comparison: dict[str, dict[str, float]]) -> str:
+    """The before/after table: pooled rates, their difference and its paired 95% interval."""
+    lines = [
+        "| measure | before | after | after - before | 95% interval (photos resampled) |",
+        "|---|---:|---:|---:|---|",
+    ]
+    for name, c in comparison.items():
+        lines.append(
+            f"| {name.replace('_', ' ')} | {c['before']:.3f} | {c['after']:.3f} | {c['difference']:+.3f} | "
+            f"[{c['low']:+.3f}, {c['high']:+.3f}] |"
+        )
+    return "\n".join(lines)
 
 
 def markdown(scores: dict) -> str:
