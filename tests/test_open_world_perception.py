@@ -25,6 +25,7 @@ from seeask.perception.pixel_colors import color_distributions
 from seeask.perception.tabletop import tabletop
 from seeask.perception.unknown import NAMED, toward_unknown
 from seeask.scene import UNKNOWN, spoken_name
+from seeask.sim.bench.photo_bench import panorama
 from seeask.vocabulary import COLOR_RGB, COLORS
 
 BLOCK = ((0.05, 0.6, 0.0), (0.06, 0.06, 0.05))  # world boxes: (x, y, base z), (size x, y, z), metres
@@ -82,20 +83,8 @@ def test_a_cup_the_detector_is_sure_of_keeps_its_name(packaged):
     assert cup.label_distribution.get(UNKNOWN, 0.0) < 0.05 and cup.id == "cup-1"
 
 
-def strip(names: list[str], height: int = 400) -> tuple[Image.Image, np.ndarray]:
-    """Tuning photos set side by side at one height (a panorama of several tables) and their boxes."""
-    images, boxes, x = [], [], 0
-    for name in names:
-        p = photo(name)
-        image = Image.open(p.file).convert("RGB")
-        scale = height / image.height
-        images.append((image.resize((round(image.width * scale), height)), x))
-        boxes.append(p.boxes() * scale + [x, 0, x, 0])
-        x += images[-1][0].width
-    canvas = Image.new("RGB", (x, height))
-    for image, x0 in images:
-        canvas.paste(image, (x0, 0))
-    return canvas, np.concatenate(boxes)
+def strip(names: list[str]) -> tuple[Image.Image, np.ndarray]:
+    return panorama([photo(name) for name in names])
 
 
 def test_squares_cover_a_wide_photo_and_photos_of_small_things_only():
@@ -113,12 +102,11 @@ def test_squares_cover_a_wide_photo_and_photos_of_small_things_only():
     assert covered.min() >= 1 and (covered >= 2).mean() > 0.4
 
 
-def test_a_panorama_is_seen_in_squares_and_finds_more_than_the_whole(monkeypatch):
+def test_a_panorama_is_seen_in_squares_and_finds_more_than_the_whole():
     image, truth = strip(["stuff", "smarties", "rubber-whale", "coffee"])
     assert image.width > 4 * image.height
     tiled = PackagedDetector().detect(image)
-    monkeypatch.setattr("seeask.perception.centernet.tiles_for", lambda *args: [])
-    whole = PackagedDetector().detect(image)
+    whole = PackagedDetector(tiles=False).detect(image)
 
     def found(d) -> int:
         return sum(_iou(box, d.boxes).max() >= 0.5 for box in truth) if len(d) else 0

@@ -176,10 +176,13 @@ class PackagedDetector:
     name = NAME
     closed_vocabulary = COCO_CLASSES
 
-    def __init__(self, threshold: float = 0.08, nms_iou: float = 0.4, max_detections: int = 40):
+    def __init__(
+        self, threshold: float = 0.08, nms_iou: float = 0.4, max_detections: int = 40, tiles: bool = True
+    ):
         self.threshold = threshold
         self.nms_iou = nms_iou
         self.max_detections = max_detections
+        self.tiles = tiles  # look again in squares at wide photos and small things
 
     def load(self) -> None:
         """Open the ONNX session now (it is shared by every instance)."""
@@ -190,7 +193,9 @@ class PackagedDetector:
         ``queries`` cannot widen a closed vocabulary and are not used."""
         image = image.convert("RGB")
         boxes, scores, classes = self._look(image)
-        squares = tiles_for(image.width, image.height, boxes, Letterbox.of(*image.size).scale)
+        squares = (
+            tiles_for(image.width, image.height, boxes, Letterbox.of(*image.size).scale) if self.tiles else []
+        )
         if squares:  # each square keeps what lies whole inside it; the whole photo keeps the rest
             left_to_squares = np.any([square.holds(boxes) for square in squares], axis=0)
             looks = [(boxes[~left_to_squares], scores[~left_to_squares], classes[~left_to_squares])]

@@ -203,6 +203,9 @@ def bench_photos(
     against: Annotated[
         Path | None, typer.Option(help="Compare with these results (before a change), paired by photo.")
     ] = None,
+    views: Annotated[
+        bool, typer.Option(help="Also close-ups and panoramas made from the tuning photos.")
+    ] = False,
     out: Annotated[Path | None, typer.Option(help="Write the scores here as JSON.")] = None,
 ) -> None:
     """Perception on the hand-labelled tabletop photos: class-agnostic recall and precision at IoU 0.5,
@@ -211,6 +214,7 @@ def bench_photos(
     from seeask.sim.bench.photo_bench import (
         compare,
         comparison_markdown,
+        derived_views,
         load_results,
         markdown,
         perceive_photos,
@@ -233,6 +237,11 @@ def bench_photos(
         comparison = compare(photos, load_results(against), found)
         scores["compared_with"] = {"results": str(against), **comparison}
         console.print("\n" + comparison_markdown(comparison), markup=False)
+    if views:
+        scores["tuning_views"] = derived_views(list(tabletop("tune")))
+        console.print(
+            "\nViews made from the tuning photos: " + json.dumps(scores["tuning_views"]), markup=False
+        )
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(json.dumps(scores, indent=1) + "\n", encoding="utf-8")

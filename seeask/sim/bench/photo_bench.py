@@ -280,6 +280,74 @@ def perceive_photos(
     return results
 
 
+def panorama(photos: list[TabletopPhoto], height: int = 400):
+    """Photos set side by side at one height (a panorama of several tables), and their boxes in it."""
+    from PIL import Image
+
+    images, boxes, x = [], [], 0
+    for photo in photos:
+        image = Image.open(photo.file).convert("RGB")
+        scale = height / image.height
+        images.append((image.resize((round(image.width * scale), height)), x))
+        boxes.append(photo.boxes() * scale + [x, 0, x, 0])
+        x += images[-1][0].width
+    canvas = Image.new("RGB", (x, height))
+    for image, x0 in images:
+        canvas.paste(image, (x0, 0))
+    return canvas, np.concatenate(boxes)
+
+
+def close_up(photo: TabletopPhoto, k: int, cover: float):
+    """A crop of ``photo`` round its object ``k`` in which that object covers ``cover`` of the frame (as
+    a photo taken closer), and the object's box in it; None where the photo's edge leaves too little."""
+    from PIL import Image
+
+    image = Image.open(photo.file).convert("RGB")
+    x0, y0, x1, y1 = photo.objects[k].box
+    grow = np.sqrt(1 / cover)
+    cx, cy, w, h = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) * grow, (y1 - y0) * grow
+    left, top = int(max(0, cx - w / 2)), int(max(0, cy - h / 2))
+    right, bottom = int(min(image.width, cx + w / 2)), int(min(image.height, cy + h / 2))
+    if (x1 - x0) * (y1 - y0) < 0.5 * (right - left) * (bottom - top) or min(right - left, bottom - top) < 64:
+        return None
+    return image.crop((left, top, right, bottom)), np.array([x0 - left, y0 - top, x1 - left, y1 - top], float)
+
+
+def derived_views(photos: list[TabletopPhoto], detector=None) -> dict:
+    """Views cut or set together from ``photos`` (the tuning part): close-ups, where one object covers
+    60% or 75% of the frame (boxed at IoU 0.5, or not), and panoramas of three or four photos side by
+    side, seen whole and in squares (recall, and median seconds to detect)."""
+    import time
+
+    from seeask.perception.centernet import PackagedDetector
+
+    detector = detector or PackagedDetector()
+    found = total = 0
+    for photo in photos:
+        for k in range(len(photo.objects)):
+            for cover in (0.6, 0.75):
+                view = close_up(photo, k, cover)
+                if view is None:
+                    continue
+                boxes = detector.detect(view[0]).boxes
+                found += int(bool(len(boxes)) and bool(_iou(view[1], boxes).max() >= IOU))
+                total += 1
+    wide = {}
+    groups = [photos[i : i + n] for n in (3, 4) for i in range(0, len(photos) - n + 1, n)]
+    for name, looker in (("whole", PackagedDetector(detector.threshold, tiles=False)), ("squares", detector)):
+        hits = objects = 0
+        seconds = []
+        for group in groups:
+            image, truth = panorama(group)
+            start = time.perf_counter()
+            boxes = looker.detect(image).boxes
+            seconds.append(time.perf_counter() - start)
+            hits += sum(bool(len(boxes)) and bool(_iou(box, boxes).max() >= IOU) for box in truth)
+            objects += len(truth)
+        wide[name] = {"objects": objects, "found": hits, "median_s": round(float(np.median(seconds)), 3)}
+    return {"close_ups": {"views": total, "found": found}, "panoramas": {"views": len(groups), **wide}}
+
+
 def comparison_markdown(comparison: dict[str, dict[str, float]]) -> str:
     """The before/after table: pooled rates, their difference and its paired 95% interval."""
     lines = [
