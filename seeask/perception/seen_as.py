@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from seeask.perception.unnamed import UNKNOWN
 from seeask.scene import Scene, SceneObject
 
 
@@ -24,11 +23,7 @@ class SeenAs:
 
 def seen_as(obj: SceneObject) -> SeenAs:
     """The object's most probable real label and colour, as the detector and the colour reader gave them."""
-    labels = {k: p for k, p in obj.label_distribution.items() if k != UNKNOWN}
-    if obj.label is not None:
-        label = obj.label
-    else:  # "object" when the detector gave no class at all, as the robot then calls it
-        label = max(labels.items(), key=lambda kv: kv[1])[0] if labels else "object"
+    label = obj.name  # the likeliest real label, "object" when only "unknown" has mass (scene.spoken_name)
     color = obj.attributes.get("color")
     if isinstance(color, dict) and color:
         color = max(color.items(), key=lambda kv: kv[1])[0]

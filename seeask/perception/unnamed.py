@@ -26,10 +26,9 @@ from __future__ import annotations
 import numpy as np
 
 from seeask.language.nouns import NounMatcher, head, tokens
-from seeask.scene import Scene
+from seeask.scene import UNKNOWN, Scene
 from seeask.vocabulary import HOUSEHOLD_OBJECTS
 
-UNKNOWN = "unknown"  # the reserved label of the mass a detector gives no class (never a word)
 MISNAMING_WIDTH = 0.05  # cosine below the word's nearest class over which a label stops resembling it
 CERTAIN_SHARE = 0.5  # share of the resemblance an object keeps when its detector was sure of the label
 

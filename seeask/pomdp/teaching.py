@@ -25,10 +25,10 @@ from seeask.language.expression import Entity, drop_landmarks, parse_expression
 from seeask.language.kin import kin_labels
 from seeask.language.nouns import default_matcher
 from seeask.language.replies import Naming, word_forms
-from seeask.perception.unnamed import UNKNOWN
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.questions import YES_NO, Question
 from seeask.pomdp.referring import UNIQUE_LANDMARK
+from seeask.scene import UNKNOWN
 
 
 @dataclass
