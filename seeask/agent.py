@@ -259,8 +259,10 @@ class Agent:
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
-            if self.nouns.learning is not None:
+            if self.nouns.learning is not None:  # the word now names it, as it will the next time
                 self.nouns.bind(self.nouns.learning, question.target)
+                named = np.arange(len(self.scene)) == question.target
+                self._belief = update(self._belief, np.where(named, 1.0, self.config.user_error))
         return parsed
 
     def ask(self, index: int) -> Action:

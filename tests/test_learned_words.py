@@ -71,8 +71,10 @@ def the_person_who_wants_the_pencil(scene: seeask.Scene, action) -> str:
 
 def test_the_desk_photo_names_no_pencil(desk):
     assert not any("pencil" in obj.label_distribution for obj in desk.objects)
-    with pytest.raises(seeask.InstructionError):
-        seeask.Agent(desk).instruct("give me the elephant")  # COCO knows elephants: none was seen
+    # every desk object carries "unknown" mass (issue 25), so even a COCO word such as "elephant" may name
+    # one of them (docs/scene-format.md); a word no one knows names nothing
+    with pytest.raises(seeask.InstructionError, match="nothing in the scene looks like 'asdf'"):
+        seeask.Agent(desk).instruct("give me the asdf")
 
 
 def test_give_me_the_pencil_is_learned_by_pointing_and_grounds_at_once_next_time(desk):
