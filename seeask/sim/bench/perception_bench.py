@@ -1,9 +1,10 @@
 """How well the packaged tier sees rendered simulated worlds, where the truth is known.
 
 * Detection: recall and precision at IoU 0.5 for the categories whose COCO name the detector knows
-  (``Category.coco``); a detection counts when its top label is that COCO name and it overlaps an
-  unmatched true box of it by IoU >= 0.5 (greedy, best score first). Objects COCO has no name for are
-  left out of both counts, and so are detections of classes absent from the catalogue's COCO names.
+  (``Category.coco``); a detection counts when its name (its likeliest real label, ``spoken_name``) is
+  that COCO name and it overlaps an unmatched true box of it by IoU >= 0.5 (greedy, best score first).
+  Objects COCO has no name for are left out of both counts, and so are detections of classes absent
+  from the catalogue's COCO names.
   "Boxed, any label" is the share of objects some detection overlaps by IoU >= 0.5 whatever its label.
 * Colour: top-1 of the pixel colour distribution on the true visible box of every object with at least
   MIN_PIXELS visible pixels, per true colour (the colour the generator painted).
@@ -25,6 +26,7 @@ from PIL import Image
 from seeask.perception.centernet import PackagedDetector
 from seeask.perception.detector import _iou
 from seeask.perception.pixel_colors import color_distributions
+from seeask.scene import spoken_name
 from seeask.sim.world.catalogue import CATALOGUE
 from seeask.vocabulary import COLORS
 
@@ -69,7 +71,7 @@ def evaluate(seeds, style: str = "easy", detector: PackagedDetector | None = Non
         rgb, truth = _frame(seed, style)
         image = Image.fromarray(rgb)
         found = detector.detect(image)
-        labels = [max(found.labels(k), key=found.labels(k).get) for k in range(len(found))]
+        labels = [spoken_name(found.labels(k)) for k in range(len(found))]  # never the reserved unknown
         used = np.zeros(len(found), bool)
         for obj, box, _ in sorted(truth, key=lambda t: -t[2]):
             name = obj.category.coco
