@@ -9,7 +9,9 @@
 the pending question, updates the belief from its response and its description, and plans again. Every
 Action carries structured fields (question type, target, args) so a program can answer without reading
 the text, and the belief is always available as {object_id: probability}. A grasp below
-``AgentConfig.sure_belief`` says it is a guess, with its odds ("I'm not sure; I'll try the red cup (33%).").
+``AgentConfig.sure_belief`` says it is a guess, with its odds and why the robot asks no more ("I've used
+up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason
+(``pomdp.stopping``).
 """
 
 from __future__ import annotations
@@ -37,8 +39,8 @@ from seeask.pomdp.questions import YES_NO, Question, build_questions
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
 from seeask.pomdp.rephrase import rephrase
+from seeask.pomdp.stopping import grasp_words, stop_reason
 from seeask.pomdp.teaching import Nouns
-from seeask.probability import percent
 from seeask.scene import Scene
 from seeask.vocabulary import COLORS, REGIONS
 
@@ -226,11 +228,15 @@ class Agent:
         teaches a word for the object under discussion (see ``_teach``).
         """
         if self._belief is None:
-            raise DialogueError("no instruction yet: call instruct() first, e.g. instruct('give me the cup')")
-        if self._grasped is not None:
             raise DialogueError(
-                f"the dialogue is over (grasped {self.scene.ids[self._grasped]!r}); "
-                "call instruct() to start anew"
+                "no instruction yet: call instruct() first, e.g. instruct('give me the cup')", "not_started"
+            )
+        if self._grasped is not None:
+            grasped = self.scene.ids[self._grasped]
+            raise DialogueError(
+                f"the dialogue is over (grasped {grasped!r}); call instruct() to start anew",
+                "finished",
+                grasped,
             )
         if self._pending is None:
             raise DialogueError("no question is pending: the robot has not asked anything to answer")
@@ -286,11 +292,12 @@ class Agent:
         taught = self.nouns.name_of(target)
         expression = f"the {taught}" if taught else self.referring.describe(target).text
         confidence = float(self.belief_vector[target])
+        stop = stop_reason(confidence, self.config, len(self._asked), self.last_plan)
         action = Action(
             "grasp",
-            self._grasp_text(expression, confidence),
+            grasp_words(stop, expression, confidence),
             target=self.scene.ids[target],
-            args={"expression": expression, "confidence": confidence},
+            args={"expression": expression, "confidence": confidence, "stop": stop},
         )
         self.history.append(Turn("robot", action.text))
         return action
@@ -353,15 +360,6 @@ class Agent:
         action = replace(action, text=" ".join([*lines, action.text]))
         self.history[-1] = Turn("robot", action.text)
         return action
-
-    def _grasp_text(self, expression: str, confidence: float) -> str:
-        """A sure grasp says so plainly; an unsure one says it is a try and how likely it is right, so a
-        grasp forced by the spent question budget never sounds as confident as one the belief supports."""
-        if confidence >= self.config.sure_belief:
-            return f"Grasping {expression}."
-        spent = self.config.interaction and 0 < self.config.max_questions <= len(self._asked)
-        why = "I've used up my questions and " if spent else ""
-        return f"{why}I'm not sure; I'll try {expression} ({percent(confidence)})."
 
     def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
         """Likelihood vectors of the response and the description (``described``, parsed); AnswerError

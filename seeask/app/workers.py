@@ -35,7 +35,8 @@ def app_from_environment() -> FastAPI:
         _die_with_supervisor(int(os.environ[SUPERVISOR_ENV]))
     data_dir = os.environ.get(DATA_DIR_ENV)
     folder, remember = Path(data_dir) if data_dir else None, os.environ.get(WORDS_ENV) == "1"
-    app = create_app(open_store(os.environ.get(STORE_ENV, "sqlite"), folder, remember_words=remember))
+    store = open_store(os.environ.get(STORE_ENV, "sqlite"), folder, remember_words=remember)
+    app = create_app(store, preload=True)
     pid = str(os.getpid())
 
     @app.middleware("http")

@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
+from seeask.app.chat_words import command_of, help_text
 from seeask.app.commands.console import console, err_console
 from seeask.app.commands.scenes import (
     ClipOpt,
@@ -19,8 +20,10 @@ from seeask.app.commands.scenes import (
     checked_viewpoint,
     load_scene,
     perceive_photo,
+    photo_perceiver,
 )
 from seeask.app.commands.serving import DataDirOpt, RememberWordsOpt
+from seeask.app.preload import Preload, language_models
 from seeask.errors import SeeAskError
 
 
@@ -52,18 +55,27 @@ def chat(
     config = AgentConfig(
         viewpoint=checked_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing
     )
+    options = (detector, clip, device, threshold)
+    loaded = load_scene(scene) if scene is not None else None
+    jobs = {"language": language_models}  # loaded while the person reads the prompt and types
     if image is not None:
         from seeask.perception.images import load_image
+        from seeask.perception.tiers import PACKAGED, expected_tier
 
         load_image(image)  # an unreadable photo is an error now, not after the instruction is typed
+        if expected_tier(detector, clip) != PACKAGED:  # its detector takes the instruction's nouns
+            jobs["perceiver"] = lambda: photo_perceiver(*options)
     words = None
     if remember_words:
         from seeask.app.sessions import kept_words
 
         words = kept_words(data_dir)
-    session = _ChatSession(config, show_belief, image, (detector, clip, device, threshold), words)
-    if scene is not None:
-        session.start(load_scene(scene))
+    session = _ChatSession(config, show_belief, image, options, Preload(jobs), words)
+    if loaded is not None:
+        session.start(loaded)
+    elif "perceiver" not in jobs:  # the packaged detector takes no queries: it looks at the photo now
+        perception = perceive_photo(image, None, *options)
+        session.start(perception.scene, perception.scorer)
     console.print("[dim]Type help for what you can say; quit or Ctrl-D to leave.[/]")
     try:
         while True:
@@ -73,15 +85,6 @@ def chat(
                 console.print("[dim]Starting over on the same scene.[/]")
     except EndChat:
         console.print("Goodbye.")
-
-
-CHAT_HELP = """\
-Tell the robot what you want, as you would a person: "give me the cup", "the red mug on the left".
-Then answer its questions in your own words: "yes", "no, the blue one", "the one behind the bowl",
-"I'm not sure". "what?" makes it repeat the question. After a grasp, "no wait, the other one" or "not
-that one" goes on. Teach it a word it does not know: "that's a stapler", "the pencil is the black one".
-Commands: help (this text), new or restart (a new instruction on the same scene), quit or exit (leave;
-Ctrl-D and Ctrl-C too)."""
 
 
 class EndChat(Exception):
@@ -95,11 +98,14 @@ class Restart(Exception):
 class _ChatSession:
     """One terminal conversation: instructions and answers until the user leaves; the scene stays."""
 
-    def __init__(self, config, show_belief: bool, image: Path | None, perception_options: tuple, words=None):
+    def __init__(
+        self, config, show_belief: bool, image: Path | None, perception_options: tuple, preload, words=None
+    ):
         self.config = config
         self.show_belief = show_belief
         self.image = image
         self.perception_options = perception_options
+        self.preload = preload
         self.word_store = words  # the kept words (--remember-words), or None
         self.scene = self.agent = None
 
@@ -129,9 +135,14 @@ class _ChatSession:
             text = read_line("You (instruction): ")
             try:
                 if self.agent is None:  # perceive with the instruction's nouns among the queries
-                    perception = perceive_photo(self.image, text, *self.perception_options)
+                    with console.status("Looking at the photo..."):
+                        perceiver = self.preload.result("perceiver")
+                        perception = perceive_photo(
+                            self.image, text, *self.perception_options, perceiver=perceiver
+                        )
                     self.start(perception.scene, perception.scorer)
-                with console.status("Thinking (the first time loads the language models)..."):
+                with console.status("Thinking..."):
+                    self.preload.result("language")
                     action = self.said(self.agent.instruct(text))
             except SeeAskError as exc:
                 if self.agent is None:
@@ -168,11 +179,11 @@ def read_line(prompt: str) -> str:
             raise EndChat from None
         if not sys.stdin.isatty():  # piped lines are not echoed by a terminal: show them, as typed
             console.print(text, markup=False, highlight=False)
-        command = text.strip().lower().rstrip(".!")
-        if command in ("quit", "exit", "bye", "goodbye"):
+        command = command_of(text)
+        if command == "quit":
             raise EndChat
-        if command in ("new", "restart"):
+        if command == "new":
             raise Restart
-        if command not in ("help", "?"):
+        if command is None:
             return text
-        console.print(CHAT_HELP, markup=False, highlight=False)
+        console.print(help_text("terminal"), markup=False, highlight=False)
