@@ -56,6 +56,16 @@ SHADED_COLORS: dict[str, float] = _DATA["shaded_colors"]
 _SHADE_WORDS = frozenset(SHADES) | frozenset(_DATA["color_phrase"]["other_shade_words"])
 _COLOR_JOINERS = frozenset(_DATA["color_phrase"]["joiners"])
 SHADE_SHIFT = 0.25  # share of a fully light (dark) colour's weight that goes to white (black)
+GRAY_SHADE_SHIFT = 0.5  # grey is a point of the lightness scale itself: "dark grey" is half black
+# how light each colour's prototype looks, its luma in [0, 1]: black 0.10, grey 0.50, white 0.94; the
+# lightness scale people read without a hue (black, dark grey, grey, light grey, white)
+COLOR_LIGHTNESS = np.array([(0.2126 * r + 0.7152 * g + 0.0722 * b) / 255 for r, g, b in COLOR_RGB.values()])
+
+
+def lightness(weights: dict[str, float]) -> float:
+    """How light a colour named by its weights on COLORS looks ("dark grey" 0.30, "light grey" 0.72)."""
+    total = sum(weights.values())
+    return sum(w * COLOR_LIGHTNESS[COLORS.index(c)] for c, w in weights.items()) / total if total else 0.5
 
 
 def shade(text: str) -> float:
@@ -66,10 +76,14 @@ def shade(text: str) -> float:
 
 def shaded(weights: dict[str, float], lightness: float) -> dict[str, float]:
     """Colour weights moved towards white (lightness > 0) or black (< 0), so a light blue object is
-    told from a navy one on the 13 colours; white, black and gray themselves are not shaded."""
-    if lightness == 0 or not weights or set(weights) <= {"white", "black", "gray"}:
+    told from a navy one on the 13 colours; white and black are not shaded, and grey is moved half way
+    ("dark grey" is half grey, half black), so black, dark grey, grey, light grey and white keep their
+    order of lightness."""
+    if lightness == 0 or not weights or set(weights) <= {"white", "black"}:
         return weights
-    tone, share = ("white" if lightness > 0 else "black"), SHADE_SHIFT * abs(lightness)
+    gray = set(weights) <= {"white", "black", "gray"}
+    tone = "white" if lightness > 0 else "black"
+    share = (GRAY_SHADE_SHIFT if gray else SHADE_SHIFT) * abs(lightness)
     out = {c: w * (1.0 - share) for c, w in weights.items()}
     out[tone] = out.get(tone, 0.0) + share
     return out

@@ -35,7 +35,8 @@ import numpy as np
 
 from seeask.language.embeddings import TextEmbedder, default_embedder
 from seeask.language.spelling import is_slip, is_swap
-from seeask.language.wordnet import WordNet, default_wordnet
+from seeask.language.wordnet import Synset, WordNet, default_wordnet
+from seeask.language.wordnet import container as wn_container
 from seeask.vocabulary import HOUSEHOLD_OBJECTS, NOUN_STAND_INS, NOUN_SYNONYMS, appearance
 
 EXACT = 1.0
@@ -47,6 +48,9 @@ STAND_IN = 0.55  # above a sibling: a person judged these pairs, WordNet only fi
 NATURAL_LEXNAMES = frozenset([13, 20])  # WordNet's lexicographer files noun.food and noun.plant
 KIN_COSINE = 0.45  # MiniLM cosine at which a WordNet sibling is also close enough to stand in
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
+CONTENT_LEXNAMES = frozenset([13, 27])  # WordNet's noun.food and noun.substance: what a container holds
+COMPOUND_DEPTH = 2  # WordNet steps from a compound to the kind it is ("teddy bear", plaything)
+CONTAINER_DEPTH = 2  # containers within this many steps of WordNet's "container" are kin (a can, a bottle)
 KIND_DEPTH = (
     3  # WordNet steps within which a noun still names a kind of another: orange, citrus, edible fruit, fruit
 )
@@ -145,6 +149,9 @@ class NounMatcher:
             return 0.0
         if "".join(q) == "".join(n):
             return EXACT  # also "tea cup" / "teacup"
+        # a modifier that is no noun says what the thing is like, not what kind ("the wooden block" is a
+        # block); the scorer weighs such words apart
+        q = [w for w in q[:-1] if self.wordnet.knows(w)] + q[-1:]
         best = 0.0
         for q_form, q_head in _forms(q):
             for n_form, n_head in _forms(n):
@@ -171,6 +178,8 @@ class NounMatcher:
         q_senses, n_senses = wn.synsets(query), wn.synsets(name)
         if {s.offset for s in q_senses} & {s.offset for s in n_senses}:
             return EXACT, "exact"
+        if _key(query) in _lemmas_of(n_senses) or _key(name) in _lemmas_of(q_senses):
+            return EXACT, "exact"  # "tin": a rarer sense of it is the commonest of "can" (can, tin, tin can)
         if self._holds(query, q_lemmas, name):
             return KIND_OF, "content"
         if any(name in self.synonyms.get(form, ()) for form in (query, *q_lemmas)):
@@ -190,9 +199,54 @@ class NounMatcher:
             return SIBLING, "sibling"
         if any(name in NOUN_STAND_INS.get(form, ()) for form in (query, *q_lemmas)):
             return STAND_IN, "stand-in"
+        if self._kin_by_kind(query, name, q_senses, n_senses):
+            return STAND_IN, "stand-in"
         if spelling and " " not in query and self._typo(query, name, known=bool(q_senses)):
             return TYPO, "typo"
         return 0.0, None
+
+    def _kin_by_kind(self, query: str, name: str, q_senses: tuple, n_senses: tuple) -> bool:
+        """True when the name is a kind the query's noun is known as on a table, though WordNet keeps
+        them apart: a noun with no table-top sense of its own is kin to a kind of one of its compounds
+        ("the bear": a teddy bear is a toy), and two containers are kin when they hold the same things
+        ("the bottle" for what the detector calls a can: WordNet has beer and soda bottles and cans)."""
+        wn = self.wordnet
+        if not q_senses:
+            names = {s.offset for s in n_senses}
+            return any(
+                names & set(wn.ancestors(sense, COMPOUND_DEPTH))
+                for compound in wn.compounds(query)
+                for sense in wn.synsets(compound)
+            )
+        if not (any(map(self._is_container, q_senses)) and any(map(self._is_container, n_senses))):
+            return False
+        return bool(self._contents(query) & self._contents(name))
+
+    def _is_container(self, sense: Synset) -> bool:
+        """True when every kind the sense is a kind of is a container, near the top of WordNet's
+        containers (a can, a bottle, a glass; not a spoon, also cutlery, nor a cup, also crockery)."""
+        wn, container = self.wordnet, wn_container(self.wordnet)
+        return bool(sense.hypernyms) and all(
+            container in wn.ancestors(wn.synset(h), CONTAINER_DEPTH - 1) for h in sense.hypernyms
+        )
+
+    @lru_cache(maxsize=4096)  # noqa: B019 - matchers live as long as the process (see default_matcher)
+    def _contents(self, noun: str) -> frozenset[str]:
+        """What WordNet's compounds of a container say it holds: {"beer", "soda", ...} for "can"."""
+        wn = self.wordnet
+        held = (compound.rsplit("_", 1)[0] for compound in wn.compounds(noun))
+        return frozenset(
+            stuff for stuff in held if any(s.lexname in CONTENT_LEXNAMES for s in wn.synsets(stuff))
+        )
+
+    def names_a_thing(self, query: str) -> bool:
+        """True when the query, determiners aside, is a noun WordNet knows as a table-top thing ("guitar",
+        "lawn mower", "shelf"): something that is either on the table or not, never a vague description
+        ("something to drink from") to be matched by relatedness."""
+        words = tokens(query)
+        if not words or not all(self.wordnet.knows(w) for w in words):
+            return False  # "something to drink", "the towel thingy": a description
+        return bool(self.wordnet.synsets(" ".join(words)) or self.wordnet.synsets(words[-1]))
 
     def kin(self, query: str, name: str) -> bool:
         """True when ``name`` can stand in for the query's noun: the same kind, a kind of it, a curated
@@ -222,7 +276,9 @@ class NounMatcher:
         can"), and so "coke", a curated synonym of soda."""
         stuff = {query, *q_lemmas}
         stuff.update(w for form in list(stuff) for w in self.synonyms.get(form, ()))
-        return any(name in CONTENTS.get(k, ()) for k in stuff)
+        if any(name in CONTENTS.get(k, ()) for k in stuff):
+            return True
+        return bool(stuff & self._contents(name))  # "the beer": WordNet has beer cans
 
     @staticmethod
     def _typo(word: str, name: str, known: bool) -> bool:
@@ -246,6 +302,14 @@ class NounMatcher:
                 if look:
                     out.add(look)
         return frozenset(out)
+
+
+def _key(word: str) -> str:
+    return "_".join(word.split())
+
+
+def _lemmas_of(senses: tuple[Synset, ...]) -> set[str]:
+    return {lemma for sense in senses for lemma in sense.lemmas}
 
 
 def _forms(words: list[str]) -> list[tuple[str, bool]]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import mmap
 import os
 from dataclasses import dataclass
-from functools import cache, lru_cache
+from functools import cache, cached_property, lru_cache
 from pathlib import Path
 
 from seeask.errors import ModelNotFoundError
@@ -24,7 +24,6 @@ DEFAULT_DIR = Path("/usr/share/wordnet")
 # food, natural objects, plants, substances. Senses elsewhere ("can" as a toilet, "bin" as a person's
 # bottom) would make strange synonyms, so they are not read.
 TABLE_LEXNAMES = frozenset({6, 10, 13, 17, 20, 27})
-MAX_SENSES = 3
 MAX_SENSES = 3
 
 # The regular plural endings of English nouns and what replaces them (WordNet's morphy rules).
@@ -92,6 +91,20 @@ class WordNet:
                     forms.append(stem)
         return tuple(dict.fromkeys(forms))
 
+    @cached_property
+    def _compounds(self) -> dict[str, tuple[str, ...]]:
+        """Every multiword lemma by its last word ("teddy_bear" under "bear"), read once from the index."""
+        heads: dict[str, list[str]] = {}
+        for line in self._index[:].split(b"\n"):
+            lemma = line.split(b" ", 1)[0].decode("utf-8")
+            if "_" in lemma and not line.startswith(b" "):
+                heads.setdefault(lemma.rsplit("_", 1)[1], []).append(lemma)
+        return {head: tuple(lemmas) for head, lemmas in heads.items()}
+
+    def compounds(self, word: str) -> tuple[str, ...]:
+        """The multiword nouns whose head is ``word`` ("teddy_bear", "polar_bear" for "bear")."""
+        return self._compounds.get(_key(word), ())
+
     def knows(self, word: str) -> bool:
         """True when ``word`` (or its singular) is an English noun: not a typo."""
         return bool(self.base_forms(word))
@@ -155,3 +168,9 @@ def _read_exceptions(path: Path) -> dict[str, tuple[str, ...]]:
 def default_wordnet() -> WordNet:
     """The process-wide WordNet: the files are mapped once and read where a lookup lands."""
     return WordNet()
+
+
+@cache
+def container(wordnet: WordNet) -> int:
+    """The offset of WordNet's "container" (any object that can be used to hold things)."""
+    return wordnet.offsets("container")[0]

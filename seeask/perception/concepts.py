@@ -1,6 +1,7 @@
 """Scene understanding (paper, Section IV-A): the concepts every object has, as numpy arrays.
 
-* colour: a categorical distribution over the 13 colours and yes/no probabilities, both from the scorer;
+* colour: a categorical distribution over the 13 colours and yes/no probabilities, both from the scorer,
+  and how light the colour looks (the luma of the colours' prototypes, weighted by the distribution);
 * location: a soft 3x3 grid over the *workspace* (the extent of the objects' footprints), the IoU of each
   footprint with each cell, normalised over cells: objects that fill only the centre of a wide photo still
   spread over the whole grid, as people see the table; and how far each is from the table's edge, taken
@@ -26,7 +27,7 @@ import numpy as np
 
 from seeask.perception.scorer import Scorer
 from seeask.scene import Scene
-from seeask.vocabulary import COLORS, ITSELF, REGIONS, RELATIONS
+from seeask.vocabulary import COLOR_LIGHTNESS, COLORS, ITSELF, REGIONS, RELATIONS
 
 Viewpoint = Literal["robot", "user"]
 
@@ -37,6 +38,7 @@ class SceneConcepts:
 
     color: np.ndarray  # (N, 13) P(colour | object), rows sum to 1
     color_yes: np.ndarray  # (N, 13) P("yes" to "is it <colour>?" | object)
+    lightness: np.ndarray  # (N,) how light x's colour looks, expected luma: black 0.1 .. white 0.94
     cells: np.ndarray  # (N, 3, 3) soft workspace-grid location, rows back->front, columns left->right
     regions: np.ndarray  # (N, R) P(object in region) for the regions of vocabulary.REGIONS
     relation: np.ndarray  # (N, N, 5) relation[x, y, d] = P(x is RELATIONS[d] of y); d = ITSELF when x is y
@@ -58,9 +60,11 @@ def extract_concepts(scene: Scene, scorer: Scorer, viewpoint: Viewpoint = "robot
     lo, hi = footprints(scene, viewpoint == "user")
     cells = grid_cells(lo, hi)
     relation, near = relations(lo, hi)
+    color = scorer.attribute_distribution("color", COLORS)
     return SceneConcepts(
-        color=scorer.attribute_distribution("color", COLORS),
+        color=color,
         color_yes=scorer.attribute_yes("color", COLORS),
+        lightness=color @ COLOR_LIGHTNESS,
         cells=cells,
         regions=region_probabilities(cells),
         relation=relation,
@@ -194,9 +198,11 @@ STACK_LIFT = 0.01  # metres: how much higher x's centre must be to rest on y
 def stacking(scene: Scene) -> np.ndarray:
     """(N, N) P(x rests on y): from heights over overlapping footprints in 3D, else from image boxes.
 
-    In an image an object on another (a fork on a tray, a mug on a book) has its box inside the
+    In an image an object standing on another (a fork on a tray, a mug on a book) has its box inside the
     supporter's box horizontally, its base (the bottom edge) within the supporter's box and above the
-    supporter's own base, and is not much bigger than the supporter.
+    supporter's own base, and is not much bigger than the supporter. Where no object of a pair stands
+    on the other so, flat things seen from above whose boxes overlap lie one on the other
+    (``lying_on``).
     """
     n = len(scene.objects)
     if scene.has_positions:
@@ -218,9 +224,49 @@ def stacking(scene: Scene) -> np.ndarray:
         base_above = np.clip((y1[None, :] - y1[:, None]) / np.maximum(0.1 * height[None, :], 1e-9), 0, 1)
         area = width * height
         not_bigger = np.clip(1.5 - area[:, None] / np.maximum(area[None, :], 1e-9), 0, 1)
-        on = within_x * base_in * base_above * not_bigger
+        # standing up from it: x rises above y's top edge, or lies within y's box (a fork in a tray)
+        rises = np.clip((y0[None, :] - y0[:, None]) / np.maximum(0.1 * height[None, :], 1e-9), 0, 1)
+        within = (overlap_x >= width[:, None] - 1e-9) & (y0[:, None] >= y0[None, :])
+        standing = within_x * base_in * base_above * not_bigger * np.maximum(rises, within)
+        stands = np.maximum(standing, standing.T) > STANDS
+        on = np.where(stands, standing, lying_on(b, [obj.name for obj in scene.objects]))
     on[np.eye(n, dtype=bool)] = 0.0
     return on
+
+
+STANDS = 0.1  # P(standing on) above which a pair is taken as one standing on the other
+OVERLAP_FULL = 0.1  # share of the smaller box the other must cover for the two to lie one on the other
+WHOLE_SOFTNESS = 0.05  # how much less cut (share of its kind's size) the upper of two overlapping is
+
+
+def lying_on(boxes: np.ndarray, names: list[str]) -> np.ndarray:
+    """(N, N) P(x lies on y) for flat things seen from above, from their boxes alone (no depth).
+
+    The one on top stays whole and the one beneath is cut, so: a box inside another's lies on it (a pen
+    on a notebook); of two boxes crossing (each spans the other one way: a box on a knife) the compact
+    one lies on the long one; of two that overlap at a side, the one less cut is on top, cut measured
+    as its area against the largest object of its name (things of one kind have one size: the pen
+    under the ruler is shorter than the free pen). Weighted by how much of the smaller box the overlap
+    covers, so boxes that only touch lie on nothing.
+    """
+    x0, y0, x1, y1 = (boxes[:, i] for i in range(4))
+    width, height = x1 - x0, y1 - y0
+    area = np.maximum(width * height, 1e-9)
+    inter = np.clip(
+        np.minimum(x1[:, None], x1[None, :]) - np.maximum(x0[:, None], x0[None, :]), 0, None
+    ) * np.clip(np.minimum(y1[:, None], y1[None, :]) - np.maximum(y0[:, None], y0[None, :]), 0, None)
+    overlapping = np.clip(inter / np.minimum(area[:, None], area[None, :]) / OVERLAP_FULL, 0.0, 1.0)
+    inside = inter / area[:, None] > 0.95  # x's box within y's
+    spans_x = (x0[:, None] <= x0[None, :]) & (x1[:, None] >= x1[None, :])
+    spans_y = (y0[:, None] <= y0[None, :]) & (y1[:, None] >= y1[None, :])
+    crossing = (spans_x & spans_y.T) | (spans_y & spans_x.T)
+    elongation = np.maximum(width, height) / np.maximum(np.minimum(width, height), 1e-9)
+    largest = {name: max(a for a, other in zip(area, names, strict=True) if other == name) for name in names}
+    whole = area / np.array([largest[name] for name in names])
+    less_cut = 1.0 / (1.0 + np.exp(-(whole[:, None] - whole[None, :]) / WHOLE_SOFTNESS))
+    on_top = np.where(crossing, (elongation[:, None] < elongation[None, :]).astype(float), less_cut)
+    on_top = np.where(inside, 1.0, np.where(inside.T, 0.0, on_top))
+    return overlapping * on_top
 
 
 def between(planar: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarray:

@@ -161,6 +161,14 @@ class SimulatedScorer:
         """
         best_known = self.matcher.similarity(texts, list(HOUSEHOLD_OBJECTS)).max(axis=1)
         sensible = _sigmoid((best_in_scene - NONSENSE) / PRESENCE_WIDTH)
+        # a noun WordNet knows as a table-top thing names that thing outright, household name or not ("the
+        # guitar", "the shelf"), unless an object's words carry it ("the olive oil", a bottle "of olive
+        # oil"); how close the scene comes to it is MiniLM's relatedness, not lowered for known nouns
+        things = np.array([self._names_an_absent_thing(t) for t in texts], dtype=bool) & (best_known < NAMED)
+        if things.any():
+            raw = self.embedder.similarity(texts, self._names[0]).max(axis=1)
+            best_in_scene = np.where(things, np.maximum(best_in_scene, raw), best_in_scene)
+            best_known = np.where(things, EXACT, best_known)
         named_elsewhere = best_known >= NAMED
         labels = [label for obj in self.scene.objects for label in obj.label_distribution]
         kin_here = np.array([any(self.matcher.kin(t, label) for label in labels) for t in texts])
@@ -170,6 +178,11 @@ class SimulatedScorer:
         presence = sensible * np.where(named_elsewhere, close_enough, 1.0)
         shortfall = np.clip((best_known - best_in_scene) / ABSENT_GAP, 0.0, 1.0)
         return presence, np.where(named_elsewhere, shortfall, 0.0)
+
+    def _names_an_absent_thing(self, text: str) -> bool:
+        """True when ``text`` is a WordNet noun (``NounMatcher.names_a_thing``) no object's words carry."""
+        word = head(text)
+        return self.matcher.names_a_thing(text) and not any(word in words for words in self._words)
 
     def attribute_distribution(self, attribute: str, values: Sequence[str]) -> np.ndarray:
         known = self._attribute_table(attribute, values)
