@@ -22,6 +22,15 @@ class ColorTerm:
 
 
 @dataclass
+class LightnessTerm:
+    """ "the dark one", "a light dot", "the pale mug": a colour said by its lightness alone, without a hue:
+    x's colour is darker (side -1) or lighter (+1) than a middle grey."""
+
+    side: int
+    negated: bool = False
+
+
+@dataclass
 class LocationTerm:
     """A region of the workspace's 3x3 grid: ``rows`` / ``cols`` that qualify (None: any).
 
@@ -51,11 +60,16 @@ class RelationTerm:
 @dataclass
 class Superlative:
     """The rank-th most extreme object along ``measure``: x, y, area, height, light, edge (the distance
-    to the table's edge) or near (a landmark)."""
+    to the table's edge) or near (a landmark); with ``sign`` 0 the one in the middle ("a medium one")."""
 
     measure: str
     sign: int
     rank: int = 1
+    within: bool = False  # one of the ``rank`` most extreme, not the rank-th: "of the two small mugs"
+    # a size said as a place on its scale ("big", not "biggest"): the share of the candidates' range at
+    # that end it names (tiny 0.2, small 0.5); grounding reads it so beside another rank, which then
+    # ranks among them ("the darkest big dot")
+    scale: float | None = None
     landmark: Entity | None = None
     negated: bool = False
     frame: Frame = None
@@ -67,6 +81,7 @@ class Entity:
 
     phrase: str | None = None  # self-referential text matched by the scorer, colours and space removed
     colors: list[ColorTerm] = field(default_factory=list)
+    lightness: list[LightnessTerm] = field(default_factory=list)
     locations: list[LocationTerm] = field(default_factory=list)
     relations: list[RelationTerm] = field(default_factory=list)
     superlatives: list[Superlative] = field(default_factory=list)
@@ -76,12 +91,17 @@ class Entity:
     alternatives: list[Entity] = field(default_factory=list)  # "... or ...": other readings, any may hold
     excluded: str | None = None  # "the fruit that's not an orange": a kind the object is not
     words: list[str] = field(default_factory=list)  # unconsumed content tokens, kept in order
+    # what was said but gives no evidence: words or phrases no construction could read ("parallel to"),
+    # and, once grounded, words of the phrase that named nothing in the scene
+    ignored: list[str] = field(default_factory=list)
+    unseen: list[str] = field(default_factory=list)  # landmarks nothing in the scene looks like, dropped
 
     @property
     def is_empty(self) -> bool:
         return not (
             self.phrase
             or self.colors
+            or self.lightness
             or self.locations
             or self.relations
             or self.superlatives
@@ -99,9 +119,11 @@ class Entity:
         if self.excluded:
             parts.append(f"not-a {self.excluded}")
         parts += [("not " if c.negated else "") + c.color for c in self.colors]
+        parts += [("not " if t.negated else "") + ("light" if t.side > 0 else "dark") for t in self.lightness]
         parts += [("not " if loc.negated else "") + loc.text + _at(loc.frame) for loc in self.locations]
         parts += [
-            f"{'not ' if s.negated else ''}{s.measure}{'+' if s.sign > 0 else '-'}#{s.rank}{_at(s.frame)}"
+            f"{'not ' if s.negated else ''}{s.measure}{'+' if s.sign > 0 else '-' if s.sign else '='}"
+            + f"{'<=' if s.within else '#'}{s.rank}{_at(s.frame)}"
             + (f" to {s.landmark.describe()}" if s.landmark else "")
             for s in self.superlatives
         ]
@@ -131,24 +153,47 @@ def walk(entity: Entity):
         yield from walk(alt)
 
 
-def drop_landmarks(entity: Entity, phrase: str) -> bool:
-    """Remove every relation or superlative whose landmark is ``phrase``; True when one was removed.
+# the place on the table each side of a landmark is, (rows, cols) of the 3x3 grid: "left of the table"
+SIDE_PLACES: dict[str, tuple[set[int] | None, set[int] | None]] = {
+    "left": (None, {0}),
+    "right": (None, {2}),
+    "front": ({2}, None),
+    "behind": ({0}, None),
+}
 
-    Used when perception cannot see a landmark ("the banana left of the vase" with no vase in view):
-    the rest of the description still says which object is meant.
+
+def drop_landmarks(entity: Entity, phrase: str) -> bool:
+    """Leave out every landmark ``phrase`` names; True when one was there.
+
+    Used when perception cannot see a landmark: the rest of the description still says which object is
+    meant ("the pillow near the plant", no plant in view, is the pillow), and a side or the middle of
+    what is out of sight is that place on the table, which is what holds the objects and is rarely
+    seen itself ("the bottle in the middle of the top shelf", "the cup on the left of the counter").
     """
-    before = len(entity.relations) + len(entity.superlatives)
-    entity.relations = [
-        r
-        for r in entity.relations
-        if r.landmark.phrase != phrase and (r.second is None or r.second.phrase != phrase)
-    ]
-    entity.superlatives = [
-        s for s in entity.superlatives if s.landmark is None or s.landmark.phrase != phrase
-    ]
-    removed = len(entity.relations) + len(entity.superlatives) < before
-    for rel in entity.relations:
-        removed |= drop_landmarks(rel.landmark, phrase)
-    for alt in entity.alternatives:
-        removed |= drop_landmarks(alt, phrase)
-    return removed
+    found = False
+    for node in list(walk(entity)):
+        kept = []
+        for rel in node.relations:
+            if rel.landmark.phrase != phrase and (rel.second is None or rel.second.phrase != phrase):
+                kept.append(rel)
+                continue
+            found = True
+            if rel.kind in SIDE_PLACES:
+                rows, cols = SIDE_PLACES[rel.kind]
+                node.locations.append(
+                    LocationTerm(
+                        frozenset(rows) if rows else None,
+                        frozenset(cols) if cols else None,
+                        rel.kind,
+                        rel.negated,
+                    )
+                )
+            elif rel.kind == "among" and rel.second is None:  # "in the middle of the shelf"
+                node.locations.append(LocationTerm(None, frozenset([1]), "middle", rel.negated, middle=True))
+        node.relations = kept
+        before = len(node.superlatives)
+        node.superlatives = [
+            s for s in node.superlatives if s.landmark is None or s.landmark.phrase != phrase
+        ]
+        found |= len(node.superlatives) < before
+    return found

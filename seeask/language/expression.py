@@ -57,12 +57,12 @@ __all__ = [
 ]
 
 
-def _finish(root: Entity) -> Entity:
+def _finish(root: Entity, workspace: frozenset[str]) -> Entity:
     """The passes over the whole structure: phrases from the words left, places for table and viewer
     landmarks, then the words readings and landmarks share."""
     for entity in list(walk(root)):
-        finish_phrase(entity)
-        frame_landmarks_to_locations(entity)
+        finish_phrase(entity, workspace)
+        frame_landmarks_to_locations(entity, workspace)
     for entity in list(walk(root)):
         if entity.alternatives:
             share_head(entity)
@@ -86,15 +86,17 @@ GRAMMAR = Grammar(
 )
 
 
-def _parse(text: str) -> Entity:
-    return GRAMMAR.parse(strip_request(tokens_of(text)))
+def parse_expression(
+    text: str, *, allow_anaphora: bool = False, nouns: frozenset[str] = frozenset()
+) -> Entity:
+    """Decompose ``text`` into an Entity; InstructionError when it describes no object at all.
 
-
-def parse_expression(text: str, *, allow_anaphora: bool = False) -> Entity:
-    """Decompose ``text`` into an Entity; InstructionError when it describes no object at all."""
+    ``nouns`` are words with a second reading that name an object in the scene at hand ("table" when a
+    table is among the objects, "lighter" beside a lighter): they are read as that object's name.
+    """
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty: say which object you mean, e.g. 'give me the cup'")
-    entity = parse_corrected(text, _parse)
+    entity = parse_corrected(text, lambda said: GRAMMAR.parse(strip_request(tokens_of(said)), nouns))
     if entity.is_empty or (entity.anaphor and not allow_anaphora and not entity.phrase):
         raise InstructionError(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"

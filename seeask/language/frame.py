@@ -7,8 +7,8 @@ an object but a place on the table, so it becomes a location.
 
 from __future__ import annotations
 
-from seeask.language.entity import Entity, Frame, LocationTerm
-from seeask.language.lexicon import LISTENER_WORDS, SPEAKER_WORDS, TABLE_WORDS, VIEWER_WORDS
+from seeask.language.entity import SIDE_PLACES, Entity, Frame, LocationTerm
+from seeask.language.lexicon import LISTENER_WORDS, SPEAKER_WORDS, VIEWER_WORDS
 
 
 def frame_of(words: list[str]) -> Frame:
@@ -22,10 +22,7 @@ def frame_of(words: list[str]) -> Frame:
 
 # a relation to the table or to a person is a place on the table: kind -> (rows, cols)
 _FRAME_LOCATION = {
-    "left": (None, {0}),
-    "right": (None, {2}),
-    "front": ({2}, None),
-    "behind": ({0}, None),
+    **SIDE_PLACES,
     "near": ({2}, None),
     "on": ({2}, None),  # "on your side"
     "among": ({2}, None),
@@ -33,30 +30,33 @@ _FRAME_LOCATION = {
 }
 
 
-def frame_landmarks_to_locations(entity: Entity) -> None:
+def frame_landmarks_to_locations(entity: Entity, workspace: frozenset[str]) -> None:
     """ "left of the table" is a location, and "near me" means the speaker's side: not relations."""
     kept = []
     for rel in entity.relations:
         lm = rel.landmark
         words = set(lm.words)
         plain = not (lm.colors or lm.locations or lm.relations or lm.superlatives or lm.anaphor)
-        on_table = bool(words & TABLE_WORDS) and plain
+        on_table = bool(words & workspace) and plain
         at_viewer = bool(words & VIEWER_WORDS) and plain
-        if (on_table and rel.kind not in ("left", "right", "front", "behind")) or (
-            at_viewer and rel.kind not in _FRAME_LOCATION
-        ):
+        if (on_table and rel.kind not in SIDE_PLACES) or (at_viewer and rel.kind not in _FRAME_LOCATION):
             continue  # "on the table", "near the table", "under me" say nothing
         if on_table or at_viewer:
-            rows, cols = _FRAME_LOCATION[rel.kind]
-            entity.locations.append(
-                LocationTerm(
-                    frozenset(rows) if rows else None,
-                    frozenset(cols) if cols else None,
-                    text=f"{rel.kind} of the {'table' if on_table else 'viewer'}",
-                    negated=rel.negated,
-                    frame=None if on_table else frame_of(lm.words),
-                )
-            )
+            text = f"{rel.kind} of the {'table' if on_table else 'viewer'}"
+            frame = None if on_table else frame_of(lm.words)
+            entity.locations.append(_place(rel.kind, text, rel.negated, frame))
         else:
             kept.append(rel)
     entity.relations = kept
+
+
+def _place(kind: str, text: str, negated: bool, frame: Frame = None) -> LocationTerm:
+    """The place on the table a relation to the table or a viewer names."""
+    rows, cols = _FRAME_LOCATION[kind]
+    return LocationTerm(
+        frozenset(rows) if rows else None,
+        frozenset(cols) if cols else None,
+        text=text,
+        negated=negated,
+        frame=frame,
+    )

@@ -64,8 +64,13 @@ EXCEPTIVE_QUANTIFIERS = frozenset(["any", "anything", "everything", "all", "anyo
 NEGATION_PHRASES = frozenset(
     [("other", "than"), ("anything", "but"), ("everything", "but"), ("except", "for")]
 )
-# words and phrases that carry nothing about the object, wherever they stand ("the cup pls", "i guess")
-FILLER_WORDS = frozenset(["please", "pls", "plz", "thanks", "thx", "u", "ya", "kindly", "kinda", "sorta"])
+# words and phrases that carry nothing about the object, wherever they stand ("the cup pls", "i guess");
+# "s" is what is left of "thats", and a hedged place says the place all the same ("somewhere in the
+# middle-ish", "roughly on the left")
+FILLER_WORDS = frozenset(
+    """please pls plz thanks thx u ya kindly kinda sorta s somewhere roughly approximately about ish -ish
+    basically vaguely""".split()  # noqa: SIM905 - a table of words, read as words
+)
 HEDGE_PHRASES = frozenset(
     [
         ("i", "guess"),
@@ -75,15 +80,16 @@ HEDGE_PHRASES = frozenset(
         ("i", "mean"),
         ("kind", "of"),
         ("sort", "of"),
+        ("more", "or", "less"),
+        ("give", "or", "take"),
     ]
 )
 DISJUNCTIONS = frozenset(["or"])
 DETERMINERS = frozenset(["the", "a", "an", "its", "this", "that", "these", "those", "my", "your", "our"])
 
 # "the middle one of the three (cups)": a count of the candidates adds nothing but is not the object
-COUNT_WORDS = frozenset(
-    ["two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "both", "all"]
-)
+COUNTS = {"two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10}
+COUNT_WORDS = frozenset(COUNTS) | {"both", "all"}
 
 # -- locations on the table ------------------------------------------------------------------------
 
@@ -105,12 +111,14 @@ ROW_WORDS = {
 COL_WORDS = {"left": 0, "right": 2}
 MIDDLE_WORDS = frozenset(["middle", "center", "centre", "central"])
 CORNER_WORDS = frozenset(["corner", "corners"])
-DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far"}
+# what objects are piled in: "the notebook at the bottom of the pile" is a place, not a landmark
+PILE_WORDS = frozenset(["pile", "stack", "heap"])
+DIRECTION_WORDS = frozenset(ROW_WORDS) | frozenset(COL_WORDS) | MIDDLE_WORDS | {"far", "halfway", "midway"}
 # "closer to the top", "more to the left", "nearer the bottom": a comparative before a direction says
 # that direction, ranked among the objects named (the upper of the pens), as "the upper pen" does
 COMPARATIVE_WORDS = frozenset(["closer", "nearer", "more"])
 # what a direction word is written together with ("lefthand", "topleft"), split before reading
-DIRECTION_COMPOUND_TAILS = DIRECTION_WORDS | {"hand", "side"}
+DIRECTION_COMPOUND_TAILS = DIRECTION_WORDS | {"hand", "side", "ish"}
 # words that may sit inside a location phrase without changing it ("on the far left hand side of")
 LOCATION_FILLER = frozenset(
     [
@@ -135,8 +143,17 @@ LOCATION_FILLER = frozenset(
         "our",
         "half",
         "area",
+        "towards",
+        "toward",
+        "over",
+        "row",
+        "rows",
+        "column",
+        "columns",
     ]
 )
+# "halfway back", "halfway across": the middle along the axis the other word names
+HALFWAY_WORDS = frozenset(["halfway", "midway"])
 
 # -- ranking words ---------------------------------------------------------------------------------
 
@@ -180,7 +197,47 @@ SUPERLATIVES: dict[str, tuple[str, int]] = {
     "darkest": ("light", -1),
     "deeper": ("light", -1),
     "deepest": ("light", -1),
+    # size and lightness are scales: tiny, small, medium, large, huge; black ... white (issue 24)
+    **dict.fromkeys(["tiniest", "teeny", "teensy", "wee", "minuscule", "littlest", "smallish"], ("area", -1)),
+    **dict.fromkeys(["giant", "enormous", "massive", "biggish", "largish", "hugest"], ("area", +1)),
+    **dict.fromkeys(["medium", "midsize", "midsized"], ("area", 0)),  # the one in the middle
+    "blackest": ("light", -1),
+    "whitest": ("light", +1),
 }
+# sizes as places on the scale tiny, small, medium, large, huge: the share of the range at their end
+SIZE_SCALE = {
+    **dict.fromkeys(
+        ["tiny", "teeny", "teensy", "wee", "minuscule", "huge", "giant", "enormous", "massive"], 0.2
+    ),
+    **dict.fromkeys(
+        ["small", "little", "smallish", "big", "large", "biggish", "largish", "tall", "short"], 0.5
+    ),
+}
+# what a size word is said with: "medium-sized", "large-ish", "mid-size"; "middle-sized" is medium
+SIZE_SUFFIXES = frozenset(["-", "sized", "size", "ish"])
+MIDDLE_SIZE_WORDS = frozenset(["mid", "middle", "average", "normal", "regular"])
+# lightness said without a hue: "the dark one", "a light dot", "the pale mug"
+LIGHTNESS_WORDS = {"dark": -1, "darkish": -1, "light": +1, "lightish": +1, "pale": +1, "palish": +1}
+# "almost black", "nearly white", "off-white": a grey one step from the end of the lightness scale
+APPROXIMATE_WORDS = frozenset(["almost", "nearly", "off", "not-quite"])
+# degrees that add nothing before a comparative, a lightness or a colour: "slightly darker", "a bit
+# bigger", "almost black", "mid grey"
+DEGREE_PHRASES = frozenset(
+    [
+        ("slightly",),
+        ("somewhat",),
+        ("much",),
+        ("way",),
+        ("almost",),
+        ("nearly",),
+        ("mostly",),
+        ("mid",),
+        ("a", "bit"),
+        ("a", "little"),
+        ("a", "tad"),
+        ("a", "touch"),
+    ]
+)
 EXTREME_WORDS = frozenset(["furthest", "farthest", "most", "extreme", "further", "farther"])
 CLOSEST_WORDS = frozenset(["closest", "nearest"])
 # a direction word -> the measure and sign that "furthest <direction>" ranks by
@@ -325,6 +382,10 @@ STACKING_PHRASES = {
     **{(verb, prep): "on" for verb in _RESTING for prep in ("on", "in", "atop", "upon", "inside")},
     **{(verb, "on", "top", "of"): "on" for verb in _RESTING},
     # "beneath": the landmark on x where the landmark rests on something, else below it in the image
+    # "the can at the bottom of the bowl", "the cup at the top of the shelf": in or on it
+    ("at", "the", "bottom", "of"): "on",
+    ("in", "the", "bottom", "of"): "on",
+    ("at", "the", "top", "of"): "on",
     ("under",): "beneath",
     ("underneath",): "beneath",
     ("beneath",): "beneath",
@@ -400,80 +461,6 @@ ANAPHORIC_RELATIONS: dict[tuple[str, ...], str] = {
 # one-word relations that also read as a location or a verb particle, so a landmark must follow them
 NEEDS_LANDMARK = frozenset(["on", "in", "by", "around", "near", "before", "below", "above", "within"])
 
-# the leading request before the object phrase ("could you please hand me ...")
-# the end of a request, after the object ("grab the cup for me", "bring the mug over here")
-REQUEST_TAILS = (
-    ("for", "me"),
-    ("for", "us"),
-    ("over", "here"),
-    ("for", "me", "please"),
-    ("right", "now"),
-    ("if", "you", "can"),
-    ("if", "you", "could"),
-)
-REQUEST_WORDS = frozenset(
-    [
-        "give",
-        "hand",
-        "pass",
-        "get",
-        "grab",
-        "pick",
-        "bring",
-        "fetch",
-        "take",
-        "want",
-        "need",
-        "like",
-        "would",
-        "could",
-        "can",
-        "will",
-        "please",
-        "me",
-        "us",
-        "i",
-        "i'd",
-        "i'm",
-        "you",
-        "robot",
-        "hey",
-        "ok",
-        "okay",
-        "up",
-        "over",
-        "find",
-        "show",
-        "point",
-        "looking",
-        "look",
-        "for",
-        "where",
-        "is",
-        "which",
-        "select",
-        "choose",
-        "let",
-        "have",
-        "'d",
-        "'m",
-        "do",
-        "just",
-        "kindly",
-        "now",
-        "u",
-        "pls",
-        "plz",
-        "so",
-        # hedges before the object phrase: "probably the blue one", "I'd say the blue one", "I think ..."
-        "probably",
-        "maybe",
-        "perhaps",
-        "think",
-        "say",
-        "guess",
-        "reckon",
-        "suppose",
-        "believe",
-    ]
-)
+# words of two readings: the workspace or a comparative, or the name of a household object ("the table"
+# beside a side table, "the lighter" beside a lighter); the scene at hand decides (grounding's ``nouns``)
+TWO_READINGS = TABLE_WORDS | frozenset(w for w in SUPERLATIVES if w in HOUSEHOLD_OBJECTS)

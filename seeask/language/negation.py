@@ -19,7 +19,6 @@ from seeask.language.lexicon import (
     GENERIC_NOUNS,
     NEGATION_PHRASES,
     NEGATIONS,
-    TABLE_WORDS,
     VIEWER_WORDS,
 )
 from seeask.language.relations import match_relation
@@ -43,7 +42,7 @@ def _excluded_kind(s: Scanner) -> bool:
     """ "the red thing that isn't the mug", "not the hammer, the other one": not that kind; "the can that
     is not soup": not what the words say of it."""
     tok = s.tokens[s.i]
-    if not s.negate_next or tok.text in VIEWER_WORDS | TABLE_WORDS | GENERIC_NOUNS:
+    if not s.negate_next or tok.text in VIEWER_WORDS | s.workspace | GENERIC_NOUNS:
         return False
     said_of_the_head = tok.pos == "ADJ" and bool(s.current.words)  # "the glass that isn't clear"
     if not (tok.pos in ("NOUN", "PROPN") or said_of_the_head) or _negation_reaches_on(s):

@@ -15,7 +15,6 @@ from seeask.language.lexicon import (
     OTHER_WORDS,
     PLACE_NOUNS,
     POSSESSIVES,
-    TABLE_WORDS,
     VIEWER_WORDS,
 )
 from seeask.language.scanner import Rule, Scanner
@@ -41,6 +40,10 @@ _NOT_NOUNS_AFTER_ARTICLE = frozenset(
         "and",
     ]
 )
+# words after a workspace word that leave it the head ("the table one", "the counter to the left")
+_NOT_HEADS = (
+    GENERIC_NOUNS | VIEWER_WORDS | {"of", "to", "from", "with", "for", "up", "off", "and", "in", "on"}
+)
 _ADVERB_FILLER = frozenset(["please", "just", "very", "really", "also", "too", "then", "either"])
 
 
@@ -48,9 +51,10 @@ def _filler(s: Scanner) -> bool:
     if s.word() in FILLER_WORDS:
         s.i += 1
         return True
-    if s.phrase(0, 2) in HEDGE_PHRASES:
-        s.i += 2
-        return True
+    for length in (3, 2):
+        if s.phrase(0, length) in HEDGE_PHRASES:
+            s.i += length
+            return True
     return False
 
 
@@ -78,7 +82,7 @@ def _noun(s: Scanner) -> bool:
     if tok.text in POSSESSIVES and s.word(1) not in PLACE_NOUNS:
         s.i += 1  # "my mobile": the mobile
         return True
-    if tok.text in VIEWER_WORDS or tok.text in TABLE_WORDS:
+    if tok.text in VIEWER_WORDS or tok.text in s.workspace:
         s.current.words.append(tok.text)
         s.i += 1
         return True
@@ -110,17 +114,22 @@ def _noun(s: Scanner) -> bool:
     return False
 
 
-def finish_phrase(entity: Entity) -> None:
+def finish_phrase(entity: Entity, workspace: frozenset[str]) -> None:
     """Turn the leftover content words into the self-referential phrase (or None when only generic).
 
     "something to drink from" keeps its clause; "the cup of" loses the dangling preposition; "the cup
-    you can see through" is the cup, a clause about the viewer following its noun.
+    you can see through" is the cup, a clause about the viewer following its noun. A word of the
+    workspace names no object ("the table" where no table is among the objects), unless it is said of
+    the noun after it ("the desk lamp", "the photo frame").
     """
     words = list(entity.words)
     viewer = next((k for k, w in enumerate(words) if w in VIEWER_WORDS), None)
     if viewer and any(w not in GENERIC_NOUNS for w in words[:viewer]):
         words = words[:viewer]
-    if any(w in VIEWER_WORDS for w in words) or any(w in TABLE_WORDS for w in words):
+    modifies = [k + 1 < len(words) and words[k + 1] not in _NOT_HEADS | workspace for k in range(len(words))]
+    if any(w in VIEWER_WORDS for w in words) or any(
+        w in workspace and not modifies[k] for k, w in enumerate(words)
+    ):
         entity.phrase = None
         return
     content = [w for w in words if w not in GENERIC_NOUNS]

@@ -14,14 +14,19 @@ from seeask.language.frame import frame_of
 from seeask.language.lexicon import (
     CLOSEST_WORDS,
     COUNT_WORDS,
+    COUNTS,
     DIRECTION_MEASURE,
     EDGE_PLACES,
     EDGE_SUPERLATIVES,
     EDGE_WORDS,
     EXTREME_WORDS,
+    FILLER_WORDS,
+    GENERIC_NOUNS,
+    MIDDLE_SIZE_WORDS,
     ORDINALS,
+    SIZE_SCALE,
+    SIZE_SUFFIXES,
     SUPERLATIVES,
-    TABLE_WORDS,
     VIEWER_WORDS,
 )
 from seeask.language.scanner import Rule, Scanner
@@ -43,9 +48,19 @@ def _superlative(s: Scanner) -> bool:
     ):
         measure = DIRECTION_MEASURE[w0]
         s.i += 2 if s.word(1) == "most" else 3
-    elif w0 in SUPERLATIVES:
-        measure = SUPERLATIVES[w0]
+    elif w0 in SUPERLATIVES and not (w0 in s.nouns and not _noun_follows(s)):
+        measure = SUPERLATIVES[w0]  # "the lighter" beside a lighter is the lighter; "the lighter one" ranks
         s.i += 1
+        if measure[0] == "area":
+            s.skip(*SIZE_SUFFIXES)  # "medium-sized", "large-ish"
+        if w0 in SIZE_SCALE:
+            scaled = Superlative(*measure, negated=s.take_negation(), scale=SIZE_SCALE[w0])
+            s.current.superlatives.append(scaled)
+            return True
+    elif w0 in MIDDLE_SIZE_WORDS and s.word(1 + (s.word(1) == "-")) in ("sized", "size"):
+        measure = ("area", 0)  # "mid-sized", "middle-sized", "average size": the one in the middle
+        s.i += 1
+        s.skip(*SIZE_SUFFIXES)
     elif w0 in EXTREME_WORDS or w0 in CLOSEST_WORDS:
         j = 1
         while s.word(j) in ("to", "the", "on", "at", "from"):
@@ -78,6 +93,15 @@ def _superlative(s: Scanner) -> bool:
     return True
 
 
+def _noun_follows(s: Scanner) -> bool:
+    """True when the word at the cursor is said of what follows ("the lighter cup", "the lighter of the
+    two", "the lighter one"), not a noun itself ("the lighter", "the lighter please")."""
+    nxt = s.tokens[s.i + 1] if s.i + 1 < len(s.tokens) else None
+    if nxt is None or nxt.text in FILLER_WORDS:
+        return False
+    return nxt.pos in ("NOUN", "PROPN") or nxt.text in GENERIC_NOUNS or nxt.text == "of"
+
+
 def _edge(s: Scanner) -> bool:
     """ "the one nearest the edge of the table", "the mug at the edge", "the bowl farthest from the edge":
     ranked by the distance to the table's edge (grounding takes the nearest side of the workspace).
@@ -98,7 +122,7 @@ def _edge(s: Scanner) -> bool:
         return False  # "the near edge": "near" says which edge, it is no place word here
     side = s.word(j) if s.word(j) in DIRECTION_MEASURE else None
     j += side is not None
-    if s.word(j) in TABLE_WORDS:  # "the table edge", "the table's edge"
+    if s.word(j) in s.workspace:  # "the table edge", "the table's edge"
         j += 2 if s.word(j + 1) in ("'s", "s") else 1
     if s.word(j) not in EDGE_WORDS:
         return False
@@ -109,7 +133,7 @@ def _edge(s: Scanner) -> bool:
     while s.word(k) in _ARTICLES:
         k += 1
     if s.word(j) == "of":  # "the edge of the table"; "the edge of the plate" is the plate's, a landmark
-        if s.word(k) not in TABLE_WORDS:
+        if s.word(k) not in s.workspace:
             return False
         j = k + 1
     s.i += j
@@ -127,6 +151,11 @@ def _ordinal(s: Scanner) -> bool:
     if rank is None:
         return False
     s.i += 1
+    ranked = SUPERLATIVES.get(s.word())
+    if ranked is not None and ranked[1] != 0:  # "the second biggest", "the third darkest"
+        s.i += 1
+        s.current.superlatives.append(Superlative(*ranked, rank=rank, negated=s.take_negation()))
+        return True
     # the counting direction, if said: "second from the right", "third on the left"
     measure, sign = "x", -1
     for j in range(0, 4):
@@ -156,6 +185,11 @@ def _count(s: Scanner) -> bool:
     if s.word(j) not in COUNT_WORDS:
         return False
     s.i += j + 1
+    ranked = SUPERLATIVES.get(s.word())
+    if s.word(-1) in COUNTS and ranked is not None and ranked[1] != 0:  # "of the two small mugs"
+        s.i += 1
+        rank = COUNTS[s.word(-2)]
+        s.current.superlatives.append(Superlative(*ranked, rank=rank, within=True, negated=s.take_negation()))
     return True
 
 

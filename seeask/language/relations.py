@@ -8,21 +8,34 @@ object under discussion, and "by itself" relates to nothing at all.
 
 from __future__ import annotations
 
-from seeask.language.entity import Entity, RelationTerm
+from seeask.language.entity import Entity, RelationTerm, Superlative
 from seeask.language.lexicon import (
     ANAPHORIC_RELATIONS,
     CORNER_WORDS,
     COUNT_WORDS,
+    DEGREE_PHRASES,
+    DETERMINERS,
     DIRECTION_WORDS,
+    FILLER_WORDS,
+    LOCATION_FILLER,
     NEEDS_LANDMARK,
     OPPOSITE_STACKING_PHRASES,
+    ORDINALS,
+    PILE_WORDS,
     RELATED_TO_NOTHING,
     RELATION_PHRASES,
 )
 from seeask.language.scanner import Rule, Scanner
+from seeask.vocabulary import RELATIONS
 
 _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
 _MAX_NOTHING = max(len(p) for p in RELATED_TO_NOTHING)
+# on or under all the others of its kind: the top (+1) or the bottom (-1) of their pile
+_PILED = {"on": +1, "beneath": -1, "under": -1}
+# what may stand between a relation word and its landmark's noun: "the three", "the left", "the second"
+_LANDMARK_MODIFIERS = COUNT_WORDS | frozenset(ORDINALS) | DIRECTION_WORDS | {"-", "most"}
+# nouns that finish a place on the table rather than name a landmark: "on the left side", "the far end"
+_PLACE_PARTS = LOCATION_FILLER | CORNER_WORDS | DIRECTION_WORDS | {"row", "line", "column"}
 
 
 def match_relation(s: Scanner, k: int = 0) -> tuple[str, int, bool] | None:
@@ -35,14 +48,51 @@ def match_relation(s: Scanner, k: int = 0) -> tuple[str, int, bool] | None:
         if kind is None:
             continue
         landmark = s.content_after(k + length)
-        if not landmark or (landmark in COUNT_WORDS and kind != "between"):
-            continue  # no landmark ("the cup in front"), or a count ("in the middle of the three")
+        if not landmark or landmark in PILE_WORDS:
+            continue  # no landmark ("the cup in front"), or a pile, which is a place
+        if _names_a_landmark(s, k + length) and not (kind == "among" and landmark in COUNT_WORDS):
+            return kind, length, False  # "near the left apple", "right of the three bottles"
+        if kind in _PILED and _the_others(s, k + length):
+            return kind, length, False  # "under all the others"
+        if landmark in COUNT_WORDS and kind != "between":
+            continue  # a count of the candidates ("in the middle of the three")
         if length == 1 and phrase[0] in NEEDS_LANDMARK and landmark in DIRECTION_WORDS | CORNER_WORDS:
             continue  # "on the left", "in the corner": a location, not a relation
         if kind in ("near", "far") and landmark in DIRECTION_WORDS - {"near"}:
             continue  # "closer to the top": a comparative location, not nearness to an object
         return kind, length, False
     return None
+
+
+def _the_others(s: Scanner, k: int = 0) -> int:
+    """The length of "the others", "all the others", "the other two", "the rest (of them)" k tokens
+    ahead (0 when there is none)."""
+    j = k
+    while s.word(j) in ("all", "the"):
+        j += 1
+    if s.word(j) in ("others", "rest"):
+        j += 1
+    elif s.word(j) == "other" and s.word(j + 1) in COUNT_WORDS | {"ones"}:
+        j += 2
+    else:
+        return 0
+    return j - k + 2 if s.phrase(j, 2) == ("of", "them") else j - k
+
+
+def _names_a_landmark(s: Scanner, k: int) -> bool:
+    """True when, k tokens ahead, a landmark's own modifiers (a count, an ordinal, a place word) come
+    before a noun: "near the left apple", "on top of two boxes", "right of the three bottles", "on the
+    top shelf". The modifiers then describe the landmark, and the noun is its head."""
+    j = s.i + k
+    while j < len(s.tokens) and s.tokens[j].text in DETERMINERS:
+        j += 1
+    first = j
+    while j < len(s.tokens) and s.tokens[j].text in _LANDMARK_MODIFIERS:
+        j += 1
+    if j == first or j >= len(s.tokens):
+        return False
+    tok = s.tokens[j]
+    return tok.pos in ("NOUN", "PROPN") and tok.text not in _PLACE_PARTS | FILLER_WORDS
 
 
 def _relation(s: Scanner) -> bool:
@@ -53,11 +103,33 @@ def _relation(s: Scanner) -> bool:
     if s.phrase(0, length) in OPPOSITE_STACKING_PHRASES:
         s.negate_next = not s.negate_next  # "off the tray": not on it
     s.i += length
+    others = _the_others(s) if kind in _PILED else 0
+    if others:  # "the notebook lying on the others": the top of their pile
+        s.i += others
+        s.current.superlatives.append(Superlative("stack", _PILED[kind], negated=s.take_negation()))
+        return True
     landmark = Entity(anaphor=anaphoric)
     s.attach_relation(kind, landmark)
     if not anaphoric:
         s.current = landmark
     return True
+
+
+def _just_beside(s: Scanner) -> bool:
+    """ "just right of the middle one", "a bit left of the vase", "slightly behind the cup": on that side
+    of the landmark and the nearest one there."""
+    for length in (2, 1):
+        if s.phrase(0, length) not in DEGREE_PHRASES | {("just",)}:
+            continue
+        found = match_relation(s, length)
+        if found is None or found[0] not in RELATIONS or found[2]:
+            return False
+        owner = s.current
+        s.i += length
+        _relation(s)
+        owner.superlatives.append(Superlative("near", +1, landmark=s.current))
+        return True
+    return False
 
 
 def _related_to_nothing(s: Scanner) -> bool:
@@ -93,4 +165,9 @@ def other_landmarks_take_the_kind(entity: Entity) -> None:
             landmark.generic = False
 
 
-RULES = (Rule(40, _related_to_nothing), Rule(70, _relation), Rule(120, _second_landmark))
+RULES = (
+    Rule(40, _related_to_nothing),
+    Rule(69, _just_beside),
+    Rule(70, _relation),
+    Rule(120, _second_landmark),
+)

@@ -17,7 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from seeask.language.entity import Entity, RelationTerm
-from seeask.language.lexicon import DETERMINERS
+from seeask.language.lexicon import DETERMINERS, TABLE_WORDS
 from seeask.language.tokens import Token
 
 
@@ -35,7 +35,7 @@ class Grammar:
     """The rules of every construction, in the order they are tried, and the passes that finish a parse."""
 
     rules: tuple[Rule, ...]
-    finish: Callable[[Entity], Entity]
+    finish: Callable[[Entity, frozenset[str]], Entity]
 
     def __post_init__(self) -> None:
         orders = [rule.order for rule in self.rules]
@@ -45,18 +45,22 @@ class Grammar:
             )
         object.__setattr__(self, "rules", tuple(sorted(self.rules, key=lambda rule: rule.order)))
 
-    def parse(self, tokens: list[Token]) -> Entity:
-        """The finished Entity that ``tokens`` describe."""
-        return self.finish(Scanner(tokens, self).scan())
+    def parse(self, tokens: list[Token], nouns: frozenset[str] = frozenset()) -> Entity:
+        """The finished Entity that ``tokens`` describe; ``nouns`` are words of two readings that name an
+        object in the scene at hand ("table" beside a table, "lighter" beside a lighter)."""
+        scanner = Scanner(tokens, self, nouns)
+        return self.finish(scanner.scan(), scanner.workspace)
 
 
 class Scanner:
     """Left-to-right reader of one expression: the cursor and what the rules have built so far."""
 
-    def __init__(self, tokens: list[Token], grammar: Grammar):
+    def __init__(self, tokens: list[Token], grammar: Grammar, nouns: frozenset[str] = frozenset()):
         self.tokens = tokens
         self.i = 0
         self.grammar = grammar
+        self.nouns = nouns  # words of two readings read as the name of an object in the scene
+        self.workspace = TABLE_WORDS - nouns  # the words that name the table or the picture here
         self.root = Entity()
         self.current = self.root
         self.negate_next = False  # a negation read, waiting for the term it negates
@@ -105,4 +109,4 @@ class Scanner:
 
     def parse_span(self, tokens: list[Token]) -> Entity:
         """A span of tokens read as an expression of its own ("the banana" in "the plate with the banana")."""
-        return self.grammar.parse(tokens)
+        return self.grammar.parse(tokens, self.nouns)

@@ -8,17 +8,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from seeask.language.clauses import object_span
 from seeask.language.lexicon import (
     COL_WORDS,
     DIRECTION_COMPOUND_TAILS,
     DIRECTION_WORDS,
     MIDDLE_WORDS,
-    REQUEST_TAILS,
-    REQUEST_WORDS,
     ROW_WORDS,
 )
 from seeask.language.nlp import load_nlp
 from seeask.language.spelling import is_changed_colour, is_dropped_or_swapped, is_english, is_swap
+from seeask.language.task_words import REQUEST_TAILS, REQUEST_WORDS
 from seeask.vocabulary import COLOR_SYNONYMS, COLORS, canonical_color, split_color_compound
 
 
@@ -33,7 +33,14 @@ def tokens_of(text: str) -> list[Token]:
     """spaCy tokens of ``text``, lower-cased, with punctuation dropped, run-together words split
     ("lefthand", "lightblue") and slips of the closed word classes respelled ("gren", "rigth")."""
     doc = load_nlp()(text.lower())
-    tokens = [Token(t.text, t.pos_, t.lemma_) for t in doc if not t.is_punct and not t.is_space]
+    span = object_span(doc)  # in a request of clauses, only the action's object
+    indices = range(len(doc)) if span is None else span.indices
+    respelled = {} if span is None else span.respelled
+    tokens = [
+        Token(respelled[i], "ADP", respelled[i]) if i in respelled else Token(t.text, t.pos_, t.lemma_)
+        for i, t in ((i, doc[i]) for i in indices)
+        if not t.is_punct and not t.is_space
+    ]
     tokens = [part for tok in tokens for part in _split(tok)]
     return [_respelled(tok, tokens[k + 1] if k + 1 < len(tokens) else None) for k, tok in enumerate(tokens)]
 
@@ -44,7 +51,10 @@ CLOSED_WORDS |= MIDDLE_WORDS
 
 
 def _split(tok: Token) -> list[Token]:
-    """A word that is not English but two closed-class words run together, as those two words."""
+    """A word that is not English but two closed-class words run together, as those two words; a place
+    said loosely ("leftish", "middleish") as the place."""
+    if tok.text.endswith("ish") and tok.text[:-3] in DIRECTION_WORDS:
+        return [Token(tok.text[:-3], "ADJ", tok.text[:-3])]
     if is_english(tok.text):
         return [tok]
     parts = split_color_compound(tok.text)
