@@ -25,7 +25,7 @@ from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
-from seeask.language.expression import Entity, drop_landmarks, parse_expression
+from seeask.language.expression import Entity, parse_expression
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.greedy import greedy_question
@@ -153,16 +153,10 @@ class Agent:
         """Ground an instruction into the belief and start a new dialogue; no action is chosen."""
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
-        entity = parse_expression(text)  # raises InstructionError for empty or contentless text
-        self.notices = []
-        while True:
-            try:
-                belief = self.grounder.posterior(entity)
-                break
-            except NothingMatchesError as exc:  # a landmark out of sight: go on without it, and say so
-                if not drop_landmarks(entity, exc.phrase):
-                    raise
-                self.notices.append(f"I can't see {_with_article(exc.phrase)}.")
+        # a landmark out of sight is left out, and words that say nothing here are ignored: say so
+        entity, belief = self.grounder.understand(text)
+        self.notices = [f"I can't see {_with_article(p)}." for p in entity.unseen]
+        self.notices += [f"I didn't get {' '.join(p.split())!r}." for p in entity.ignored if p.strip()]
         self._said = Said()
         self._said.hear(entity, self.grounder.posterior)
         self.history = [Turn("user", text)]

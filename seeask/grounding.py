@@ -31,20 +31,33 @@ from seeask.language.expression import (
     LocationTerm,
     RelationTerm,
     Superlative,
+    drop_landmarks,
     parse_expression,
 )
+from seeask.language.lexicon import GENERIC_NOUNS, TWO_READINGS
+from seeask.language.nouns import EXACT, default_matcher
+from seeask.language.tokens import tokens_of
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
 from seeask.probability import normalize
 from seeask.scene import Scene
-from seeask.vocabulary import COLORS, RELATIONS, SHADE_SHIFT
+from seeask.soft_rank import at_end, beyond, centred, extreme, poisson_binomial_at, spread
+from seeask.vocabulary import COLORS, RELATIONS, SHADE_SHIFT, lightness, shaded
 
 NOTHING_MATCHES = 0.1  # best match below which a phrase names nothing in the scene
-RANK_SOFTNESS = 0.03  # superlative comparisons soften over this fraction of the scene's extent
 RANK_WEIGHT = 0.6  # a location word: this much ranking among the candidates, the rest the workspace grid
 EVIDENCE_FLOOR = 0.02  # the least weight any term beyond the head noun leaves an object
 NAMED_KIND = 0.5  # objects whose noun fit is at least this share of the best are of the kind named
+STACK_PLACES = frozenset(["top", "bottom", "upper", "lower"])  # said of a pile, the upper or lower of it
+STACKED = 0.5  # how much the candidates must lie on one another for "the top one" to mean up the pile
+GRAYS = ("black", "gray", "white")
+ACHROMATIC = (*GRAYS, "silver")  # the colours a grey of some lightness may be seen as
+# "dark" is darker than this, "light" lighter than that (vocabulary.COLOR_LIGHTNESS: black 0.10, dark grey
+# 0.30, grey 0.50, light grey 0.72, white 0.94): a middle grey is neither
+DARK, LIGHT = 0.4, 0.6
+LIGHTNESS_SOFTNESS = 0.06  # they fade over this much lightness: "dark" black 1.0, dark grey 0.84, grey 0.16
+LIGHTNESS_TOLERANCE = 0.1  # "dark grey" fades over this much: about half the step to black or to grey
 
 
 class NothingMatchesError(InstructionError):
@@ -76,7 +89,82 @@ class Grounder:
 
     def ground(self, text: str, context: np.ndarray | None = None) -> np.ndarray:
         """P(x | text) as a vector over objects."""
-        return self.posterior(parse_expression(text), context=context)
+        return self.understand(text, context)[1]
+
+    def understand(self, text: str, context: np.ndarray | None = None) -> tuple[Entity, np.ndarray]:
+        """The entity ``text`` describes as far as this scene grounds it, and P(x | text).
+
+        The floor: a part that names nothing gives no evidence instead of a refusal. A landmark nothing
+        here looks like is dropped ("the pillow near the plant", no plant in view: the pillow), kept in
+        ``Entity.unseen``; a target phrase that names nothing ("go kitchen bring mug") keeps the words
+        of it that name a kind on the table, the rest in ``Entity.ignored``; words that do not parse
+        into an object at all are the object their first word naming a kind here names. Only when no
+        word names a kind here (or its kin) is the text refused: NothingMatchesError lists what is seen.
+        """
+        try:
+            entity = parse_expression(text, nouns=self.nouns)
+        except InstructionError:
+            entity = self._named_in(text)
+            if entity is None:
+                raise
+        while True:
+            try:
+                return entity, self.posterior(entity, context=context)
+            except NothingMatchesError as exc:
+                if drop_landmarks(entity, exc.phrase):
+                    entity.unseen.append(exc.phrase)
+                elif not self._narrow(entity, exc.phrase):
+                    raise
+            except InstructionError:  # "bring it here", nothing under discussion: a word naming a kind
+                named = self._named_in(text)
+                if named is None or named.phrase == entity.phrase:
+                    raise
+                entity = named
+
+    @cached_property
+    def labels(self) -> tuple[str, ...]:
+        """The scene's labels, each once."""
+        return tuple(dict.fromkeys(label for obj in self.scene.objects for label in obj.label_distribution))
+
+    @cached_property
+    def nouns(self) -> frozenset[str]:
+        """Words of two readings that name an object here: "table" beside a table, "lighter" beside a
+        lighter (the parser reads them as those objects' names, not as the workspace or a comparative)."""
+        label_words = {w for label in self.labels for w in label.split()}
+        return frozenset(w for w in TWO_READINGS if w in label_words or self._names_kind(w, kin=False))
+
+    def _names_kind(self, word: str, kin: bool = True) -> bool:
+        """True when ``word`` names the kind of a label here (the very noun, a plural, a synonym), or
+        when ``kin``, a kind that stands in for one (``NounMatcher.kin``)."""
+        matcher = default_matcher()
+        return any(
+            matcher.lexical(word, label) >= EXACT or (kin and matcher.kin(word, label))
+            for label in self.labels
+        )
+
+    def _narrow(self, entity: Entity, phrase: str) -> bool:
+        """Keep, of a target phrase that names nothing, the first word naming a kind here; False when
+        none does."""
+        for reading in (entity, *entity.alternatives):
+            if reading.phrase != phrase:
+                continue
+            words = phrase.split()
+            named = next((w for w in words if w not in GENERIC_NOUNS and self._names_kind(w)), None)
+            if named is None:
+                return False
+            reading.phrase = named
+            reading.ignored.append(" ".join(w for w in words if w != named))
+            return True
+        return False
+
+    def _named_in(self, text: str) -> Entity | None:
+        """The object the first word of ``text`` naming a kind here names, the rest ignored; None when no
+        word names one."""
+        words = [t.text for t in tokens_of(text)]
+        named = next((w for w in words if w not in GENERIC_NOUNS and self._names_kind(w)), None)
+        if named is None:
+            return None
+        return Entity(phrase=named, ignored=[" ".join(w for w in words if w != named)])
 
     def posterior(
         self, entity: Entity, antecedent: int | None = None, context: np.ndarray | None = None
@@ -114,6 +202,8 @@ class Grounder:
         evidence = np.ones(c.n)
         for term in entity.colors:
             evidence *= _maybe_not(self._color_fit(term), term.negated)
+        for tone in entity.lightness:
+            evidence *= _maybe_not(self._lightness_fit(tone.side), tone.negated)
         if entity.excluded is not None:
             evidence *= 1.0 - self.scorer.match([entity.excluded])[0]
         if entity.phrase is None and not (entity.anaphor or entity.other) and context is not None:
@@ -125,10 +215,10 @@ class Grounder:
             evidence *= _maybe_not(self._location_fit(term, candidates), term.negated)
         for rel in entity.relations:
             evidence *= _maybe_not(self._relation_fit(rel, antecedent), rel.negated)
-        for sup in entity.superlatives:
-            evidence *= _maybe_not(
-                self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent), sup.negated
-            )
+        for sup in _rank_order(entity.superlatives):
+            scale = len(entity.superlatives) > 1 and sup.scale is not None
+            fit = self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent, scale)
+            evidence *= _maybe_not(fit, sup.negated)
         return kind, evidence
 
     def _color_fit(self, term: ColorTerm) -> np.ndarray:
@@ -137,11 +227,20 @@ class Grounder:
         blue one half, a navy one hardly."""
         c = self.concepts
         fit = c.color_yes[:, COLORS.index(term.color)]
-        if term.shade == 0 or term.color in ("white", "black", "gray"):
+        if term.color == "gray":  # "dark grey", "grey", "light grey": points of the lightness scale
+            achromatic = np.clip(c.color_yes[:, [COLORS.index(g) for g in ACHROMATIC]].sum(axis=1), 0.0, 1.0)
+            target = lightness(shaded({"gray": 1.0}, term.shade))
+            return achromatic * np.exp(-(((c.lightness - target) / LIGHTNESS_TOLERANCE) ** 2))
+        if term.shade == 0 or term.color in GRAYS:
             return fit
         tone, opposite = ("white", "black") if term.shade > 0 else ("black", "white")
         lean = np.clip(c.color[:, [COLORS.index(tone), COLORS.index(opposite)]] / SHADE_SHIFT, 0.0, 1.0)
         return fit * (1.0 + lean[:, 0] - lean[:, 1]) / 2.0
+
+    def _lightness_fit(self, side: int) -> np.ndarray:
+        """P(x is dark (side -1) or light (+1)): how far its colour's lightness lies past a middle grey."""
+        past = self.concepts.lightness - (LIGHT if side > 0 else DARK)
+        return 1.0 / (1.0 + np.exp(-side * past / LIGHTNESS_SOFTNESS))
 
     def _kind_fit(self, entity: Entity, antecedent: int | None) -> np.ndarray:
         """How well each object is of the kind the entity names (ones when it names none).
@@ -176,6 +275,10 @@ class Grounder:
 
     def _location_fit(self, term: LocationTerm, candidates: np.ndarray) -> np.ndarray:
         rows, cols = term.rows, term.cols
+        if cols is None and rows in ({0}, {2}) and set(term.text.split()) <= STACK_PLACES:
+            level = self._stack_level(candidates)
+            if level is not None:  # "the top notebook" of a pile: the one on the others
+                return extreme((1 if rows == {0} else -1) * level, candidates)
         if self._mirrored(term.frame):
             rows = None if rows is None else frozenset(2 - r for r in rows)
             cols = None if cols is None else frozenset(2 - k for k in cols)
@@ -191,10 +294,17 @@ class Grounder:
         rank = self._rank_among(rows, cols, candidates)
         return grid if rank is None else RANK_WEIGHT * rank + (1 - RANK_WEIGHT) * grid
 
+    def _stack_level(self, candidates: np.ndarray) -> np.ndarray | None:
+        """(N,) how far up a pile of the candidates x lies (what it is on, less what is on it); None when
+        the candidates lie on one another too little to be a pile."""
+        w = np.clip(candidates, 0.0, 1.0)
+        on = self.concepts.on
+        return None if float(w @ on @ w) < STACKED else on @ w - on.T @ w
+
     def _spread_axis(self, candidates: np.ndarray) -> int:
         """0 when the candidates spread more from left to right than from front to back, else 1."""
         x, y = self.concepts.planar[:, 0], self.concepts.planar[:, 1]
-        return 0 if _spread(x, candidates) >= _spread(y, candidates) else 1
+        return 0 if spread(x, candidates) >= spread(y, candidates) else 1
 
     def _rank_among(
         self, rows: frozenset[int] | None, cols: frozenset[int] | None, candidates: np.ndarray
@@ -209,16 +319,16 @@ class Grounder:
         y_side = {frozenset([0]): +1, frozenset([2]): -1}.get(rows)  # row 0 is the back: y grows away
         if x_side is not None and y_side is not None:
             diagonal = x_side * x / max(float(np.ptp(x)), 1e-9) + y_side * y / max(float(np.ptp(y)), 1e-9)
-            return _extreme(diagonal, candidates)
+            return extreme(diagonal, candidates)
         scores = []
         if x_side is not None:
-            scores.append(_extreme(x_side * x, candidates))
+            scores.append(extreme(x_side * x, candidates))
         elif cols == frozenset([1]):
-            scores.append(_centred(x, candidates))
+            scores.append(centred(x, candidates))
         if y_side is not None:
-            scores.append(_extreme(y_side * y, candidates))
+            scores.append(extreme(y_side * y, candidates))
         elif rows == frozenset([1]):
-            scores.append(_centred(y, candidates))
+            scores.append(centred(y, candidates))
         return np.prod(scores, axis=0) if scores else None
 
     def _mirrored(self, frame: str | None) -> bool:
@@ -290,8 +400,11 @@ class Grounder:
 
     # -- superlatives and ordinals ------------------------------------------------------------------
 
-    def _rank_fit(self, sup: Superlative, candidates: np.ndarray, antecedent: int | None) -> np.ndarray:
-        """P(x is the rank-th most extreme of the objects that fit the rest of the description)."""
+    def _rank_fit(
+        self, sup: Superlative, candidates: np.ndarray, antecedent: int | None, scale: bool = False
+    ) -> np.ndarray:
+        """P(x is the rank-th most extreme of the objects that fit the rest of the description); with
+        ``scale``, P(x lies at the word's end of their range, as far as its ``scale`` says)."""
         c = self.concepts
         sign = -sup.sign if self._mirrored(sup.frame) and sup.measure in ("x", "y") else sup.sign
         if sup.measure == "x":
@@ -306,9 +419,19 @@ class Grounder:
             value = c.color[:, COLORS.index("white")] - c.color[:, COLORS.index("black")]
         elif sup.measure == "edge":  # how far x is from the table's edge
             value = c.edge
+        elif sup.measure == "stack":  # how far up the candidates' pile x lies
+            level = self._stack_level(candidates)
+            value = np.zeros(c.n) if level is None else level
         else:  # "near" a landmark: closeness to where the landmark probably is
             value = c.near @ self.posterior(sup.landmark, antecedent)
-        return _extreme(sign * value, candidates, sup.rank)
+        if sign == 0:  # "a medium one": as many candidates on either side
+            return centred(value, candidates)
+        if scale:  # "the darkest big dot": one of the big ones
+            return at_end(sign * value, candidates, sup.scale)
+        if sup.within:  # "of the two small mugs": one of the two smallest
+            past = beyond(sign * value) * np.clip(candidates, 0.0, 1.0)[None, :]
+            return sum(poisson_binomial_at(past, k) for k in range(sup.rank))
+        return extreme(sign * value, candidates, sup.rank)
 
 
 def _names_anything(entity: Entity) -> bool:
@@ -344,46 +467,12 @@ def _soften(evidence: np.ndarray, kind: np.ndarray) -> np.ndarray:
     return kind * (EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative)
 
 
-def _spread(value: np.ndarray, weights: np.ndarray) -> float:
-    """Weighted standard deviation of ``value`` over the candidates."""
-    w = np.clip(weights, 0.0, None) + 1e-12
-    mean = float(np.average(value, weights=w))
-    return float(np.sqrt(np.average((value - mean) ** 2, weights=w)))
-
-
-def _beyond(value: np.ndarray) -> np.ndarray:
-    """(x, y): soft P(y's value exceeds x's), over RANK_SOFTNESS of the spread; 0 on the diagonal."""
-    spread = max(float(np.ptp(value)), 1e-9)
-    beyond = 1.0 / (1.0 + np.exp(-(value[None, :] - value[:, None]) / (RANK_SOFTNESS * spread)))
-    np.fill_diagonal(beyond, 0.0)
-    return beyond
-
-
-def _extreme(value: np.ndarray, candidates: np.ndarray, rank: int = 1) -> np.ndarray:
-    """P(exactly rank - 1 of the candidates lie beyond x along ``value``): x is the rank-th most extreme."""
-    return _poisson_binomial_at(_beyond(value) * np.clip(candidates, 0.0, 1.0)[None, :], rank - 1)
-
-
-def _centred(value: np.ndarray, candidates: np.ndarray) -> np.ndarray:
-    """1 when as many candidates lie on either side of x along ``value``, 0 at either end."""
-    w = np.clip(candidates, 0.0, 1.0)
-    beyond = _beyond(value)
-    others = w.sum() - w
-    share_beyond = np.where(others > 1e-9, beyond @ w / np.maximum(others, 1e-9), 0.5)
-    return 1.0 - np.abs(2.0 * share_beyond - 1.0)
-
-
-def _poisson_binomial_at(p: np.ndarray, k: int) -> np.ndarray:
-    """For each row x: P(exactly k of the independent events p[x, :] happen)."""
-    if k == 0:
-        return np.prod(1.0 - p, axis=1)
-    dist = np.zeros((p.shape[0], k + 1))
-    dist[:, 0] = 1.0
-    for y in range(p.shape[1]):
-        q = p[:, y : y + 1]
-        shifted = np.concatenate([np.zeros((p.shape[0], 1)), dist[:, :-1]], axis=1)
-        dist = dist * (1 - q) + shifted * q
-    return dist[:, k]
+def _rank_order(superlatives: list[Superlative]) -> list[Superlative]:
+    """The order ranks narrow the candidates in: sizes on their scale and counted sets first ("the darker
+    of the two small mugs", "the darkest big dot"), then the ranks, the one said nearest the noun first
+    ("the darkest big dot": among the big dots, the darkest)."""
+    first = [s for s in superlatives if s.within or s.scale is not None]
+    return first + [s for s in reversed(superlatives) if s not in first]
 
 
 def ground(scene: Scene, text: str, scorer: Scorer | None = None, viewpoint: Viewpoint = "robot") -> dict:

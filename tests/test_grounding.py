@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import seeask
-from seeask.grounding import NothingMatchesError
+from seeask.grounding import Grounder, NothingMatchesError
 
 
 def top(scene, text):
@@ -64,10 +64,17 @@ def test_user_viewpoint_flips_left_and_right(three_cups):
     assert max(probs, key=probs.get) == "cup-green"
 
 
-@pytest.mark.parametrize("text", ["the stapler", "asdf", "blah blah", "the cup next to the stapler"])
+@pytest.mark.parametrize("text", ["the stapler", "asdf", "blah blah", "the stapler next to the cup"])
 def test_nothing_matching_is_an_instruction_error(three_cups, text):
     with pytest.raises(NothingMatchesError, match="nothing in the scene looks like"):
         seeask.ground(three_cups, text)
+
+
+def test_a_landmark_nothing_looks_like_is_left_out_and_the_rest_grounded(three_cups):
+    """Issue 24's floor: "the cup next to the stapler" is a cup, and the grounder says what it left out."""
+    entity, probs = Grounder(three_cups).understand("the red cup next to the stapler")
+    assert entity.unseen == ["stapler"] and not entity.relations
+    assert three_cups.ids[int(np.argmax(probs))] == "cup-red"
 
 
 @pytest.mark.parametrize("text", ["", "hello", "please"])

@@ -1,0 +1,130 @@
+"""Issue 24's floor: one-shot grounding is never worse than picking at random among the objects whose
+label the text names, and never refuses a text that names a kind of object in its scene.
+
+The reference is computed here from the suite's raw scene JSON and the words of the text (a label, or
+its plural, said as words of the text), sharing nothing with SeeAsk's parser, matcher or grounder; the
+grounder's side comes from the suite's evaluator (``seeask.ground``). Every block of lines is held to
+the floor on its own: the main suite's rounds and the two fresh testers' blocks of round 4.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from human_phrasing.evaluate import HERE, Expression, Outcome, ground_all, load_expressions, load_scene_dicts
+
+ROUND4 = HERE / "round4"
+# (name, data folder, first line, last line) of every block of people's phrasings
+BLOCKS = [
+    ("main 1-461 (issue 8)", HERE, 1, 461),
+    ("main 462-539 (round 2)", HERE, 462, 539),
+    ("main 540-578 (round 2, held out)", HERE, 540, 578),
+    ("main 579-702 (round 3)", HERE, 579, 702),
+    ("round 4 1-162 (household)", ROUND4, 1, 162),
+    ("round 4 163-332 (shades and sizes)", ROUND4, 163, 332),
+]
+_WORD = re.compile(r"[a-z0-9]+")
+
+
+def plural_forms(word: str) -> set[str]:
+    """The word and its regular English plurals (cup/cups, glass/glasses, knife/knives, cherry/cherries)."""
+    forms = {word, word + "s", word + "es"}
+    if word.endswith("y"):
+        forms.add(word[:-1] + "ies")
+    if word.endswith("f"):
+        forms.add(word[:-1] + "ves")
+    if word.endswith("fe"):
+        forms.add(word[:-2] + "ves")
+    return forms
+
+
+def says_label(text: str, label: str) -> bool:
+    """True when the label's words stand in the text as words, its last word perhaps plural."""
+    words = _WORD.findall(text.lower())
+    label_words = _WORD.findall(label.lower())
+    if not label_words:
+        return False
+    *head, last = label_words
+    n = len(label_words)
+    return any(
+        words[i : i + n - 1] == head and words[i + n - 1] in plural_forms(last)
+        for i in range(len(words) - n + 1)
+    )
+
+
+def named_objects(scene: dict, text: str) -> list[str]:
+    """Ids of the objects one of whose labels the text says (the scene's raw JSON, not seeask.Scene)."""
+    named = []
+    for obj in scene["objects"]:
+        labels = [obj["label"]] if "label" in obj else list(obj.get("labels", {}))
+        if any(says_label(text, label) for label in labels):
+            named.append(obj["id"])
+    return named
+
+
+def reference_top1(scene: dict, expression: Expression) -> float:
+    """Expected top-1 of picking at random among the named objects (among all when none is named)."""
+    pool = named_objects(scene, expression.text) or [obj["id"] for obj in scene["objects"]]
+    return 1.0 / len(pool) if expression.target in pool else 0.0
+
+
+@pytest.fixture(scope="module")
+def blocks() -> dict[str, tuple[dict[str, dict], list[Outcome]]]:
+    out = {}
+    for data in {HERE, ROUND4}:
+        scenes = load_scene_dicts(data)
+        expressions = load_expressions(data, scenes)
+        outcomes = ground_all(data, expressions)
+        for name, folder, first, last in BLOCKS:
+            if folder == data:
+                out[name] = (scenes, [o for o in outcomes if first <= o.expression.line <= last])
+    return out
+
+
+def test_the_reference_reads_labels_as_words_and_plurals():
+    scene = {
+        "objects": [
+            {"id": "cup-1", "label": "cup"},
+            {"id": "cup-2", "labels": {"cup": 0.8, "mug": 0.2}},
+            {"id": "board-1", "label": "cutting board"},
+            {"id": "knife-1", "label": "knife"},
+        ]
+    }
+    assert named_objects(scene, "go to the kitchen and bring me the cups") == ["cup-1", "cup-2"]
+    assert named_objects(scene, "the mug by the cutting board") == ["cup-2", "board-1"]
+    assert named_objects(scene, "the knives") == ["knife-1"]
+    assert named_objects(scene, "the cupboard, the board, a teacup") == []  # words, not letters
+    expr = Expression("s", "the cup by the knife", "cup-2", "household", "robot", 1)
+    assert reference_top1(scene, expr) == pytest.approx(1 / 3)
+    assert reference_top1(scene, Expression("s", "the stool", "knife-1", "household", "robot", 1)) == 0.25
+
+
+@pytest.mark.parametrize("block", [name for name, *_ in BLOCKS])
+def test_grounding_is_never_worse_than_random_among_the_named(blocks, block):
+    scenes, outcomes = blocks[block]
+    present = [o for o in outcomes if not o.expression.refuse]
+    reference = sum(reference_top1(scenes[o.expression.scene], o.expression) for o in present) / len(present)
+    top1 = sum(o.correct for o in present) / len(present)
+    assert top1 >= reference, f"{block}: top-1 {top1:.3f} < random among the named {reference:.3f}"
+
+
+@pytest.mark.parametrize("block", [name for name, *_ in BLOCKS])
+def test_no_text_naming_a_kind_in_its_scene_is_refused(blocks, block):
+    scenes, outcomes = blocks[block]
+    refused = [
+        o
+        for o in outcomes
+        if not o.expression.refuse
+        and o.refused
+        and named_objects(scenes[o.expression.scene], o.expression.text)
+    ]
+    listed = "\n".join(f"line {o.expression.line}: {o.expression.text!r}: {o.error}" for o in refused)
+    assert not refused, f"{block}: {len(refused)} text(s) naming a kind here refused\n{listed}"
+
+
+def test_the_blocks_cover_every_line():
+    for data in (HERE, ROUND4):
+        lines = {e.line for e in load_expressions(data, load_scene_dicts(data))}
+        covered = {n for _, folder, first, last in BLOCKS if folder == data for n in range(first, last + 1)}
+        assert lines <= covered, sorted(lines - covered)[:5]
