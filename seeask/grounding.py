@@ -34,12 +34,14 @@ from seeask.language.expression import (
     drop_landmarks,
     parse_expression,
 )
-from seeask.language.lexicon import GENERIC_NOUNS, TWO_READINGS
-from seeask.language.nouns import EXACT, default_matcher
-from seeask.language.tokens import tokens_of
+from seeask.language.kin import kin_labels
+from seeask.language.named import named_in, narrow, two_reading_nouns, unread_relation
+from seeask.language.nouns import default_matcher
+from seeask.language.replies import word_forms
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
 from seeask.perception.scorer import Scorer
 from seeask.perception.simulated import SimulatedScorer
+from seeask.perception.unnamed import UNKNOWN, unnamed_fit
 from seeask.probability import normalize
 from seeask.scene import Scene
 from seeask.soft_rank import at_end, beyond, centred, extreme, poisson_binomial_at, spread
@@ -82,6 +84,7 @@ class Grounder:
         self.scorer = scorer if scorer is not None else SimulatedScorer(scene)
         self.viewpoint = viewpoint
         self.use_location = use_location  # False: the location part is dropped, as ReCLIP has none
+        self.taught: dict[str, frozenset[int]] = {}  # words taught in the dialogue -> the objects named
 
     @cached_property
     def concepts(self) -> SceneConcepts:
@@ -92,79 +95,59 @@ class Grounder:
         return self.understand(text, context)[1]
 
     def understand(self, text: str, context: np.ndarray | None = None) -> tuple[Entity, np.ndarray]:
-        """The entity ``text`` describes as far as this scene grounds it, and P(x | text).
+        """The entity ``text`` describes as far as this scene grounds it, and P(x | text) (``read``,
+        then ``settle``)."""
+        return self.settle(self.read(text), text, context)
 
-        The floor: a part that names nothing gives no evidence instead of a refusal. A landmark nothing
-        here looks like is dropped ("the pillow near the plant", no plant in view: the pillow), kept in
-        ``Entity.unseen``; a target phrase that names nothing ("go kitchen bring mug") keeps the words
-        of it that name a kind on the table, the rest in ``Entity.ignored``; words that do not parse
-        into an object at all are the object their first word naming a kind here names. Only when no
-        word names a kind here (or its kin) is the text refused: NothingMatchesError lists what is seen.
-        """
+    def read(self, text: str) -> Entity:
+        """The entity ``text`` describes, its words of two readings read as this scene's nouns; words
+        that do not parse into an object at all are the object their first word naming a kind here
+        names. InstructionError when no word does."""
         try:
-            entity = parse_expression(text, nouns=self.nouns)
+            return parse_expression(text, nouns=self.nouns)
         except InstructionError:
-            entity = self._named_in(text)
+            entity = named_in(text, self.labels)
             if entity is None:
                 raise
+            return entity
+
+    def settle(
+        self, entity: Entity, text: str | None = None, context: np.ndarray | None = None
+    ) -> tuple[Entity, np.ndarray]:
+        """The floor: ``entity`` as far as this scene grounds it, and P(x | entity).
+
+        A part that names nothing gives no evidence instead of a refusal. A landmark nothing here looks
+        like is dropped ("the pillow near the plant", no plant in view: the pillow), kept in
+        ``Entity.unseen``; a target phrase that names nothing ("go kitchen bring mug") keeps the word of
+        it that names a kind on the table, the rest in ``Entity.ignored``. Only when no word names a
+        kind here (or its kin, ``language.kin``) is the text refused: NothingMatchesError lists what is
+        seen.
+        """
+        unread_relation(entity, self.labels)
         while True:
             try:
                 return entity, self.posterior(entity, context=context)
             except NothingMatchesError as exc:
                 if drop_landmarks(entity, exc.phrase):
                     entity.unseen.append(exc.phrase)
-                elif not self._narrow(entity, exc.phrase):
+                elif not narrow(entity, exc.phrase, self.labels):
                     raise
             except InstructionError:  # "bring it here", nothing under discussion: a word naming a kind
-                named = self._named_in(text)
+                named = None if text is None else named_in(text, self.labels)
                 if named is None or named.phrase == entity.phrase:
                     raise
                 entity = named
 
     @cached_property
     def labels(self) -> tuple[str, ...]:
-        """The scene's labels, each once."""
-        return tuple(dict.fromkeys(label for obj in self.scene.objects for label in obj.label_distribution))
+        """The scene's real labels, each once (never the reserved "unknown")."""
+        objects = self.scene.objects
+        return tuple(dict.fromkeys(k for obj in objects for k in obj.label_distribution if k != UNKNOWN))
 
     @cached_property
     def nouns(self) -> frozenset[str]:
-        """Words of two readings that name an object here: "table" beside a table, "lighter" beside a
-        lighter (the parser reads them as those objects' names, not as the workspace or a comparative)."""
-        label_words = {w for label in self.labels for w in label.split()}
-        return frozenset(w for w in TWO_READINGS if w in label_words or self._names_kind(w, kin=False))
-
-    def _names_kind(self, word: str, kin: bool = True) -> bool:
-        """True when ``word`` names the kind of a label here (the very noun, a plural, a synonym), or
-        when ``kin``, a kind that stands in for one (``NounMatcher.kin``)."""
-        matcher = default_matcher()
-        return any(
-            matcher.lexical(word, label) >= EXACT or (kin and matcher.kin(word, label))
-            for label in self.labels
-        )
-
-    def _narrow(self, entity: Entity, phrase: str) -> bool:
-        """Keep, of a target phrase that names nothing, the first word naming a kind here; False when
-        none does."""
-        for reading in (entity, *entity.alternatives):
-            if reading.phrase != phrase:
-                continue
-            words = phrase.split()
-            named = next((w for w in words if w not in GENERIC_NOUNS and self._names_kind(w)), None)
-            if named is None:
-                return False
-            reading.phrase = named
-            reading.ignored.append(" ".join(w for w in words if w != named))
-            return True
-        return False
-
-    def _named_in(self, text: str) -> Entity | None:
-        """The object the first word of ``text`` naming a kind here names, the rest ignored; None when no
-        word names one."""
-        words = [t.text for t in tokens_of(text)]
-        named = next((w for w in words if w not in GENERIC_NOUNS and self._names_kind(w)), None)
-        if named is None:
-            return None
-        return Entity(phrase=named, ignored=[" ".join(w for w in words if w != named)])
+        """Words of two readings that name an object here ("table" beside a table)."""
+        return two_reading_nouns(self.labels)
 
     def posterior(
         self, entity: Entity, antecedent: int | None = None, context: np.ndarray | None = None
@@ -263,13 +246,42 @@ class Grounder:
         return fit
 
     def _phrase_fit(self, phrase: str) -> np.ndarray:
+        """How well each object is what the phrase names: a word taught in the dialogue names its
+        objects; a noun no label names is its kin here ("the bear" and a toy: ``language.kin``) or else
+        may name an object of a kind no label names (unnamed_fit)."""
         fit = self.scorer.match([phrase])[0]
+        taught = self.taught_fit(phrase)
+        if taught is not None:
+            return np.maximum(fit, taught)
         if fit.max() < NOTHING_MATCHES:
+            forms = word_forms(phrase)
+            kin = kin_labels(forms[0], self.labels, default_matcher()) if forms else []
+            if kin:  # the kind the table shows under another name
+                return self.scorer.match([kin[0]])[0]
+            unnamed = self.unnamed_fit(phrase)
+            if unnamed is not None:
+                return unnamed
             names = ", ".join(sorted({obj.name for obj in self.scene.objects}))
             raise NothingMatchesError(
                 f"nothing in the scene looks like {phrase!r}; I can see: {names}", phrase
             )
         return fit
+
+    def taught_fit(self, phrase: str) -> np.ndarray | None:
+        """Ones on the objects a taught word of the phrase names ("the pencil", "pencils"); None when
+        the phrase holds no taught word."""
+        for word in word_forms(phrase):
+            if word in self.taught:
+                return np.isin(np.arange(len(self.scene)), list(self.taught[word])).astype(float)
+        return None
+
+    def unnamed_fit(self, phrase: str) -> np.ndarray | None:
+        """The likelihood that an object no label names is the phrase's thing, when the phrase fits no
+        label and some object may be such a thing; else None."""
+        if self.taught_fit(phrase) is not None or self.scorer.match([phrase])[0].max() >= NOTHING_MATCHES:
+            return None
+        unnamed = unnamed_fit(self.scene, phrase, default_matcher())
+        return unnamed if unnamed.max() >= NOTHING_MATCHES else None
 
     # -- location: rank among the candidates, blended with the workspace grid -----------------------
 

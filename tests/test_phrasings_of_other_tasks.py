@@ -76,7 +76,7 @@ def test_a_landmark_out_of_view_is_left_out_and_said():
 
 
 def test_words_that_name_nothing_are_ignored_not_refused():
-    entity, probs = Grounder(ROOM).understand("go to the garage and zorble the laptop")
+    _, probs = Grounder(ROOM).understand("go to the garage and zorble the laptop")
     assert ROOM.ids[int(probs.argmax())] == "laptop"
 
 
@@ -212,3 +212,21 @@ def test_a_noun_with_no_kin_on_the_table_is_refused():
     )
     with pytest.raises(NothingMatchesError, match="elephant"):
         seeask.ground(scene, "the elephant")
+
+
+CUTLERY = scene_of(
+    [
+        ("fork-by-knife", "fork", (100, 100, 120, 300)),
+        ("knife", "knife", (140, 100, 160, 300)),
+        ("fork-across", "fork", (600, 300, 800, 320)),
+    ]
+)
+
+
+def test_a_relation_no_construction_reads_gives_no_evidence_and_is_said_back():
+    """ "parallel to" is not understood: the fork is still the head (never the knife), and the robot
+    says what it did not get before asking which fork."""
+    probs = seeask.ground(CUTLERY, "the fork parallel to the knife")
+    assert probs["knife"] < 0.01 and probs["fork-by-knife"] == pytest.approx(probs["fork-across"])
+    action = seeask.Agent(CUTLERY).instruct("grab the fork parallel to the knife")
+    assert action.kind == "ask" and action.text.startswith("I didn't get 'parallel to'.")
