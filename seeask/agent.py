@@ -215,8 +215,8 @@ class Agent:
         """Ground an instruction into the belief and start a new dialogue; no action is chosen."""
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
-        entity = parse_expression(text)  # raises InstructionError for empty or contentless text
-        belief, self.notices = self._grounded(entity)
+        entity = self.grounder.read(text)  # raises InstructionError when no word names an object here
+        belief, self.notices = self._grounded(entity, text)
         self._start(entity, text)
         self._belief = belief
 
@@ -304,10 +304,10 @@ class Agent:
 
     # -- internals ------------------------------------------------------------------------------------
 
-    def _grounded(self, entity: Entity) -> tuple[np.ndarray, list[str]]:
+    def _grounded(self, entity: Entity, text: str | None = None) -> tuple[np.ndarray, list[str]]:
         """The belief an instruction gives and what to say of it first (``Nouns.ground``); detections
         the user said are not there stay unlikely."""
-        belief, notices = self.nouns.ground(entity)
+        belief, notices = self.nouns.ground(entity, text)
         return update(belief, lowered(len(self.scene), self._lowered, self.config.user_error)), notices
 
     def _start(self, entity: Entity, text: str) -> None:

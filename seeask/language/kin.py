@@ -5,7 +5,8 @@ the kin: the robot asks, "I don't see a bear. Do you mean the toy?". Kin is one 
 
 * a WordNet hypernym of a multiword hyponym whose head is the noun: a "teddy bear" is a toy, so a toy is
   kin of "bear" (WordNet has no table-top sense of "bear" itself);
-* a sibling container: both nouns name containers within ``CONTAINER_DEPTH`` steps (a bottle and a can);
+* a sibling container: both nouns name containers within ``CONTAINER_DEPTH`` steps that hold the same
+  things (a bottle and a can: WordNet has beer and soda bottles and cans);
 * a near synonym or stand-in, as ``NounMatcher.kin`` already reads them: a curated pair, or a WordNet
   sibling that MiniLM also puts close (a glass and a cup).
 
@@ -22,6 +23,7 @@ from seeask.language.wordnet import Synset
 
 SAME_KIND = 0.6  # the scorer's same-kind similarity (seeask.perception.simulated.SAME_KIND)
 CONTAINER_DEPTH = 2  # WordNet steps from a noun up to "container" that still make it one (bottle, vessel)
+SHARED_CONTENTS = 2  # kinds of thing two containers must both hold (beer and soda: a bottle and a can)
 HYPONYM_DEPTH = 2  # steps down from a label to the compounds it files (toy, plaything -> teddy bear)
 
 
@@ -71,13 +73,23 @@ def _files_compound_of(noun: str, label: str, matcher: NounMatcher) -> bool:
 
 
 def _sibling_containers(noun: str, label: str, matcher: NounMatcher) -> bool:
-    """True when both nouns name containers (a bottle is a vessel, a vessel a container; a can is one)."""
-    wn = matcher.wordnet
-    container = {s.offset for s in wn.synsets("container")}
-    return _is_a(wn.synsets(" ".join(tokens(noun))), container, matcher) and _is_a(
-        wn.synsets(label), container, matcher
+    """True when both nouns name containers near the top of WordNet's containers (every kind each is a
+    kind of is a container: a can, a bottle, a jar; not a spoon, also cutlery, nor a bowl, also
+    crockery) that hold the same things, more than one of them ("beer bottle" and "beer can", "soda bottle"
+    and "soda can"; a ladle and a bowl share only soup)."""
+    words = " ".join(tokens(noun))
+    return bool(words) and (
+        _is_container(matcher.wordnet.synsets(words), matcher)
+        and _is_container(matcher.wordnet.synsets(label), matcher)
+        and len(matcher.contents(words) & matcher.contents(label)) >= SHARED_CONTENTS
     )
 
 
-def _is_a(senses: Sequence[Synset], kinds: set[int], matcher: NounMatcher) -> bool:
-    return any(kinds & set(matcher.wordnet.ancestors(s, CONTAINER_DEPTH)) for s in senses)
+def _is_container(senses: Sequence[Synset], matcher: NounMatcher) -> bool:
+    wn = matcher.wordnet
+    container = {s.offset for s in wn.synsets("container")}
+    return any(
+        s.hypernyms
+        and all(container & set(wn.ancestors(wn.synset(h), CONTAINER_DEPTH - 1)) for h in s.hypernyms)
+        for s in senses
+    )
