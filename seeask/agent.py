@@ -216,8 +216,8 @@ class Agent:
         """Ground an instruction into the belief and start a new dialogue; no action is chosen."""
         if not isinstance(text, str):
             raise InstructionError(f"the instruction must be text, got {type(text).__name__}")
-        entity = parse_expression(text)  # raises InstructionError for empty or contentless text
-        belief, self.notices = self._grounded(entity)
+        entity = self.grounder.read(text)  # raises InstructionError when no word names an object here
+        belief, self.notices = self._grounded(entity, text)
         self._start(entity, text)
         self._belief = belief
 
@@ -266,8 +266,10 @@ class Agent:
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target
-            if self.nouns.learning is not None:
+            if self.nouns.learning is not None:  # the word now names it, as it will the next time
                 self.nouns.bind(self.nouns.learning, question.target)
+                named = np.arange(len(self.scene)) == question.target
+                self._belief = update(self._belief, np.where(named, 1.0, self.config.user_error))
         return parsed
 
     def ask(self, index: int) -> Action:
@@ -303,10 +305,10 @@ class Agent:
 
     # -- internals ------------------------------------------------------------------------------------
 
-    def _grounded(self, entity: Entity) -> tuple[np.ndarray, list[str]]:
+    def _grounded(self, entity: Entity, text: str | None = None) -> tuple[np.ndarray, list[str]]:
         """The belief an instruction gives and what to say of it first (``Nouns.ground``); detections
         the user said are not there stay unlikely."""
-        belief, notices = self.nouns.ground(entity)
+        belief, notices = self.nouns.ground(entity, text)
         return update(belief, lowered(len(self.scene), self._lowered, self.config.user_error)), notices
 
     def _start(self, entity: Entity, text: str) -> None:

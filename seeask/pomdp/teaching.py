@@ -21,14 +21,14 @@ import numpy as np
 
 from seeask.errors import AnswerError, InstructionError
 from seeask.grounding import NOTHING_MATCHES, Grounder, NothingMatchesError
-from seeask.language.expression import Entity, drop_landmarks, parse_expression
+from seeask.language.expression import Entity, parse_expression
 from seeask.language.kin import kin_labels
 from seeask.language.nouns import default_matcher
 from seeask.language.replies import Naming, word_forms
-from seeask.perception.unnamed import UNKNOWN
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.questions import YES_NO, Question
 from seeask.pomdp.referring import UNIQUE_LANDMARK
+from seeask.scene import UNKNOWN
 
 
 @dataclass
@@ -61,11 +61,12 @@ class Nouns:
         kin = kin_labels(word_forms(phrase)[0], self.labels, default_matcher())
         return kin[0] if kin else None
 
-    def ground(self, entity: Entity) -> tuple[np.ndarray, list[str]]:
+    def ground(self, entity: Entity, text: str | None = None) -> tuple[np.ndarray, list[str]]:
         """The belief an instruction's words give, and what the robot must say of them first: a noun
         with kin here is read as its kin ("I don't see a bear."), a noun that may name an object the
-        detector has no name for is said to be unknown ("I don't know what a pencil looks like."), and
-        a landmark out of sight is left out ("I can't see a vase.")."""
+        detector has no name for is said to be unknown ("I don't know what a pencil looks like."), a
+        landmark out of sight is left out ("I can't see a vase.") and words that say nothing here are
+        ignored ("I didn't get 'parallel to'."): ``Grounder.settle``, the floor of one-shot grounding."""
         notices = []
         phrase = entity.phrase
         kin = self.kin_label(phrase)
@@ -74,13 +75,10 @@ class Nouns:
             entity = replace(entity, phrase=kin)
         elif phrase is not None and self.grounder.unnamed_fit(phrase) is not None:
             notices.append(f"I don't know what {with_article(word_forms(phrase)[0])} looks like.")
-        while True:
-            try:
-                return self.grounder.posterior(entity), notices
-            except NothingMatchesError as exc:  # a landmark out of sight: go on without it, and say so
-                if not drop_landmarks(entity, exc.phrase):
-                    raise
-                notices.append(f"I can't see {with_article(exc.phrase)}.")
+        entity, belief = self.grounder.settle(entity, text)
+        notices += [f"I can't see {with_article(p)}." for p in entity.unseen]
+        notices += [f"I didn't get {' '.join(p.split())!r}." for p in entity.ignored if p.strip()]
+        return belief, notices
 
     def start(self, entity: Entity) -> None:
         """A new dialogue about ``entity``: its noun, the kin to ask about, the word to learn."""
