@@ -27,68 +27,25 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from seeask.sim.world.render import FAR, NEAR, camera_image, table_body, visual_shape
-from seeask.sim.world.tabletop import CAMERA_POSITION, FOCAL, IMAGE_H, IMAGE_W, Camera, World, generate_world
-
-PANDA_BASE = np.array([0.0, 0.08, 0.0])  # seeask.sim.arm.grasp's Panda, facing +y
-WORLD_TO_BASE = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # base x = world y
-
-
-def render_rgbd(world: World) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-    """(rgb uint8, z-depth in metres along the optical axis, visible masks by object id)."""
-    import pybullet as pb
-
-    client = pb.connect(pb.DIRECT)
-    try:
-        table_body(pb, client)
-        bodies = {}
-        for obj in world.objects:
-            body = pb.createMultiBody(
-                baseMass=0,
-                baseVisualShapeIndex=visual_shape(pb, obj.category, obj.color, client),
-                basePosition=list(obj.position),
-                baseOrientation=pb.getQuaternionFromEuler([0, 0, obj.yaw]),
-                physicsClientId=client,
-            )
-            bodies[body] = obj.id
-        rgb, buffer, seg = camera_image(pb, client)
-    finally:
-        pb.disconnect(client)
-    depth = FAR * NEAR / (FAR - (FAR - NEAR) * buffer)  # pybullet's depth buffer to distance along z
-    depth[buffer >= 1.0] = 0.0  # nothing hit: no depth, as a camera reports it
-    return rgb, depth, {oid: seg == body for body, oid in bodies.items()}
+from seeask.sim.world.camera_rig import camera_model, camera_to_base
+from seeask.sim.world.render import render
+from seeask.sim.world.tabletop import IMAGE_H, IMAGE_W, World, generate_world
 
 
 def camera_info(depth_scale: float | None = None, per_metre: float | None = None) -> dict:
-    # OpenCV's convention puts pixel centres at integers: the optical axis is between the two middle pixels
-    info = {
-        "header": {"frame_id": "camera_color_optical_frame"},
-        "width": IMAGE_W,
-        "height": IMAGE_H,
-        "distortion_model": "plumb_bob",
-        "d": [0.0, 0.0, 0.0, 0.0, 0.0],
-        "k": [FOCAL, 0.0, IMAGE_W / 2 - 0.5, 0.0, FOCAL, IMAGE_H / 2 - 0.5, 0.0, 0.0, 1.0],
-    }
-    if depth_scale is not None:
-        info["depth_scale"] = depth_scale
+    """The world camera's CameraInfo with a 16-bit format's scale (metres per unit, or units per metre)."""
+    info = camera_model(depth_scale).to_dict()
+    info["distortion_model"], info["d"] = "plumb_bob", [0.0] * 5  # as a driver publishes an ideal lens
     if per_metre is not None:
         info["depth_units_per_metre"] = per_metre
     return info
 
 
-def camera_to_base() -> dict:
-    """The camera's optical frame in the base frame, as a geometry_msgs/Transform dict."""
-    camera_to_world = Camera().rotation.T  # its rows are the optical axes in the world
-    rotation = WORLD_TO_BASE @ camera_to_world
-    translation = WORLD_TO_BASE @ (CAMERA_POSITION - PANDA_BASE)
-    from seeask.robot.transform import RigidTransform
-
-    return RigidTransform(rotation, translation, "base_link").to_dict()
-
-
 def write_frames(world: World, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    rgb, depth, masks = render_rgbd(world)
+    frame = render(world)
+    rgb, masks = frame.rgb, frame.masks
+    depth = np.nan_to_num(frame.depth, nan=0.0)  # nothing hit: no depth, as a camera reports it
     Image.fromarray(rgb).save(out / "rgb.png")
     Image.fromarray(np.rint(depth * 1000).astype(np.uint16)).save(out / "depth-mm.png")
     Image.fromarray(np.rint(np.clip(depth * 5000, 0, 65535)).astype(np.uint16)).save(out / "depth-tum.png")
@@ -117,7 +74,7 @@ def write_frames(world: World, out: Path) -> None:
         "scene.json": scene,
         "camera-mm.json": camera_info(depth_scale=0.001),
         "camera-tum.json": camera_info(per_metre=5000.0),
-        "camera-to-base.json": camera_to_base(),
+        "camera-to-base.json": camera_to_base().to_dict(),
         "truth.json": truth,
     }
     for name, data in files.items():
