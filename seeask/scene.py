@@ -290,6 +290,7 @@ class Scene(BaseModel):
 COMMENT_KEYS = frozenset({"note", "notes", "comment", "comments"})
 SCENE_KEYS = frozenset({"image", "objects", "world_seed", "noise", "detector", "scorer", "masks"})
 SCENE_KEYS |= {"camera", "table_frame", "camera_to_base"}  # seeask.robot.rgbd: the RGB-D frame's geometry
+SCENE_KEYS |= {"grasp_plans"}  # seeask.robot.grasp_planner: the plans made on that frame
 SCENE_KEYS |= COMMENT_KEYS
 IMAGE_KEYS = frozenset({"width", "height", "path"}) | COMMENT_KEYS
 OBJECT_KEYS = frozenset(

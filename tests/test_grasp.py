@@ -85,6 +85,12 @@ def test_frames_show_the_motion_and_an_unknown_target_is_a_clear_error():
 def test_a_result_cannot_claim_success_for_a_failure():
     with pytest.raises(ValueError, match="contradicts"):
         GraspResult(True, 0.1, "x", [], "missed")
+    with pytest.raises(ValueError, match="report it as 'disturbed'"):
+        GraspResult(True, 0.1, "x", ["y"], "lifted")  # a neighbour moved: not a clean grasp
+    with pytest.raises(ValueError, match="names what was moved"):
+        GraspResult(False, 0.1, "x", [], "disturbed")
+    shoved = GraspResult(False, 0.1, "x", ["y"], "disturbed")
+    assert shoved.lifted and not shoved.success
     with pytest.raises(ValueError, match="reason must be one of"):
         GraspResult(False, 0.0, None, [], "bad luck")
     assert json.dumps(GraspResult(False, 0.0, None, ["a"], "missed").to_dict())
@@ -140,6 +146,26 @@ def test_execution_success_needs_the_right_choice_and_the_lift():
     assert report["failures"] == {"wrong object chosen": 1}
 
 
+def test_a_neighbour_moved_by_the_grasp_makes_it_a_failure_even_with_the_target_lifted():
+    """A spoon lies on a plate: the plate, taken by its rim with a detector's mask, goes up with the spoon
+    on it. The target is lifted, but something else moved: 'disturbed', not a success."""
+    from seeask.robot.grasp_planner import GraspPlanner
+    from seeask.robot.rgbd import RGBDFrame
+    from seeask.sim.world.render import render
+
+    world = table(("plate-1", "plate", 0.0, 0.45), ("spoon-1", "spoon", 0.0, 0.45, 0.02))
+    executor = PandaExecutor(world)
+    masks = {"plate-1": render(world).masks["plate-1"]}
+    frame = executor.frame
+    masked = RGBDFrame(frame.depth, frame.camera, frame.camera_to_base, masks)
+    plan = GraspPlanner(masked, world.scene()).plan("plate-1")
+    assert plan.graspable and plan.best.kind == "rim", plan.detail
+    result = executor.execute_plan(plan)
+    assert result.lifted and result.picked_id == "plate-1", (result.reason, result.detail)
+    assert (result.success, result.reason, result.disturbed_ids) == (False, "disturbed", ["spoon-1"])
+    assert result.plan is not None and len(result.plan.options) == 1  # the option it carried out
+
+
 def test_every_catalogue_category_has_a_mass_on_the_physics_table():
     """A world may hold any category (a tray, since worlds are stacked): none may be missing a mass."""
     from seeask.sim.arm.physics import MASS_KG
@@ -175,14 +201,14 @@ def test_a_teddy_bear_sits_up_and_is_lifted_by_its_head():
 
 
 def test_a_thing_too_wide_is_taken_by_a_crown_that_fits_the_hand():
-    from seeask.sim.arm.footprint import Footprint
-    from seeask.sim.arm.grasp_planning import plan_grasps
+    from seeask.robot.footprint import Footprint
+    from seeask.robot.grasp_planner import candidate_grasps
 
     seen = dict(centre=np.array([0.0, 0.5]), yaw=0.0, length=0.14, width=0.11, top=0.18, base=0.0)
-    crown = plan_grasps("box", Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.065))
-    assert len(crown) == 1 and np.allclose(crown[0].position, [0.01, 0.51, 0.155])
+    crown = candidate_grasps(Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.065))
+    assert [g.kind for g in crown] == ["crown"] and np.allclose(crown[0].position, [0.01, 0.51, 0.155])
     assert np.allclose(crown[0].closing, [0.0, 1.0, 0.0])  # across the long axis
-    assert plan_grasps("box", Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.11)) == []
+    assert candidate_grasps(Footprint(**seen, apex=np.array([0.01, 0.51]), crown_width=0.11)) == []
 
 
 def test_every_wall_of_a_vessel_is_solid():
@@ -201,17 +227,6 @@ def test_every_wall_of_a_vessel_is_solid():
     finally:
         physics.close()
     assert min(heights) > 0.015, heights  # the rim's top, 2 cm up, all the way round
-
-
-def test_the_label_grasped_as_is_the_likeliest_one_that_fits_the_measured_size():
-    from seeask.sim.arm.footprint import Footprint
-    from seeask.sim.arm.grasp_planning import plausible_label
-
-    marker = Footprint(np.zeros(2), 0.0, length=0.125, width=0.017, top=0.021, base=0.0)
-    assert plausible_label({"vase": 0.62, "marker": 0.38}, marker) == "marker"
-    vase = Footprint(np.zeros(2), 0.0, length=0.09, width=0.08, top=0.22, base=0.0)
-    assert plausible_label({"vase": 0.62, "marker": 0.38}, vase) == "vase"
-    assert plausible_label({"gizmo": 0.6, "marker": 0.4}, marker) == "gizmo"  # no size known: as detected
 
 
 def test_regenerating_the_grasping_tables_keeps_what_other_commands_measured(tmp_path):
@@ -240,6 +255,8 @@ def test_what_depth_cuts_apart_or_joins_is_still_grasped_as_one_object():
     for target in ("wine-glass-1", "mug-1", "mug-2"):
         result = executor.execute(world.scene(), target)
         assert result.success, (target, result.reason, result.detail)
-        heights[target] = float(re.search(r"rim grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1))
-    assert heights["wine-glass-1"] > 0.14  # by the rim of its bowl, 18 cm up, not by its foot
+        heights[target] = float(
+            re.search(r"(?:rim|side) grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1)
+        )
+    assert heights["wine-glass-1"] > 0.10  # by its bowl, 18 cm up, not by its foot
     assert heights["mug-1"] > heights["mug-2"] + 0.015  # the tray lifts it 2 cm

@@ -95,6 +95,22 @@ class CameraModel:
         """K row-major, as CameraInfo carries it."""
         return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
 
+    def scaled(self, width: int, height: int) -> CameraModel:
+        """The same camera for its image resized to ``width`` x ``height`` (the focal lengths and centre
+        scale with the pixels; distortion, in normalised coordinates, stays)."""
+        sx, sy = width / self.width, height / self.height
+        return CameraModel(
+            **{
+                **self._fields(),
+                "width": int(width),
+                "height": int(height),
+                "fx": self.fx * sx,
+                "fy": self.fy * sy,
+                "cx": (self.cx + 0.5) * sx - 0.5,  # pixel centres at whole numbers, before and after
+                "cy": (self.cy + 0.5) * sy - 0.5,
+            }
+        )
+
     def with_depth_scale(self, depth_scale: float | str | None) -> CameraModel:
         """The same camera with another depth scale (a number, or ``mm``, ``tum``, ``m``)."""
         return CameraModel(**{**self._fields(), "depth_scale": parse_depth_scale(depth_scale)})

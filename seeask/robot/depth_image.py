@@ -85,3 +85,21 @@ def _from_pil(img: Image.Image, where: str) -> np.ndarray:
         f"{where}: a {img.mode} image is no depth image; send a 16-bit PNG (with the camera's depth "
         "scale) or a 32-bit float TIFF in metres"
     )
+
+
+def median_filtered(depth: np.ndarray) -> np.ndarray:
+    """Each pixel with depth replaced by the median of the valid readings of its 3x3 neighbourhood.
+
+    A stereo camera's readings scatter by millimetres (more with distance); a median keeps the jumps at
+    objects' edges where an average would smear them, and leaves missing pixels missing, so the highest
+    percentiles of an object's points are its top and not its noise."""
+    h, w = depth.shape
+    padded = np.pad(np.asarray(depth, dtype=np.float32), 1, constant_values=np.nan)
+    stack = np.stack([padded[i : i + h, j : j + w] for i in range(3) for j in range(3)])
+    ordered = np.sort(stack, axis=0)  # NaN sorts last
+    valid = np.isfinite(stack).sum(axis=0)
+    lo = np.take_along_axis(ordered, np.maximum((valid - 1) // 2, 0)[None], axis=0)[0]
+    hi = np.take_along_axis(ordered, np.maximum(valid // 2, 0)[None], axis=0)[0]
+    out = (lo + hi) / 2
+    out[~np.isfinite(depth)] = np.nan
+    return out.astype(np.float32)

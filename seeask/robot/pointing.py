@@ -1,10 +1,13 @@
 """Where a gripper stands to point at an object, so an arm can make the gesture the dialogue asks for.
 
-The hand stands ``STANDOFF_M`` from the object's middle, raised ``ELEVATION_DEG`` above the table and
-off to the object's side (towards the middle of the table, where an arm reaches): beside the camera's
-line of sight, not in it, so the arm does not hide the object it points at. Its z axis (the direction
-a gripper points, as in a GraspPlan's hand frame) runs through the object's middle. The poses come in
-the camera's optical frame and, with a camera-to-base transform, in the base frame.
+The hand stands ``STANDOFF_M`` from the object's middle, low (``ELEVATION_DEG`` above it) and off to its
+side as seen from the robot, towards the middle of the table: an arm reaching there keeps its links to
+one side of the camera's line of sight to the object and below it, so it does not hide what it points
+at (the camera of a tabletop robot looks down past the arm's base). Where that side is farther than
+``REACH_M`` from the robot, the hand comes round towards the robot in 30-degree steps (at most 60)
+until it is near enough. Its z axis (the direction a gripper points, as in a GraspPlan's hand frame) runs
+through the object's middle. The robot is the table frame's origin (its base, with a camera-to-base
+transform). The poses come in the camera's optical frame and, with the transform, in the base frame.
 """
 
 from __future__ import annotations
@@ -18,8 +21,11 @@ from seeask.robot.rgbd import table_frame_of
 from seeask.robot.transform import Pose, RigidTransform, load_transform
 from seeask.scene import Scene
 
-STANDOFF_M = 0.25
-ELEVATION_DEG = 45.0
+STANDOFF_M = 0.22
+ELEVATION_DEG = 20.0
+REACH_M = 0.66  # how far from the robot, along the table, the hand may stand to point (a Panda's 0.85 m
+# reach with the hand level and turned sideways)
+TOWARDS_ROBOT_DEG = (0.0, 30.0, 60.0)
 
 
 @dataclass(frozen=True)
@@ -37,9 +43,16 @@ def point_pose(scene: Scene, target_id: str) -> PointingPose:
     table = table_frame_of(scene)
     height = float(obj.model_extra["extent"][2])
     middle = np.array(obj.position, dtype=float) + np.array([0.0, 0.0, height / 2])
-    side = -1.0 if middle[0] > 0 else 1.0  # towards the middle of the table
+    away = middle[:2] / max(float(np.linalg.norm(middle[:2])), 1e-9)  # from the robot to the object
+    lateral = np.array([-away[1], away[0]])
+    if lateral[0] * middle[0] > 0:
+        lateral = -lateral  # the side towards the middle of the table
     elevation = np.radians(ELEVATION_DEG)
-    offset = np.array([side * np.cos(elevation), 0.0, np.sin(elevation)]) * STANDOFF_M
+    for turn in np.radians(TOWARDS_ROBOT_DEG):
+        side = lateral * np.cos(turn) - away * np.sin(turn)
+        offset = np.array([*(side * np.cos(elevation)), np.sin(elevation)]) * STANDOFF_M
+        if np.linalg.norm(middle[:2] + offset[:2]) <= REACH_M:
+            break
     hand = middle + offset
     pointing = -offset / STANDOFF_M
     across = np.cross(pointing, [0.0, 0.0, 1.0])

@@ -32,7 +32,7 @@ from seeask.errors import ImageError
 from seeask.perception.pipeline import Perceiver, Perception
 from seeask.perception.simulated import SimulatedScorer
 from seeask.robot.camera import CameraModel
-from seeask.robot.depth_image import read_depth
+from seeask.robot.depth_image import median_filtered, read_depth
 from seeask.robot.object_depth import ObjectDepth, measure
 from seeask.robot.table_plane import TableFrame, fit_table
 from seeask.robot.transform import RigidTransform
@@ -61,10 +61,32 @@ class RGBDFrame:
         """A frame from a depth file or array in any format ``read_depth`` takes."""
         return cls(read_depth(depth, camera), camera, camera_to_base, masks)
 
+    def resized(self, width: int, height: int) -> RGBDFrame:
+        """The frame for its colour image resized to ``width`` x ``height``: depth by nearest neighbour
+        (never averaging across an object's edge), the camera scaled with it."""
+        if (width, height) == self.camera.size:
+            return self
+        if abs(width / height - self.camera.width / self.camera.height) > 0.01 * width / height:
+            raise ImageError(
+                f"the colour image is {width} x {height} but the depth and camera {self.camera.width} x "
+                f"{self.camera.height}: another shape (turned by EXIF?), so they are not registered"
+            )
+        import cv2
+
+        depth = cv2.resize(self.depth, (width, height), interpolation=cv2.INTER_NEAREST)
+        masks = None
+        if self.masks is not None:
+            masks = {
+                k: cv2.resize(m.astype(np.uint8), (width, height), interpolation=cv2.INTER_NEAREST) > 0
+                for k, m in self.masks.items()
+            }
+        return RGBDFrame(depth, self.camera.scaled(width, height), self.camera_to_base, masks)
+
     @cached_property
     def points(self) -> np.ndarray:
-        """(H, W, 3) camera-frame points of every pixel (NaN where there is no depth)."""
-        return self.camera.rays * self.depth[..., None]
+        """(H, W, 3) camera-frame points of every pixel (NaN where there is no depth), from the depth
+        after a 3x3 median (``median_filtered``: a camera's scatter out, objects' edges kept)."""
+        return self.camera.rays * median_filtered(self.depth)[..., None]
 
     def mask(self, object_id: str) -> np.ndarray | None:
         return None if self.masks is None else self.masks.get(object_id)

@@ -87,8 +87,11 @@ def bench_grasping(
     out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every trial beside it).")] = Path(
         "bench-out/grasping.md"
     ),
+    depth_noise: Annotated[
+        bool, typer.Option(help="Plan on a consumer RGB-D camera's noisy depth (--no-depth-noise: exact).")
+    ] = True,
 ) -> None:
-    """How often the simulated Panda lifts the right object, per category, with failures classified."""
+    """How often the simulated Panda lifts the right object cleanly, per category, failures classified."""
     from seeask.app.bench.dialogues import check_noise
     from seeask.app.bench.grasping import grasping_report
     from seeask.sim.world.tabletop import WORLD_STYLES
@@ -96,7 +99,23 @@ def bench_grasping(
     chosen = [s.strip() for s in styles.split(",") if s.strip()]
     if not chosen or any(s not in WORLD_STYLES for s in chosen) or worlds < 1:
         raise SeeAskError(f"--styles must name {' or '.join(WORLD_STYLES)} and --worlds be at least 1")
-    grasping_report(worlds, seed, chosen, check_noise(noise), workers, out, console)
+    grasping_report(worlds, seed, chosen, check_noise(noise), workers, out, console, depth_noise)
+
+
+@bench_app.command("unseen-grasping")
+def bench_unseen_grasping(
+    worlds: Annotated[int, typer.Option(min=1, help="Seeded random-URDF worlds, from --seed on.")] = 15,
+    objects: Annotated[int, typer.Option(min=1, max=20, help="Objects per world.")] = 8,
+    workers: int = 2,
+    seed: int = 0,
+    out: Annotated[Path, typer.Option(help="Markdown report (a JSON of every trial beside it).")] = Path(
+        "bench-out/grasping-unseen.md"
+    ),
+) -> None:
+    """The grasp planner on pybullet's random URDFs (shapes it was never tuned on), per kind of shape."""
+    from seeask.app.bench.grasping import unseen_grasping_report
+
+    unseen_grasping_report(worlds, seed, objects, workers, out, console)
 
 
 @bench_app.command("grasp-time")

@@ -17,11 +17,14 @@ from functools import lru_cache
 import numpy as np
 
 from seeask.sim.world.catalogue import Category
-from seeask.sim.world.render import TORUS_TUBE, _pybullet, mesh_placement, table_body, visual_shape
+from seeask.sim.world.render import TORUS_TUBE, _pybullet, mesh_placement, table_body, urdf_body, visual_shape
 from seeask.sim.world.shapes import shape_mesh, solid_parts
 from seeask.sim.world.tabletop import World
 
 TIME_STEP = 1 / 240
+SETTLE_MAX_S = 4.0
+STILL_CHECK_S = 0.1
+STILL_M_S, STILL_RAD_S = 0.002, 0.02  # slower than this, an object is at rest
 VESSELS = frozenset({"cup", "mug", "bowl", "plate", "wine glass", "vase"})
 RINGS = frozenset({"donut"})  # open right through: a finger goes into the hole
 WALL_SEGMENTS = 15  # with a vessel's base, 16 parts: pybullet keeps at most 16 in one compound shape
@@ -80,11 +83,22 @@ class PhysicsTable:
         for _ in range(n):
             self.pb.stepSimulation(physicsClientId=self.client)
 
+    def still(self) -> bool:
+        """Whether every object has come to rest."""
+        for body in self.bodies.values():
+            linear, angular = self.pb.getBaseVelocity(body, physicsClientId=self.client)
+            if np.linalg.norm(linear) > STILL_M_S or np.linalg.norm(angular) > STILL_RAD_S:
+                return False
+        return True
+
     def pose(self, object_id: str) -> tuple[np.ndarray, np.ndarray]:
-        """Position of the body's origin (its footprint centre at the base) and its orientation quaternion."""
+        """Position of the object's footprint centre at its base, and its orientation quaternion."""
         com, orn = self.pb.getBasePositionAndOrientation(self.bodies[object_id], physicsClientId=self.client)
         rot = np.array(self.pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        return np.array(com) - rot @ centre_of_mass(self.world_object(object_id).category), np.array(orn)
+        obj = self.world_object(object_id)
+        # pybullet's base frame is the inertial one: a catalogue body's centre of mass, a URDF's link origin
+        offset = np.array(obj.urdf.offset) if obj.urdf is not None else -centre_of_mass(obj.category)
+        return np.array(com) + rot @ offset, np.array(orn)
 
     def world_object(self, object_id: str):
         return self.world.objects[self.world.index(object_id)]
@@ -94,7 +108,9 @@ class PhysicsTable:
 
 
 def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
-    """The world on a physics table, after ``settle_s`` seconds of gravity."""
+    """The world on a physics table, after ``settle_s`` seconds of gravity and then until every object
+    is still (at most ``SETTLE_MAX_S``): a banana dropped on its side rolls over in its first seconds,
+    and an object still coming to rest when a grasp starts would count as one the grasp disturbed."""
     pb = _pybullet()
     client = pb.connect(pb.DIRECT)
     pb.setGravity(0, 0, -9.81, physicsClientId=client)
@@ -103,6 +119,10 @@ def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
     pb.changeDynamics(table, -1, lateralFriction=0.6, physicsClientId=client)
     bodies = {}
     for obj in world.objects:
+        if obj.urdf is not None:  # its file's mass and collision mesh (a convex hull, as pybullet makes it)
+            bodies[obj.id] = body = urdf_body(pb, obj, client, fixed=False)
+            pb.changeDynamics(body, -1, lateralFriction=OBJECT_FRICTION, physicsClientId=client)
+            continue
         body = pb.createMultiBody(
             baseMass=MASS_KG[obj.category.name],
             baseCollisionShapeIndex=collision_shape(pb, obj.category, client),
@@ -123,6 +143,10 @@ def build_table(world: World, settle_s: float = 0.5) -> PhysicsTable:
         bodies[obj.id] = body
     physics = PhysicsTable(pb, client, world, bodies)
     physics.step(int(settle_s / TIME_STEP))
+    for _ in range(int((SETTLE_MAX_S - settle_s) / STILL_CHECK_S)):
+        if physics.still():
+            break
+        physics.step(int(STILL_CHECK_S / TIME_STEP))
     return physics
 
 

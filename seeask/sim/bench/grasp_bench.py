@@ -1,9 +1,11 @@
-"""How often the simulated Panda lifts the right object, per category, with the failures classified.
+"""How often the simulated Panda lifts the right object cleanly, per category, with the failures classified.
 
 The dialogue is taken as having chosen right: each trial grasps a true target (every object whose
 category repeats in its world, the objects a dialogue is about) from the Scene simulated perception
-reports, so the grasp is planned from a jittered box and position as on a robot. ``seeask bench
-grasping`` writes the table to docs/grasping.md; ``seeask bench grasp-time`` times single grasps.
+reports, so the grasp is planned from a jittered box on the camera's noisy depth, as on a robot.
+"Lifted" counts the target held up whatever else moved; "clean" (a success) also leaves every other
+object within 2 cm and 20 degrees of where it stood. ``seeask bench grasping`` writes the table to
+docs/grasping.md; ``seeask bench grasp-time`` times single grasps.
 """
 
 from __future__ import annotations
@@ -17,15 +19,19 @@ import numpy as np
 from seeask.robot.executor import REASONS
 from seeask.sim.arm.grasp import PandaExecutor
 from seeask.sim.bench.simulated_perception import perceive
+from seeask.sim.world.depth_noise import CONSUMER_DEPTH
 from seeask.sim.world.tabletop import generate_world
 
 
-def world_trials(world_seed: int, style: str = "easy", noise: str = "paper") -> list[dict]:
-    """One grasp of every look-alike target of one world (frames off)."""
+def world_trials(
+    world_seed: int, style: str = "easy", noise: str = "paper", depth_noise: bool = True
+) -> list[dict]:
+    """One grasp of every look-alike target of one world (frames off), on the camera's noisy depth
+    unless ``depth_noise`` is off."""
     world = generate_world(world_seed, style=style)
     scene = perceive(world, noise, seed=world_seed)
     rows = []
-    with PandaExecutor(world) as executor:
+    with PandaExecutor(world, depth_noise=CONSUMER_DEPTH if depth_noise else None) as executor:
         for target in world.ambiguous_ids:
             if target in scene.ids:  # a target perception missed is one no dialogue can choose
                 rows.append(_trial(executor, world, scene, target))
@@ -40,39 +46,49 @@ def _trial(executor: PandaExecutor, world, scene, target: str) -> dict:
         "target": target,
         "category": world.objects[world.index(target)].category.name,
         "success": result.success,
+        "lifted": result.lifted,
         "reason": result.reason,
         "picked_id": result.picked_id,
         "disturbed": len(result.disturbed_ids),
+        "disturbed_ids": list(result.disturbed_ids),
+        "grasp": result.plan.best.kind if result.plan is not None and result.plan.graspable else None,
         "lifted_m": round(result.lifted_m, 4),
         "wall_s": round(time.perf_counter() - start, 2),
         "detail": result.detail,
     }
 
 
-def run_trials(seeds: list[int], style: str, noise: str, workers: int) -> list[dict]:
+def run_trials(
+    seeds: list[int], style: str, noise: str, workers: int, depth_noise: bool = True
+) -> list[dict]:
+    n = len(seeds)
     if workers <= 1:
-        return [row for s in seeds for row in world_trials(s, style, noise)]
+        return [row for s in seeds for row in world_trials(s, style, noise, depth_noise)]
     with ProcessPoolExecutor(workers) as pool:
-        chunks = pool.map(world_trials, seeds, [style] * len(seeds), [noise] * len(seeds))
+        chunks = pool.map(world_trials, seeds, [style] * n, [noise] * n, [depth_noise] * n)
         return [row for chunk in chunks for row in chunk]
 
 
 def markdown_table(rows: list[dict]) -> str:
-    """Per category: attempts, lifted, and each failure reason's count; a total row last."""
+    """Per category: attempts, lifted, clean, the other objects the grasps disturbed, and each failure
+    reason's count; a total row last."""
     failures = [r for r in REASONS if r != "lifted"]
     head = (
-        "| category | attempts | lifted | lifted % | "
+        "| category | attempts | lifted | clean | clean % | objects disturbed | "
         + " | ".join(f.replace("_", " ") for f in failures)
         + " |"
     )
-    lines = [head, "|" + "---|" * (4 + len(failures))]
+    lines = [head, "|" + "---|" * (6 + len(failures))]
     groups = sorted({r["category"] for r in rows})
     for name in [*groups, "all"]:
         chosen = [r for r in rows if name == "all" or r["category"] == name]
         counts = Counter(r["reason"] for r in chosen)
+        lifted = sum(r["lifted"] for r in chosen)
+        moved = sum(r["disturbed"] for r in chosen)
         label = "**all**" if name == "all" else name
         lines.append(
-            f"| {label} | {len(chosen)} | {counts['lifted']} | {100 * counts['lifted'] / len(chosen):.0f} | "
+            f"| {label} | {len(chosen)} | {lifted} | {counts['lifted']} | "
+            f"{100 * counts['lifted'] / len(chosen):.0f} | {moved or ''} | "
             + " | ".join(str(counts[f]) if counts[f] else "" for f in failures)
             + " |"
         )
@@ -84,7 +100,9 @@ def summary(rows: list[dict]) -> dict:
     return {
         "attempts": len(rows),
         "worlds": len({r["world"] for r in rows}),
-        "lifted_rate": float(np.mean([r["success"] for r in rows])) if rows else float("nan"),
+        "lifted_rate": float(np.mean([r["lifted"] for r in rows])) if rows else float("nan"),
+        "clean_rate": float(np.mean([r["success"] for r in rows])) if rows else float("nan"),
+        "objects_disturbed": int(sum(r["disturbed"] for r in rows)),
         "median_wall_s": float(np.median(wall)) if wall else float("nan"),
     }
 
@@ -106,23 +124,24 @@ def time_grasps(seed: int, repeats: int) -> list[tuple[str, str, float, float]]:
     return out
 
 
-def _execute_episode(job) -> tuple[bool, str]:
-    """(lifted, reason) of one episode's final grasp, on the scene the episode perceived."""
+def _execute_episode(job) -> tuple[bool, bool, str]:
+    """(lifted, clean, reason) of one episode's final grasp, on the scene the episode perceived."""
     from seeask.sim.bench.episode import perceived_scene, world_of
 
     spec, noise, closed, grasped = job
     scene = perceived_scene(spec, noise, closed)
     if grasped is None or grasped not in scene.ids:
-        return False, "nothing grasped"
+        return False, False, "nothing grasped"
     with PandaExecutor(world_of(spec)) as executor:
         result = executor.execute(scene, grasped)
-    return result.success, result.reason
+    return result.lifted, result.success, result.reason
 
 
 def execute_benchmark(specs, results: dict, methods, noise: str, workers: int) -> dict[str, dict]:
     """Execution beside choice success, per method: an episode succeeds in execution when the chosen
-    object is the target and the arm lifts it; a neighbour lifted instead is a failure, as on a robot.
-    Methods that saw the same perception and chose the same object share one simulated grasp."""
+    object is the target and the arm lifts it cleanly (nothing else moved); "lifted" counts the lift
+    whatever moved. A neighbour lifted instead is a failure, as on a robot. Methods that saw the same
+    perception and chose the same object share one simulated grasp."""
     by_key = {(s.seed, s.index): s for s in specs}
     jobs: dict[tuple, tuple] = {}
     for m in methods:
@@ -142,22 +161,20 @@ def execute_benchmark(specs, results: dict, methods, noise: str, workers: int) -
     for m in methods:
         rows = results[m.name]
         executed = [outcomes[(r.seed, r.index, m.closed_vocabulary, r.grasped)] for r in rows]
+        right = [(lifted, clean) for (lifted, clean, _), r in zip(executed, rows, strict=True) if r.success]
         reasons = Counter(
             reason if r.success else "wrong object chosen"
-            for (lifted, reason), r in zip(executed, rows, strict=True)
-            if not (lifted and r.success)
+            for (_, clean, reason), r in zip(executed, rows, strict=True)
+            if not (clean and r.success)
         )
         report[m.name] = {
             "episodes": len(rows),
             "choice_success": float(np.mean([r.success for r in rows])),
             "execution_success": float(
-                np.mean([lifted and r.success for (lifted, _), r in zip(executed, rows, strict=True)])
+                np.mean([clean and r.success for (_, clean, _), r in zip(executed, rows, strict=True)])
             ),
-            "lifted_when_right": float(
-                np.mean([lifted for (lifted, _), r in zip(executed, rows, strict=True) if r.success])
-            )
-            if any(r.success for r in rows)
-            else float("nan"),
+            "lifted_when_right": float(np.mean([lifted for lifted, _ in right])) if right else float("nan"),
+            "clean_when_right": float(np.mean([clean for _, clean in right])) if right else float("nan"),
             "failures": dict(reasons),
         }
     return report
@@ -165,8 +182,9 @@ def execute_benchmark(specs, results: dict, methods, noise: str, workers: int) -
 
 def execution_markdown(report: dict[str, dict]) -> str:
     lines = [
-        "| method | choice success % | execution success % | lifted when right % | execution failures |",
-        "|---|---:|---:|---:|---|",
+        "| method | choice success % | execution success (clean) % | lifted when right % | "
+        "clean when right % | execution failures |",
+        "|---|---:|---:|---:|---:|---|",
     ]
     for name, row in report.items():
         failures = ", ".join(
@@ -174,6 +192,6 @@ def execution_markdown(report: dict[str, dict]) -> str:
         )
         lines.append(
             f"| {name} | {100 * row['choice_success']:.1f} | {100 * row['execution_success']:.1f} | "
-            f"{100 * row['lifted_when_right']:.1f} | {failures} |"
+            f"{100 * row['lifted_when_right']:.1f} | {100 * row['clean_when_right']:.1f} | {failures} |"
         )
     return "\n".join(lines)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -50,6 +51,7 @@ class TrueObject:
     position: tuple[float, float, float]  # centre of the footprint; z: height of its base (0 on the table)
     yaw: float
     rests_on: str | None = None  # id of the object it stands on or lies in (a tray, a plate, a bowl)
+    urdf: Any = None  # a random URDF's shape (seeask.sim.world.random_urdfs.UrdfShape): drawn from its file
 
     @property
     def description(self) -> str:
@@ -203,7 +205,7 @@ def generate_world(seed: int, n_objects: int | None = None, style: str = "easy")
             huddle -= 1
         standing.remove(stack[1])
         standing.insert(huddle if stack[1] >= huddle else stack[1], stack[1])
-    placed = _place(rng, [categories[k].size for k in standing], huddle)
+    placed = place_footprints(rng, [categories[k].size for k in standing], huddle)
     positions: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)] * len(categories)
     for k, (x, y) in zip(standing, placed, strict=True):
         positions[k] = (float(x), float(y), 0.0)
@@ -274,7 +276,7 @@ def _resting_place(
     return float(x + dx), float(y + dy), round(float(z + lift), 4)
 
 
-def _place(
+def place_footprints(
     rng: np.random.Generator, sizes: list[tuple[float, float, float]], huddle: int = 0
 ) -> list[tuple[float, float]]:
     """Non-overlapping footprint centres on the table, by rejection sampling with a shrinking margin;
