@@ -52,13 +52,38 @@ _HOMES = {  # each exported name and the module that defines it
 }
 
 
-def perceive(image, instruction: str | None = None, **options) -> Scene:
+def perceive(
+    image,
+    instruction: str | None = None,
+    *,
+    depth=None,
+    camera=None,
+    camera_to_base=None,
+    depth_scale: float | str | None = None,
+    **options,
+) -> Scene:
     """The Scene of a photo (``seeask.perception.pipeline.perceive``): OWLv2 + CLIP when their weights are
-    there, else the packaged COCO detector and colours from pixels. Imported on first use, since the
-    vision models' libraries take seconds to load and the language-only API never needs them."""
-    from seeask.perception.pipeline import perceive as perceive_photo
+    there, else the packaged COCO detector and colours from pixels. With ``depth`` (a depth image or
+    array registered to the photo) and ``camera`` (a CameraInfo-shaped dict or file,
+    ``seeask.robot.camera``), every object also gets its position and size in metres
+    (``seeask.robot.rgbd``); ``camera_to_base`` places them in the robot's base frame too. Imported on
+    first use, since the vision models' libraries take seconds to load and the language-only API never
+    needs them."""
+    if depth is None:
+        from seeask.perception.pipeline import perceive as perceive_photo
 
-    return perceive_photo(image, instruction, **options)
+        return perceive_photo(image, instruction, **options)
+    from seeask.perception.pipeline import Perceiver
+    from seeask.robot.camera import CameraModelError, load_camera
+    from seeask.robot.rgbd import RGBDFrame, perceive_rgbd
+    from seeask.robot.transform import load_transform
+
+    if camera is None:
+        raise CameraModelError("depth needs the camera model (camera=): its K, size and depth scale")
+    model = load_camera(camera, depth_scale)
+    transform = None if camera_to_base is None else load_transform(camera_to_base)
+    frame = RGBDFrame.read(depth, model, transform)
+    return perceive_rgbd(Perceiver(**options), image, frame, instruction).scene
 
 
 __all__ = [

@@ -8,6 +8,7 @@ camera's foot, z up; the camera stands at ``CAMERA`` and looks at ``LOOK_AT``.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -71,7 +72,13 @@ def render_frames(out: Path, seed: int) -> Path:
     """The rendered RGB-D files of world ``seed`` in ``out`` (skips the test without the render extra)."""
     pytest.importorskip("pybullet", reason="rendering needs the render extra")
     script = ROOT / "scripts" / "render_rgbd_frames.py"
+    path = os.pathsep.join(
+        p for p in (str(ROOT), os.environ.get("PYTHONPATH")) if p
+    )  # this checkout's seeask
     subprocess.run(
-        [sys.executable, str(script), "--seed", str(seed), "--out", str(out)], check=True, cwd=ROOT
+        [sys.executable, str(script), "--seed", str(seed), "--out", str(out)],
+        check=True,
+        cwd=ROOT,
+        env={**os.environ, "PYTHONPATH": path},
     )
     return out

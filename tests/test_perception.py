@@ -10,7 +10,7 @@ import seeask
 from seeask.perception.clip_scorer import ClipModel, ClipScorer
 from seeask.perception.detector import OpenVocabularyDetector, non_max_suppression
 from seeask.perception.images import blur_outside, crop, isolated_proposals, load_image
-from seeask.perception.pipeline import Perceiver, instruction_nouns, table_positions
+from seeask.perception.pipeline import Perceiver, instruction_nouns
 from seeask.perception.tiny import build_tiny_models
 from seeask.vocabulary import COLORS
 
@@ -138,20 +138,6 @@ def test_unreadable_images_are_image_errors(tmp_path):
         load_image(bad)
     with pytest.raises(seeask.SeeAskError, match="no such image file"):
         load_image(tmp_path / "missing.png")
-
-
-def test_depth_gives_positions_on_the_table_plane():
-    h, w, fx, fy, cx, cy = 120, 160, 100.0, 100.0, 80.0, 60.0
-    ys, xs = np.mgrid[0:h, 0:w]
-    # a camera 1 m above a table, tilted down: depth grows towards the top of the image
-    depth = 1.0 / (0.4 + 0.6 * (ys / h)) + 0 * xs
-    depth[70:90, 20:40] -= 0.05  # an object on the left, near
-    depth[20:40, 110:130] -= 0.05  # an object on the right, far
-    boxes = np.array([[20, 70, 40, 90], [110, 20, 130, 40]], dtype=float)
-    pos = table_positions(depth, (fx, fy, cx, cy), boxes)
-    assert pos[0, 0] < pos[1, 0]  # left is left
-    assert pos[0, 1] < pos[1, 1]  # near is nearer
-    assert np.all(pos[:, 2] >= 0)
 
 
 def test_cli_perceive_ground_and_chat_on_an_image(tiny, photo, tmp_path, monkeypatch, capsys):

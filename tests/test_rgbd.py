@@ -307,3 +307,66 @@ def test_a_rendered_frame_with_the_robots_transform_gives_base_frame_centres(ren
         assert np.abs(np.array(obj.position) - [x, y - 0.08, z]).max() < 0.02, obj.id
         centre = np.array(obj.geometry["centre_base"])
         assert np.abs(centre[:2] - [y - 0.08, -x]).max() < 0.02, obj.id
+
+
+def test_seeask_perceive_places_the_detections_the_same_from_each_depth_format(rendered, monkeypatch, capsys):
+    """The command line as a robot engineer runs it: the photo, its depth in each format and the camera
+    (a CameraInfo file with the format's scale, or the short form with --depth-scale); the same
+    detections land at the same 3D positions within 1 cm."""
+    from test_cli import run_main
+
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+    to_base = str(rendered / "camera-to-base.json")
+    runs = {
+        "realsense mm": ["--depth", "depth-mm.png", "--camera", "camera-mm.json"],
+        "tum 5000/m": ["--depth", "depth-tum.png", "--camera", "camera-tum.json"],
+        "float metres": ["--depth", "depth-m.tiff", "--intrinsics", "560,560,319.5,239.5"],
+        "short form mm": [
+            "--depth",
+            "depth-mm.png",
+            "--intrinsics",
+            "560,560,319.5,239.5",
+            "--depth-scale",
+            "mm",
+        ],
+    }
+    placed = {}
+    for name, options in runs.items():
+        options = [str(rendered / o) if o.endswith((".png", ".json", ".tiff")) else o for o in options]
+        out = rendered / f"perceived-{len(placed)}.json"
+        args = ["perceive", str(rendered / "rgb.png"), *options, "--camera-to-base", to_base, "-o", str(out)]
+        code, _, err = run_main(monkeypatch, capsys, *args)
+        assert code == 0, (name, err)
+        scene = seeask.Scene.load(out)
+        placed[name] = {o.id: np.array(o.position) for o in scene.objects if o.position is not None}
+        assert len(placed[name]) >= 5 and "centre_base" in scene.objects[0].geometry, name
+    library = seeask.perceive(
+        rendered / "rgb.png",
+        depth=rendered / "depth-tum.png",
+        camera=rendered / "camera-tum.json",
+        camera_to_base=json.loads((rendered / "camera-to-base.json").read_text()),
+    )  # the same through the library call
+    placed["seeask.perceive"] = {
+        o.id: np.array(o.position) for o in library.objects if o.position is not None
+    }
+    with pytest.raises(CameraModelError, match="camera model"):
+        seeask.perceive(rendered / "rgb.png", depth=rendered / "depth-tum.png")
+    first = placed["realsense mm"]
+    for name, found in placed.items():
+        assert found.keys() == first.keys(), name
+        assert max(np.abs(found[k] - first[k]).max() for k in first) < 0.01, name
+    code, _, err = run_main(
+        monkeypatch, capsys, "perceive", str(rendered / "rgb.png"), "--depth", str(rendered / "depth-mm.png")
+    )
+    assert code == 2 and "--depth needs the camera" in err
+    code, _, err = run_main(
+        monkeypatch,
+        capsys,
+        "perceive",
+        str(rendered / "rgb.png"),
+        "--depth",
+        str(rendered / "depth-mm.png"),
+        "--intrinsics",
+        "560,560,319.5,239.5",
+    )
+    assert code == 2 and "no depth_scale" in err and "Traceback" not in err

@@ -1,4 +1,4 @@
-"""perceive(image) -> Scene: detection, colours, a scorer and (optionally) depth, as the paper's See step.
+"""perceive(image) -> Scene: detection, colours and a scorer, as the paper's See step.
 
 Two tiers behind the one Scorer interface (``seeask.perception.tiers`` picks):
 
@@ -10,8 +10,8 @@ Two tiers behind the one Scorer interface (``seeask.perception.tiers`` picks):
 The query vocabulary is the built-in household list plus the nouns of the current instruction, added on
 the fly, so an object the list lacks is still found when the user names it. The Scene carries each
 detection's label distribution and score, and a colour distribution from CLIP, so a saved scene also
-works later without the image. With a depth image and camera intrinsics every object gets a 3D position
-on the table plane (fitted to the depth pixels outside the boxes), and relations use it.
+works later without the image. Depth is the robot layer's (``seeask.robot.rgbd.perceive_rgbd``: a depth
+image and the camera model give every object a position and size in metres).
 """
 
 from __future__ import annotations
@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
 
 from seeask.errors import ImageError, InstructionError, SeeAskError
 from seeask.language.expression import parse_expression, walk
@@ -80,7 +79,7 @@ class Perceiver:
         self.clip = self.tier.clip
         self.vocabulary = list(vocabulary or HOUSEHOLD_OBJECTS)
 
-    def perceive(self, image, instruction: str | None = None, depth=None, intrinsics=None) -> Perception:
+    def perceive(self, image, instruction: str | None = None) -> Perception:
         img = load_image(image)
         queries = list(dict.fromkeys(instruction_nouns(instruction) + self.vocabulary))
         detections = self.detector.detect(img, queries)
@@ -123,9 +122,6 @@ class Perceiver:
         for obj, row in zip(objects, colors, strict=True):
             best = np.argsort(-row)[:COLORS_KEPT]
             obj["attributes"] = {"color": {COLORS[c]: round(float(row[c]), 4) for c in best}}
-        if depth is not None:
-            for obj, position in zip(objects, table_positions(depth, intrinsics, scene.boxes), strict=True):
-                obj["position"] = [round(float(v), 4) for v in position]
         scene = Scene.from_dict({**scene.to_dict(), "objects": objects})
         return Perception(scene, SimulatedScorer(scene) if scorer is None else scorer.for_scene(scene))
 
@@ -138,49 +134,7 @@ def perceive(
     clip: str | None = None,
     device: str = "auto",
     threshold: float | None = None,
-    depth=None,
-    intrinsics=None,
 ) -> Scene:
-    """The Scene of a photo: detections with label distributions, colour distributions, optional 3D."""
+    """The Scene of a photo: detections with label distributions and colour distributions."""
     perceiver = Perceiver(detector, clip, device, threshold)
-    return perceiver.perceive(image, instruction, depth, intrinsics).scene
-
-
-def table_positions(depth, intrinsics, boxes: np.ndarray) -> np.ndarray:
-    """(N, 3) object positions in a table frame from a depth image (metres) and fx, fy, cx, cy.
-
-    The table is the plane fitted (least squares) to the depth pixels outside every box; x runs to the
-    camera's right along the table, y away from the camera, z up from the table.
-    """
-    d = np.asarray(Image.open(depth) if isinstance(depth, str | Path) else depth, dtype=float)
-    if d.ndim != 2:
-        raise ImageError(f"a depth image must be one channel, got shape {d.shape}")
-    if intrinsics is None or len(intrinsics) != 4:
-        raise ImageError("a depth image needs camera intrinsics fx, fy, cx, cy")
-    if d.max() > 50:  # millimetres, as most RGB-D cameras write them
-        d = d / 1000.0
-    fx, fy, cx, cy = (float(v) for v in intrinsics)
-    h, w = d.shape
-    ys, xs = np.mgrid[0:h, 0:w]
-    points = np.stack([(xs - cx) * d / fx, (ys - cy) * d / fy, d], axis=-1)
-    outside = d > 0
-    for x0, y0, x1, y1 in boxes.astype(int):
-        outside[max(0, y0) : y1, max(0, x0) : x1] = False
-    table = points[outside][:: max(1, outside.sum() // 20000)]
-    if len(table) < 3:
-        raise ImageError("the depth image shows too little of the table to fit its plane")
-    centre = table.mean(axis=0)
-    normal = np.linalg.svd(table - centre)[2][-1]
-    if normal[1] > 0:  # camera y points down; the table's up points against it
-        normal = -normal
-    away = np.array([0.0, 0.0, 1.0]) - normal * normal[2]
-    away /= np.linalg.norm(away)
-    right = np.cross(away, normal)
-    out = []
-    for x0, y0, x1, y1 in boxes.astype(int):
-        patch = points[max(0, y0) : y1, max(0, x0) : x1].reshape(-1, 3)
-        patch = patch[patch[:, 2] > 0]
-        p = np.median(patch, axis=0) if len(patch) else centre
-        rel = p - centre
-        out.append([rel @ right, rel @ away, max(0.0, rel @ normal)])
-    return np.array(out)
+    return perceiver.perceive(image, instruction).scene

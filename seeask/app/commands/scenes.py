@@ -40,16 +40,57 @@ def checked_viewpoint(value: str) -> str:
     return value
 
 
-def perceive_photo(
-    image: Path, instruction: str | None, detector, clip, device, threshold, depth=None, intrinsics=None
-):
+def perceive_photo(image: Path, instruction: str | None, detector, clip, device, threshold, frame=None):
+    """Perceive a photo (keeping its path in the scene); with an RGB-D ``frame``, place its objects in
+    metres."""
     from seeask.perception.images import load_image
     from seeask.perception.pipeline import Perceiver
 
     load_image(image)  # a bad file is its one error line, before any model loads
     perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
     err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
-    return perceiver.perceive(image, instruction, depth=depth, intrinsics=intrinsics)  # keeps the path
+    if frame is None:
+        return perceiver.perceive(image, instruction)
+    from seeask.robot.rgbd import perceive_rgbd
+
+    return perceive_rgbd(perceiver, image, frame, instruction)
+
+
+def rgbd_frame(image: Path, depth: Path, camera: Path | None, intrinsics: str | None, depth_scale, to_base):
+    """The RGB-D frame of ``seeask perceive --depth``: the camera model from a file or the short form
+    (for an image of the photo's size), the depth read with its scale, the camera-to-base transform."""
+    from seeask.perception.images import load_image
+    from seeask.robot.camera import from_intrinsics, load_camera
+    from seeask.robot.rgbd import RGBDFrame
+    from seeask.robot.transform import load_transform
+
+    if (camera is None) == (intrinsics is None):
+        raise SeeAskError("--depth needs the camera: --camera camera.json, or --intrinsics fx,fy,cx,cy")
+    if camera is not None:
+        model = load_camera(camera, depth_scale)
+    else:
+        width, height = load_image(image).size
+        model = from_intrinsics(intrinsics, width, height, depth_scale)
+    transform = None if to_base is None else load_transform(_transform_argument(to_base))
+    return RGBDFrame.read(depth, model, transform)
+
+
+def _transform_argument(text: str):
+    """--camera-to-base: a JSON file (a Transform dict, 7 numbers or a 4x4 matrix) or x,y,z,qx,qy,qz,qw."""
+    from seeask.robot.transform import TransformError
+
+    path = Path(text)
+    if path.suffix.lower() in (".json", ".yaml", ".yml") or path.is_file():
+        if not path.is_file():
+            raise TransformError(f"--camera-to-base {text}: no such file")
+        try:
+            return json.loads(path.read_text(encoding="utf-8"))
+        except ValueError as exc:
+            raise TransformError(f"--camera-to-base {text}: not valid JSON ({exc})") from None
+    try:
+        return [float(v) for v in text.replace(",", " ").split()]
+    except ValueError:
+        raise TransformError(f"--camera-to-base {text!r}: a JSON file or x,y,z,qx,qy,qz,qw") from None
 
 
 def ground(
@@ -102,24 +143,42 @@ def perceive(
         str | None, typer.Option(help="Add this instruction's nouns to the queries.")
     ] = None,
     depth: Annotated[
-        Path | None, typer.Option(help="Depth image (metres or millimetres) for 3D positions.")
+        Path | None,
+        typer.Option(help="Depth image registered to the photo (16-bit PNG, float TIFF or .npy) for 3D."),
     ] = None,
-    intrinsics: Annotated[str | None, typer.Option(help="fx,fy,cx,cy of the depth camera.")] = None,
+    camera: Annotated[
+        Path | None, typer.Option(help="The camera model: CameraInfo JSON/YAML or a calibration file.")
+    ] = None,
+    intrinsics: Annotated[
+        str | None, typer.Option(help="The camera model's short form fx,fy,cx,cy (no distortion).")
+    ] = None,
+    depth_scale: Annotated[
+        str | None,
+        typer.Option(help="Metres per unit of 16-bit depth: a number, mm (RealSense), tum (5000/m) or m."),
+    ] = None,
+    camera_to_base: Annotated[
+        str | None,
+        typer.Option(
+            help="The camera's pose in the robot's base: a Transform JSON file or x,y,z,qx,qy,qz,qw."
+        ),
+    ] = None,
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
     threshold: ThresholdOpt = None,
 ) -> None:
-    """Detect the objects of a photo (OWLv2 + CLIP, else the packaged detector) and save the scene."""
-    k = None
-    if intrinsics is not None:
-        try:
-            k = [float(v) for v in intrinsics.split(",")]
-        except ValueError:
-            raise SeeAskError(f"--intrinsics must be fx,fy,cx,cy, got {intrinsics!r}") from None
+    """Detect the objects of a photo (OWLv2 + CLIP, else the packaged detector) and save the scene; with
+    --depth and the camera, place every object in metres (docs/ros.md)."""
     if output is not None and (output.is_dir() or not output.parent.is_dir()):
         raise SeeAskError(f"--output {output}: no such folder to write the scene in, or it is a folder")
-    perception = perceive_photo(image, instruction, detector, clip, device, threshold, depth, k)
+    frame = None
+    if depth is not None:
+        frame = rgbd_frame(image, depth, camera, intrinsics, depth_scale, camera_to_base)
+    elif (
+        camera is not None or intrinsics is not None or depth_scale is not None or camera_to_base is not None
+    ):
+        raise SeeAskError("--camera, --intrinsics, --depth-scale and --camera-to-base go with --depth")
+    perception = perceive_photo(image, instruction, detector, clip, device, threshold, frame)
     from seeask.app.show import scene_summary
 
     # the summary goes to stderr, so `seeask perceive photo.jpg > scene.json` is valid JSON
