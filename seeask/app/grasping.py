@@ -1,14 +1,16 @@
-"""The HTTP routes that close the loop: execute the chosen grasp, or hear a robot report its own.
+"""The HTTP routes that close the loop: hand a robot the grasp, execute it, or hear a robot report its own.
 
     POST /api/sessions/{id}/execute                {} | {"target": "mug-2"} | {"report": {GraspResult fields}}
     GET  /api/sessions/{id}/frames/{k}?execution=n frame k of the session's execution n (PNG)
 
-With no report, a session made from a seed (a simulated table) runs the simulated Panda on its world and
-returns the GraspResult with the URLs of the arm's frames. A robot stack that grasped for real sends what
-happened as ``report`` instead, checked against the scene (a success holds the target 5 cm up; the ids it
-names are the scene's). The session keeps every outcome (``executions`` in its transcript), so the
-dialogue and what the arm did stay together. The target is the session's last grasp unless the body names
-one.
+With no report: a session of a photo with depth (its scene carries a GraspPlan for every object,
+``seeask.robot.grasp_planner.with_grasp_plans``) gets the target's GraspPlan, for the robot to carry
+out; a session made from a seed (a simulated table) runs the simulated Panda on its world and returns
+the GraspResult, with the plan it executed and the URLs of the arm's frames. A robot stack that grasped
+for real sends what happened as ``report``, checked against the scene (a success holds the target 5 cm
+up with nothing else moved, ``disturbed`` names what moved; the ids it names are the scene's). The
+session keeps every outcome (``executions`` in its transcript), so the dialogue and what the arm did stay
+together. The target is the session's last grasp unless the body names one.
 """
 
 from __future__ import annotations
@@ -53,14 +55,21 @@ class ExecuteIn(BaseModel):
 class GraspOut(BaseModel):
     execution: int = Field(description="this outcome's index in the session's executions")
     target: str
-    success: bool
+    success: bool = Field(description="a clean grasp: the target lifted and nothing else moved")
     lifted_m: float
     picked_id: str | None
     disturbed_ids: list[str]
     reason: str
     detail: str
     simulated: bool
+    plan: dict | None = Field(None, description="the GraspPlan executed (simulated grasps)")
     frames: list[str] = Field(description="URLs of the arm's frames, in order (empty for a report)")
+
+
+class PlanOut(BaseModel):
+    target: str
+    plan: dict = Field(description="the GraspPlan (seeask.robot.grasp_plan): poses in camera and base frames")
+    note: str = "carry out the plan, then POST what happened as {'report': {...}} to this route"
 
 
 class GraspFrames:
@@ -100,19 +109,28 @@ class GraspFrames:
 def add_grasp_routes(app: FastAPI) -> None:
     frames_kept = GraspFrames(app.state.store.max_sessions)
 
-    @app.post("/api/sessions/{session_id}/execute", response_model=GraspOut, responses=errors(400, 404, 503))
-    async def execute(session_id: str, body: ExecuteIn | None = None) -> GraspOut:
+    @app.post(
+        "/api/sessions/{session_id}/execute",
+        response_model=GraspOut | PlanOut,
+        responses=errors(400, 404, 503),
+    )
+    async def execute(session_id: str, body: ExecuteIn | None = None) -> GraspOut | PlanOut:
         # a simulated grasp is seconds of physics: it queues with perception, never with the dialogue
         return await app.state.perception_pool.run(_execute, session_id, body or ExecuteIn())
 
-    def _execute(session_id: str, body: ExecuteIn) -> GraspOut:
+    def _execute(session_id: str, body: ExecuteIn) -> GraspOut | PlanOut:
+        from seeask.robot.grasp_planner import stored_plan
+
         session = app.state.store.get(session_id)
         target = body.target or _last_grasp(session)
         scene = session.agent.scene
         if target not in scene.ids:
             raise SeeAskError(f"no object {target!r} in this session's scene to grasp")
+        plan = stored_plan(scene, target)
         if body.report is not None:
             result, frames = _checked_report(body.report, target, scene.ids), []
+        elif plan is not None:
+            return PlanOut(target=target, plan=plan.to_dict())
         else:
             result, frames = _simulate(scene, target)
         simulated = body.report is None
@@ -175,8 +193,9 @@ def _simulate(scene, target: str) -> tuple[GraspResult, list[bytes]]:
     seed = (scene.model_extra or {}).get("world_seed")
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         raise SeeAskError(
-            "only a session made from a seed (a simulated table) can be executed here; "
-            "a robot stack sends what happened as 'report'"
+            "only a session made from a seed (a simulated table) can be executed here, and only a photo "
+            "uploaded with its depth and camera gets a grasp plan; a robot stack sends what happened as "
+            "'report'"
         )
     from PIL import Image
 

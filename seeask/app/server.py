@@ -2,12 +2,14 @@
 
     POST /api/sessions                 {"example": "three_cups"} | {"scene": {...}} | {"seed": 7} | {}
     POST /api/sessions/photo           multipart "image" (OWLv2 + CLIP if present, else the packaged detector)
+                                       and optionally "depth", "camera", "camera_to_base", "depth_scale"
     POST /api/sessions/{id}/instruct   {"text": "give me the cup"}          -> {"action": ..., "belief": ...}
     POST /api/sessions/{id}/answer     {"text": "no, the one behind it"}    -> {"action": ..., "belief": ...}
     GET  /api/sessions/{id}            the scene, belief, last action and dialogue
     GET  /api/sessions/{id}/image      the scene's image (PNG), when it has one
     GET  /api/sessions/{id}/transcript the session as data: scene, config, turns (seeask.dialogue_log)
     POST /api/sessions/{id}/execute    {} | {"target": ...} | {"report": {...}} -> the GraspResult, frame URLs
+                                       (for a photo with depth: the GraspPlan a robot is to carry out)
     GET  /api/sessions/{id}/frames/{k} frame k of the simulated arm's grasp (PNG)
     DELETE /api/sessions/{id}
 
@@ -34,7 +36,7 @@ import threading
 from pathlib import Path
 from typing import Annotated
 
-from fastapi import FastAPI, File, Header, Request, UploadFile
+from fastapi import FastAPI, File, Form, Header, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
@@ -53,6 +55,7 @@ from seeask.app.api_shapes import (
     step_out,
 )
 from seeask.app.grasping import add_grasp_routes
+from seeask.app.photo_scorer import photo_scorer
 from seeask.app.session_errors import IdempotencyConflict, SessionBusy, SessionNotFound, TooManySessions
 from seeask.app.sessions import SessionStore
 from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
@@ -194,11 +197,22 @@ def create_app(
     )
     async def create_photo_session(
         image: Annotated[UploadFile, File(description="a JPEG, PNG or WebP photo, at most 20 MB and 40 MP")],
+        depth: Annotated[
+            UploadFile | None,
+            File(description="depth registered to the photo: 16-bit PNG (with its scale) or float TIFF"),
+        ] = None,
+        camera: Annotated[str | None, Form(description="the camera model as JSON (CameraInfo)")] = None,
+        camera_to_base: Annotated[
+            str | None, Form(description="the camera's pose in the robot's base, JSON")
+        ] = None,
+        depth_scale: Annotated[str | None, Form(description="metres per depth unit, or mm, tum, m")] = None,
     ) -> SessionOut:
         data = await image.read(MAX_BODY + 1)
-        if len(data) > MAX_BODY:
+        depth_data = None if depth is None else await depth.read(MAX_BODY + 1)
+        if len(data) + len(depth_data or b"") > MAX_BODY:
             return _error(413, f"the image is over the limit of {MAX_BODY} bytes")
-        return await perception_pool.run(_perceive_photo, data)
+        rgbd = None if depth_data is None else (depth_data, camera, camera_to_base, depth_scale)
+        return await perception_pool.run(_perceive_photo, data, rgbd)
 
     def _perceiver():
         from seeask.perception.pipeline import Perceiver
@@ -209,12 +223,21 @@ def create_app(
                 print(app.state.perceiver.tier.summary, file=sys.stderr)
         return app.state.perceiver
 
-    def _perceive_photo(data: bytes) -> SessionOut:
+    def _perceive_photo(data: bytes, rgbd: tuple | None = None) -> SessionOut:
         from seeask.perception.image_input import decode_image
 
         picture = decode_image(data, max_side=PHOTO_SIDE)
         perceiver = _perceiver()
-        perception = perceiver.perceive(picture)
+        if rgbd is None:
+            perception = perceiver.perceive(picture)
+        else:  # in metres, with a grasp plan for every object (the session keeps no depth)
+            from seeask.app.photo_depth import depth_frame
+            from seeask.robot.grasp_planner import with_grasp_plans
+            from seeask.robot.rgbd import perceive_rgbd
+
+            frame = depth_frame(*rgbd, picture.size)
+            perception = perceive_rgbd(perceiver, picture, frame)
+            perception = type(perception)(with_grasp_plans(perception.scene, frame), perception.scorer)
         buffer = io.BytesIO()
         picture.save(buffer, format="PNG")  # lossless: a replay's CLIP scorer sees the same pixels
         source = f"photo, {perceiver.tier.label}"  # the page's status line names the tier
@@ -224,22 +247,7 @@ def create_app(
         )
         return session_out(session)
 
-    def _photo_scorer(scene: Scene, image_png: bytes):
-        """A replayed photo session's CLIP scorer, from its stored image, when CLIP perceived it."""
-        from PIL import Image
-
-        from seeask.perception.clip_scorer import ClipScorer
-        from seeask.perception.pipeline import PACKAGED_SCORER
-
-        named = scene.to_dict().get("scorer")
-        if named in (None, PACKAGED_SCORER):
-            return None  # a rendered world, or the packaged tier: the annotation scorer
-        clip = _perceiver().tier.clip
-        if clip is None or clip.name != named:
-            return None  # this worker has another CLIP, or none
-        return ClipScorer(scene, Image.open(io.BytesIO(image_png)).convert("RGB"), clip)
-
-    app.state.store.scorer_for = _photo_scorer
+    app.state.store.scorer_for = photo_scorer(_perceiver)
 
     @app.get("/api/sessions/{session_id}", response_model=SessionOut, responses=errors(404))
     def get_session(session_id: str) -> SessionOut:
