@@ -74,12 +74,13 @@ def rendered_world(tmp_path_factory):
 @needs_ros
 def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_pose(rendered_world, tmp_path):
     """Node and client in two processes: frames, CameraInfo and the utterances in; markers, questions and
-    a PoseStamped in the base frame out, on the blue ball that the person wants."""
+    a PoseStamped in the base frame out, on the blue ball that the person wants. Then the simulated Panda
+    carries out that pose on the same table: the ball is lifted and nothing else moves."""
     transform = json.loads((rendered_world / "camera-to-base.json").read_text())
     t, r = transform["translation"], transform["rotation"]
     pose = ", ".join(str(v) for v in (t["x"], t["y"], t["z"], r["x"], r["y"], r["z"], r["w"]))
     node = (
-        "python3 -m seeask.app.ros_node --ros-args -p color_topic:=/sim/color/image_raw "
+        "python3 -m seeask ros --ros-args -p color_topic:=/sim/color/image_raw "
         "-p depth_topic:=/sim/depth/image_raw -p camera_info_topic:=/sim/color/camera_info "
         f'-p "camera_to_base:=[{pose}]" 2> "{tmp_path}/node.err"'
     )
@@ -108,6 +109,32 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     approach = np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])
     assert approach @ [0.0, 0.0, -1.0] > 0.99  # the hand comes straight down
     assert out["reset"] == [True, "ready for a new instruction"]
+    plan = out["last_belief"]["grasp_plan"]  # the whole GraspPlan, on ~/belief
+    assert plan["graspable"] and plan["target_id"] == out["last_belief"]["action"]["target"]
+    assert plan["planner"].startswith("depth footprint")
+    assert np.allclose(plan["base"]["grasp"]["position"], grasp["position"], atol=1e-4)
+    result = execute_pose_stamped(grasp, plan["gripper_opening_m"], transform, "ball-2", seed=7)  # world id
+    assert result.success and result.reason == "lifted", (result.reason, result.detail)
+    assert result.picked_id == "ball-2" and result.disturbed_ids == []
+
+
+def execute_pose_stamped(pose: dict, opening: float, transform: dict, target: str, seed: int):
+    """The simulated Panda carrying out a received PoseStamped (base frame) on world ``seed``: straight in
+    along the pose's z axis from 10 cm back, the hand opened as the plan says."""
+    pytest.importorskip("pybullet", reason="the simulated arm needs pybullet")
+    from seeask.robot.grasp_plan import GraspOption, GraspPlan, GraspPoses
+    from seeask.robot.transform import load_transform, quaternion_to_matrix
+    from seeask.sim.arm.grasp import PandaExecutor
+    from seeask.sim.world.tabletop import generate_world
+
+    to_base = load_transform(transform)
+    position, rotation = np.array(pose["position"]), quaternion_to_matrix(pose["orientation"])
+    base = GraspPoses.of(pose["frame_id"], position, rotation, 0.10)
+    in_camera = to_base.rotation.T @ (position - to_base.translation)
+    camera = GraspPoses.of("camera_color_optical_frame", in_camera, to_base.rotation.T @ rotation, 0.10)
+    plan = GraspPlan(target, (GraspOption("top", camera, base, opening, 1.0),), None, "a PoseStamped")
+    with PandaExecutor(generate_world(seed)) as executor:
+        return executor.execute_plan(plan)
 
 
 @needs_ros

@@ -1,4 +1,4 @@
-"""The `seeask` command line: ground, perceive, chat, demo, replay, and the bench, sim and sessions groups.
+"""The `seeask` command line: ground, perceive, chat, demo, replay, ros; the bench, sim and sessions groups.
 
 Every SeeAsk error (a bad scene, an instruction naming nothing, a missing model) is printed as one line
 starting with "error:" on stderr with exit status 2; no traceback. The commands are in
@@ -15,7 +15,7 @@ from typing import Annotated
 
 import typer
 
-from seeask.app.commands import bench, chat, scenes, serving, sim
+from seeask.app.commands import bench, chat, ros, scenes, serving, sim
 from seeask.app.commands.console import err_console
 from seeask.errors import SeeAskError
 
@@ -28,6 +28,7 @@ app = typer.Typer(
 )
 for command in (scenes.ground, scenes.perceive, chat.chat, serving.demo, serving.replay):
     app.command()(command)
+app.command(context_settings=ros.ROS_CONTEXT)(ros.ros)
 app.add_typer(bench.bench_app, name="bench")
 app.add_typer(sim.sim_app, name="sim")
 app.add_typer(serving.sessions_app, name="sessions")

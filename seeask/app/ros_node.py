@@ -1,6 +1,6 @@
 """The ROS 2 face of SeeAsk: a node a robot stack talks to over topics and services.
 
-    python -m seeask.app.ros_node --ros-args -p color_topic:=/camera/color/image_raw ...
+    seeask ros --ros-args -p color_topic:=/camera/color/image_raw ...     (or python -m seeask.app.ros_node)
 
 Subscribes to a colour image, a depth image registered to it and the colour camera's CameraInfo
 (parameters ``color_topic``, ``depth_topic``, ``camera_info_topic``), paired by stamp within
@@ -13,21 +13,24 @@ the camera's optical frame). Services: ``~/perceive`` (perceive the newest frame
 it) and ``~/reset`` (end the dialogue; the next utterance is a new instruction), both ``std_srvs/Trigger``.
 
 It is a thin adapter: perception is ``seeask.perception`` plus ``seeask.robot.rgbd``, the dialogue is a
-session of ``seeask.app.sessions`` (the HTTP server's), and the grasp pose comes from a
-``seeask.robot`` GraspPlan (for now the top-down planner; docs/ros.md says what replaces it). An
-instruction perceives the newest frame when one has come since the last perception; an answer never
-does, so the scene does not change under a dialogue. Bad input (an instruction that names nothing, an
-answer that fits no reading) is said on ``~/say`` and the dialogue stays where it was.
+session of ``seeask.app.sessions`` (the HTTP server's; the colour image is stored with it, so a CLIP
+scorer is rebuilt on replay), and the grasp pose is the best option of the robot planner's GraspPlan
+(``seeask.robot.grasp_planner``), which ``~/belief`` carries whole. An instruction perceives the newest
+frame when one has come since the last perception; an answer never does, so the scene does not change
+under a dialogue. Bad input (an instruction that names nothing, an answer that fits no reading) is said
+on ``~/say`` and the dialogue stays where it was.
 """
 
 from __future__ import annotations
 
+import io
 import json
 import sys
 from dataclasses import dataclass
 
 import rclpy
 from geometry_msgs.msg import PoseStamped
+from PIL import Image as PILImage
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
@@ -38,6 +41,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from seeask.app.frame_sync import ApproximateSync
+from seeask.app.photo_scorer import photo_scorer
 from seeask.app.ros_messages import (
     camera_of,
     depth_of,
@@ -50,9 +54,9 @@ from seeask.app.sessions import open_store
 from seeask.app.show import scene_summary
 from seeask.errors import SeeAskError
 from seeask.perception.pipeline import Perceiver, Perception
+from seeask.robot.grasp_planner import plan_grasp
 from seeask.robot.pointing import point_pose
 from seeask.robot.rgbd import RGBDFrame, perceive_rgbd
-from seeask.robot.top_down_grasp import plan_top_down_grasp
 from seeask.robot.transform import load_transform
 
 STREAMS = ("color", "depth", "info")
@@ -80,6 +84,7 @@ class Seen:
     header: Header
     perception: Perception
     frame: RGBDFrame
+    image_png: bytes  # the colour image, kept with the session
 
 
 class SeeAskNode(Node):
@@ -100,6 +105,7 @@ class SeeAskNode(Node):
         self.perceiver = Perceiver(
             param("detector") or None, param("clip") or None, device=str(param("device"))
         )
+        self.store.scorer_for = photo_scorer(lambda: self.perceiver)
         self.get_logger().info(self.perceiver.tier.summary)
         self._newest: tuple[float, dict] | None = None  # the newest synced frame's stamp and messages
         self._seen: Seen | None = None
@@ -144,8 +150,11 @@ class SeeAskNode(Node):
         stamp, msgs = newest
         camera = camera_of(msgs["info"], self.depth_scale)
         frame = RGBDFrame.read(depth_of(msgs["depth"]), camera, self.camera_to_base)
-        perception = perceive_rgbd(self.perceiver, rgb_of(msgs["color"]), frame, instruction)
-        self._seen = Seen(stamp, msgs["color"].header, perception, frame)
+        rgb = rgb_of(msgs["color"])
+        perception = perceive_rgbd(self.perceiver, rgb, frame, instruction)
+        buffer = io.BytesIO()
+        PILImage.fromarray(rgb).save(buffer, format="PNG")
+        self._seen = Seen(stamp, msgs["color"].header, perception, frame, buffer.getvalue())
         self.detections.publish(detection_markers(perception.scene, msgs["color"].header))
         return self._seen
 
@@ -178,7 +187,9 @@ class SeeAskNode(Node):
         try:
             if self._session is None:
                 seen = self._perceive_newest(text)
-                session = self.store.create(seen.perception.scene, None, "ros", scorer=seen.perception.scorer)
+                session = self.store.create(
+                    seen.perception.scene, seen.image_png, "ros", scorer=seen.perception.scorer
+                )
                 step = self.store.step(session.id, "instruct", text)
                 self._session = session.id
             else:
@@ -190,7 +201,7 @@ class SeeAskNode(Node):
         seen, action, said = self._seen, step.action, step.action.text
         record = {"session": self._session, "belief": step.belief, "action": action.to_dict()}
         if action.kind == "grasp":
-            plan = plan_top_down_grasp(seen.perception.scene, seen.frame, action.target)
+            plan = plan_grasp(seen.perception.scene, seen.frame, action.target)
             record["grasp_plan"] = plan.to_dict()
             if plan.graspable:
                 pose = plan.base.grasp if plan.base is not None else plan.camera.grasp
