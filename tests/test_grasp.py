@@ -255,8 +255,6 @@ def test_what_depth_cuts_apart_or_joins_is_still_grasped_as_one_object():
     for target in ("wine-glass-1", "mug-1", "mug-2"):
         result = executor.execute(world.scene(), target)
         assert result.success, (target, result.reason, result.detail)
-        heights[target] = float(
-            re.search(r"(?:rim|side) grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1)
-        )
+        heights[target] = float(re.search(r"\w+ grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1))
     assert heights["wine-glass-1"] > 0.10  # by its bowl, 18 cm up, not by its foot
     assert heights["mug-1"] > heights["mug-2"] + 0.015  # the tray lifts it 2 cm

@@ -152,11 +152,12 @@ def test_the_pointing_pose_aims_through_the_object_from_beside_the_line_of_sight
         aim = WORLD_TO_BASE.T @ pose.base.rotation[:, 2]
         middle = np.array([x, y, z + size[2] / 2])
         miss = np.linalg.norm(np.cross(middle - hand, aim))  # the ray's distance from the object's middle
-        assert miss < 0.01 and (middle - hand) @ aim > 0.2  # it points at it, from 25 cm away
+        assert miss < 0.01 and (middle - hand) @ aim > 0.2  # it points at it, from 22 cm away
         sight = (middle - CAMERA) / np.linalg.norm(middle - CAMERA)
         off_sight = np.linalg.norm(np.cross(hand - CAMERA, sight))
         assert off_sight > 0.1  # the hand stands well off the camera's line of sight to the object
-        assert hand[2] > middle[2] + 0.1  # above it, clear of the table
+        assert middle[2] + 0.05 < hand[2] < middle[2] + 0.1  # a little above it: low, under the sight line
+        assert (hand[0] - x) * x < 0  # on its side towards the middle of the table
         camera_hand = np.array(pose.camera.position) @ world_to_camera() + CAMERA
         assert np.allclose(camera_hand, hand, atol=1e-3)
 

@@ -64,7 +64,7 @@ HAND_HALF_LENGTH, HAND_HALF_DEPTH = 0.105, 0.035
 FINGER_LENGTH, FINGER_WIDTH, FINGER_HALF_DEPTH = 0.035, 0.012, 0.012  # the palm starts 3.5 cm up
 HAND_REACH = 0.25  # from the grasp back along the approach: the palm's height and the way down
 HAND_MARGIN_M = 0.01
-FOREARM_HALF_M = 0.06  # the wrist and forearm behind a hand that comes in level
+FOREARM_HALF_M, FOREARM_M = 0.06, 0.20  # the wrist and forearm behind the palm
 MIN_IN_THE_WAY = 5  # depth points inside the hand that make a grasp blocked (fewer: noise)
 SPAN_BAND_M = 0.012  # half-thickness of the slab of points across which the fingers close
 KEPT_OPTIONS = 8  # options a scene keeps of each object's plan
@@ -265,9 +265,9 @@ def hand_is_clear(grasp: Grasp, fp: Footprint, points: np.ndarray) -> bool:
     fingers = (x < FINGER_HALF_DEPTH) & (y < grasp.opening / 2 + FINGER_WIDTH) & (z > -FINGER_LENGTH)
     fingers &= z < FINGERTIP_BELOW_TCP
     hand = (x < HAND_HALF_DEPTH) & (y < HAND_HALF_LENGTH) & (z <= -FINGER_LENGTH) & (z > -HAND_REACH)
-    if grasp.kind == "side":  # the forearm follows the hand in level from the robot: its whole way there
-        reach = float(np.linalg.norm(grasp.position[:2]))
-        hand |= (x < FOREARM_HALF_M) & (y < FOREARM_HALF_M) & (z <= -FINGER_LENGTH) & (z > -reach)
+    # the wrist and forearm behind the palm; a hand coming in level has them the whole way from the robot
+    reach = float(np.linalg.norm(grasp.position[:2])) if grasp.kind == "side" else HAND_REACH + FOREARM_M
+    hand |= (x < FOREARM_HALF_M) & (y < FOREARM_HALF_M) & (z <= -FINGER_LENGTH) & (z > -reach)
     return int(np.count_nonzero(fingers | hand)) < MIN_IN_THE_WAY
 
 

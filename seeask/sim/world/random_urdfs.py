@@ -82,7 +82,9 @@ def urdf_shape(index: int, side_m: float) -> UrdfShape:
     finally:
         pb.disconnect(client)
     rotation = np.array(pb.getMatrixFromQuaternion(rest)).reshape(3, 3)
-    placed = vertices * scale @ rotation.T  # the mesh in the link frame, turned as it rests
+    turned = vertices @ rotation.T  # the mesh in the link frame, turned as it rests
+    scale = side_m / float(np.max(np.ptp(turned, axis=0)))  # how it lies does not depend on its scale
+    placed = turned * scale
     lo, hi = placed.min(axis=0), placed.max(axis=0)
     footprint = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
     offset = rotation.T @ footprint  # in the link's own frame
