@@ -123,15 +123,20 @@ GRASPING_DOC = """# Grasping: does the Panda lift the object the dialogue chose?
 Each trial takes the dialogue as having chosen right and grasps a true target: every object whose
 category repeats in its world (the objects dialogues are about), planned from the Scene that simulated
 perception reports (paper noise: a centimetre of position error, jittered boxes) and the robot camera's
-depth image, never from the world's ground truth. One grasp: build and settle the physics table, look,
-plan with IK, approach, descend, close, lift 10 cm, hold 1 s. Success: the target at least 5 cm above
-where it stood after the hold, touching both fingers.
+depth image through a consumer RGB-D camera's noise (`seeask.sim.world.depth_noise`: the RealSense D400
+RMS error formula, growing with distance squared, missing pixels at depth edges), never from the world's
+ground truth. The planner is `seeask.robot.grasp_planner`, the one a real robot uses. One grasp: build
+and settle the physics table, look, plan with IK, approach, descend, close, lift 10 cm, hold 1 s.
+*Lifted*: the target at least 5 cm above where it stood after the hold, touching both fingers. *Clean*
+(a success): lifted, and no other object moved over 2 cm or tipped over 20 degrees, the arm's contacts
+watched over the whole motion; a lift that moved a neighbour is *disturbed*, and *objects disturbed*
+counts the neighbours moved.
 
-Failures, by cause: *picked neighbour* (another object in the hand), *slipped* (touched, not held),
-*missed* (nothing held), *collision* (the arm or hand hit an object on the way down; grasps whose hand
-would meet what depth shows are tried last), *unreachable* (no IK solution within 1 cm from 9 starting
-poses, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's 8 cm stroke
-across its narrow side: untried).
+Failures, by cause: *disturbed*, *picked neighbour* (another object in the hand), *slipped* (touched,
+not held), *missed* (nothing held), *collision* (the arm or hand hit an object on the way down; grasps
+whose hand would meet what depth shows are tried last), *unreachable* (no IK solution within 1 cm from 9
+starting poses, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's 8 cm
+stroke across its narrow side: untried).
 
 {sections}
 """
