@@ -32,6 +32,7 @@ app.command(context_settings=ros.ROS_CONTEXT)(ros.ros)
 app.add_typer(bench.bench_app, name="bench")
 app.add_typer(sim.sim_app, name="sim")
 app.add_typer(serving.sessions_app, name="sessions")
+app.add_typer(serving.words_app, name="words")
 
 
 def _print_version(value: bool) -> None:
