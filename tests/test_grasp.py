@@ -258,3 +258,26 @@ def test_what_depth_cuts_apart_or_joins_is_still_grasped_as_one_object():
         heights[target] = float(re.search(r"\w+ grasp at \(.*?, .*?, (.*?)\)", result.detail).group(1))
     assert heights["wine-glass-1"] > 0.10  # by its bowl, 18 cm up, not by its foot
     assert heights["mug-1"] > heights["mug-2"] + 0.015  # the tray lifts it 2 cm
+
+
+def test_the_grasp_table_counts_clean_lifted_and_disturbed_per_category_or_kind_of_shape():
+    from seeask.sim.bench.grasp_bench import markdown_table
+
+    def row(category, kind, reason, moved=0):
+        lifted = reason in ("lifted", "disturbed")
+        return {"category": category, "kind": kind, "reason": reason, "lifted": lifted, "disturbed": moved}
+
+    rows = [
+        row("mug", "compact", "lifted"),
+        row("mug", "compact", "disturbed", 2),
+        row("fork", "bar", "missed"),
+    ]
+    by_category = markdown_table(rows).splitlines()
+    assert by_category[0].startswith("| category |") and by_category[2].startswith("| fork | 1 | 0 | 0 | 0 |")
+    assert by_category[3].startswith("| mug | 2 | 2 | 1 | 50 | 2 | 1 |")  # lifted twice, clean once
+    by_kind = markdown_table(rows, group="kind", order=("compact", "bar", "flat")).splitlines()
+    assert by_kind[0].startswith("| shape |") and [line.split(" | ")[0] for line in by_kind[2:]] == [
+        "| compact",
+        "| bar",
+        "| **all**",
+    ]

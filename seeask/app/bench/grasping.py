@@ -71,13 +71,13 @@ def unseen_grasping_report(
     worlds: int, seed: int, n_objects: int, workers: int, out: Path, console: Console
 ) -> None:
     """The planner on pybullet's random URDFs, per kind of shape (``seeask.sim.bench.unseen_grasp_bench``)."""
-    from seeask.sim.bench.unseen_grasp_bench import markdown_table as shape_table
+    from seeask.sim.bench.unseen_grasp_bench import KINDS
     from seeask.sim.bench.unseen_grasp_bench import run_trials as unseen_trials
 
     start = time.perf_counter()
     rows = unseen_trials(list(range(seed, seed + worlds)), n_objects, workers)
     stats = summary(rows)
-    table = shape_table(rows)
+    table = markdown_table(rows, group="kind", order=KINDS)
     console.print(f"random URDF worlds: {stats}", highlight=False)
     console.print(table, markup=False, highlight=False)
     console.print(f"({time.perf_counter() - start:.0f} s)")

@@ -69,19 +69,21 @@ def run_trials(
         return [row for chunk in chunks for row in chunk]
 
 
-def markdown_table(rows: list[dict]) -> str:
-    """Per category: attempts, lifted, clean, the other objects the grasps disturbed, and each failure
-    reason's count; a total row last."""
+def markdown_table(rows: list[dict], group: str = "category", order: tuple[str, ...] | None = None) -> str:
+    """Per ``group`` (a row's key: its category, or its kind of shape in ``order``): attempts, lifted,
+    clean, the other objects the grasps disturbed, and each failure reason's count; a total row last."""
     failures = [r for r in REASONS if r != "lifted"]
+    heading = "shape" if group == "kind" else group
     head = (
-        "| category | attempts | lifted | clean | clean % | objects disturbed | "
+        f"| {heading} | attempts | lifted | clean | clean % | objects disturbed | "
         + " | ".join(f.replace("_", " ") for f in failures)
         + " |"
     )
     lines = [head, "|" + "---|" * (6 + len(failures))]
-    groups = sorted({r["category"] for r in rows})
+    present = {r[group] for r in rows}
+    groups = [k for k in order if k in present] if order is not None else sorted(present)
     for name in [*groups, "all"]:
-        chosen = [r for r in rows if name == "all" or r["category"] == name]
+        chosen = [r for r in rows if name == "all" or r[group] == name]
         counts = Counter(r["reason"] for r in chosen)
         lifted = sum(r["lifted"] for r in chosen)
         moved = sum(r["disturbed"] for r in chosen)

@@ -12,12 +12,10 @@ wide) or *compact* (the rest).
 from __future__ import annotations
 
 import time
-from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from seeask.robot.executor import REASONS
 from seeask.scene import Scene
 from seeask.sim.arm.grasp import PandaExecutor
 from seeask.sim.world.random_urdfs import LABEL, generate_urdf_world
@@ -95,23 +93,3 @@ def run_trials(seeds: list[int], n_objects: int, workers: int) -> list[dict]:
     with ProcessPoolExecutor(workers) as pool:
         chunks = pool.map(world_trials, seeds, [n_objects] * len(seeds))
         return [row for chunk in chunks for row in chunk]
-
-
-def markdown_table(rows: list[dict]) -> str:
-    """Per kind of shape: attempts, lifted, clean, and each failure reason's count; a total row last."""
-    failures = [r for r in REASONS if r != "lifted"]
-    head = "| shape | attempts | lifted | clean | clean % | " + " | ".join(
-        f.replace("_", " ") for f in failures
-    )
-    lines = [head + " |", "|" + "---|" * (5 + len(failures))]
-    for name in [*(k for k in KINDS if any(r["kind"] == k for r in rows)), "all"]:
-        chosen = [r for r in rows if name == "all" or r["kind"] == name]
-        counts = Counter(r["reason"] for r in chosen)
-        label = "**all**" if name == "all" else name
-        lines.append(
-            f"| {label} | {len(chosen)} | {sum(r['lifted'] for r in chosen)} | {counts['lifted']} | "
-            f"{100 * counts['lifted'] / len(chosen):.0f} | "
-            + " | ".join(str(counts[f]) if counts[f] else "" for f in failures)
-            + " |"
-        )
-    return "\n".join(lines)
