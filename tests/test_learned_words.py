@@ -260,7 +260,7 @@ def test_the_page_learns_the_pencil_of_an_uploaded_photo_and_shows_the_word(monk
         page.wait_for_function(
             "document.getElementById('status').textContent.startsWith('photo')", timeout=180_000
         )
-        sid = page.evaluate("session.session_id")
+        sid = page.get_attribute("#view", "data-session")
         boxes = {o["id"]: o["box"] for o in api.get(f"/api/sessions/{sid}").json()["objects"]}
         text = "give me the pencil"
         for _ in range(4):

@@ -8,7 +8,7 @@ stack can also build one from its own sensors and report it back through the HTT
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from typing import Any, Literal, Protocol
+from typing import Any, Literal, Protocol, get_args
 
 from seeask.robot.grasp_plan import GraspPlan
 from seeask.scene import Scene
@@ -16,20 +16,12 @@ from seeask.scene import Scene
 LIFT_FOR_SUCCESS_M = 0.05  # the target must be this far above where it stood after the hold
 MOVED_M, TIPPED_DEG = 0.02, 20.0  # another object moved or tipped this much was disturbed
 
-# what happened, from best to worst; a failure names its cause so a benchmark can classify it
-REASONS = (
-    "lifted",
-    "disturbed",
-    "picked_neighbour",
-    "slipped",
-    "missed",
-    "collision",
-    "unreachable",
-    "too_wide",
-)
+# what happened, from best to worst; a failure names its cause so a benchmark can classify it. The one
+# list of the reasons (README's "reason" values are checked against it)
 Reason = Literal[
     "lifted", "disturbed", "picked_neighbour", "slipped", "missed", "collision", "unreachable", "too_wide"
 ]
+REASONS: tuple[str, ...] = get_args(Reason)
 
 
 @dataclass(frozen=True)

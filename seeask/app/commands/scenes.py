@@ -40,14 +40,22 @@ def checked_viewpoint(value: str) -> str:
     return value
 
 
-def perceive_photo(image: Path, instruction: str | None, detector, clip, device, threshold, frame=None):
-    """Perceive a photo (keeping its path in the scene); with an RGB-D ``frame``, place its objects in
-    metres."""
-    from seeask.perception.images import load_image
+def photo_perceiver(detector, clip, device, threshold):
+    """The Perceiver of the options: the tier chosen and its models loaded (seconds)."""
     from seeask.perception.pipeline import Perceiver
 
+    return Perceiver(detector, clip, device=device, threshold=threshold)
+
+
+def perceive_photo(
+    image: Path, instruction: str | None, detector, clip, device, threshold, frame=None, perceiver=None
+):
+    """The photo perceived (by ``perceiver``, else a new one of the options), after one line naming
+    the tier, keeping its path in the scene; with an RGB-D ``frame``, its objects placed in metres."""
+    from seeask.perception.images import load_image
+
     load_image(image)  # a bad file is its one error line, before any model loads
-    perceiver = Perceiver(detector, clip, device=device, threshold=threshold)
+    perceiver = perceiver or photo_perceiver(detector, clip, device, threshold)
     err_console.print(perceiver.tier.summary, style="dim", soft_wrap=True, markup=False)
     if frame is None:
         return perceiver.perceive(image, instruction)

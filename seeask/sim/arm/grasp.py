@@ -19,6 +19,7 @@ The GraspResult carries the plan it executed.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,9 +52,10 @@ OBSERVER_EYE, OBSERVER_TARGET = (1.05, -0.15, 0.85), (0.0, 0.5, 0.05)  # where t
 
 class PandaExecutor:
     """The GraspExecutor of the simulated table; up to ``frames`` images of the motion, evenly spaced, come
-    back with the result (0: none, and no time spent rendering them). The camera's depth passes through
-    ``depth_noise`` (None: exact), drawn from a stream seeded by the world's seed, so one world always
-    gives the same frame."""
+    back with the result (0: none, and no time spent rendering them). ``on_frame`` sees every image as
+    it is rendered, so a page can show the arm moving while the grasp is still running. The camera's
+    depth passes through ``depth_noise`` (None: exact), drawn from a stream seeded by the world's seed,
+    so one world always gives the same frame."""
 
     def __init__(
         self,
@@ -62,12 +64,14 @@ class PandaExecutor:
         frame_size=(400, 300),
         hold_s: float = 1.0,
         depth_noise: DepthNoise | None = CONSUMER_DEPTH,
+        on_frame: Callable[[np.ndarray], None] | None = None,
     ):
         self.world = world
         self.frames = frames
         self.frame_size = frame_size
         self.hold_s = hold_s
         self.depth_noise = depth_noise
+        self.on_frame = on_frame
         self._rig: _Rig | None = None
 
     @property
@@ -305,6 +309,8 @@ class _Attempt:
                         self.arm_hit.add(self.by_body[c[2]])
         if self.executor.frames and self.steps % FRAME_EVERY == 0:
             self.images.append(self._frame())
+            if self.executor.on_frame is not None:
+                self.executor.on_frame(self.images[-1])
 
     @property
     def by_body(self) -> dict[int, str]:
