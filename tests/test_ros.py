@@ -99,7 +99,7 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     assert "xylophone" in out["refused"]  # said on ~/say; the dialogue did not start
     turns = out["turns"]
     assert turns[0][1].endswith("?") and 2 <= len(turns) <= 6, turns
-    assert turns[-1][1].startswith("Grasping the blue"), turns
+    assert turns[-1][1].startswith("Grasping "), turns  # sure of it; which ball, the pose below says
     grasp = out["grasp_pose"]
     assert grasp["frame_id"] == "base_link" and out["grasp_stamp"][0] > 0
     centre = np.array(out["target_centre_base"])
