@@ -37,13 +37,20 @@ def report_execution(specs, results, methods, noise: str, workers: int, out: Pat
 
 
 def grasping_report(
-    worlds: int, seed: int, styles: list[str], noise: str, workers: int, out: Path, console: Console
+    worlds: int,
+    seed: int,
+    styles: list[str],
+    noise: str,
+    workers: int,
+    out: Path,
+    console: Console,
+    depth_noise: bool = True,
 ) -> None:
-    """docs/grasping.md: per world style, the lift rate per category with the failures classified."""
+    """docs/grasping.md: per world style, the clean and lift rates per category, failures classified."""
     sections, data = [], {}
     for style in styles:
         start = time.perf_counter()
-        rows = run_trials(list(range(seed, seed + worlds)), style, noise, workers)
+        rows = run_trials(list(range(seed, seed + worlds)), style, noise, workers, depth_noise)
         stats = summary(rows)
         data[style] = {"summary": stats, "trials": rows}
         table = markdown_table(rows)
@@ -51,11 +58,38 @@ def grasping_report(
         console.print(table, markup=False, highlight=False)
         console.print(f"({time.perf_counter() - start:.0f} s)")
         sections.append(
-            f"## {style} worlds {seed}-{seed + worlds - 1}: lifted {100 * stats['lifted_rate']:.1f}% of "
-            f"{stats['attempts']} grasps of the right object\n\n{table}\n"
+            f"## {style} worlds {seed}-{seed + worlds - 1}: clean {100 * stats['clean_rate']:.1f}%, lifted "
+            f"{100 * stats['lifted_rate']:.1f}% of {stats['attempts']} grasps of the right object\n\n"
+            f"{table}\n"
         )
     write_keeping(out, GRASPING_DOC.format(command=command_line(), sections="\n".join(sections)))
     out.with_suffix(".json").write_text(json.dumps({"command": command_line(), **data}, indent=2) + "\n")
+    console.print(f"wrote {out} and {out.with_suffix('.json')}")
+
+
+def unseen_grasping_report(
+    worlds: int, seed: int, n_objects: int, workers: int, out: Path, console: Console
+) -> None:
+    """The planner on pybullet's random URDFs, per kind of shape (``seeask.sim.bench.unseen_grasp_bench``)."""
+    from seeask.sim.bench.unseen_grasp_bench import KINDS
+    from seeask.sim.bench.unseen_grasp_bench import run_trials as unseen_trials
+
+    start = time.perf_counter()
+    rows = unseen_trials(list(range(seed, seed + worlds)), n_objects, workers)
+    stats = summary(rows)
+    table = markdown_table(rows, group="kind", order=KINDS)
+    console.print(f"random URDF worlds: {stats}", highlight=False)
+    console.print(table, markup=False, highlight=False)
+    console.print(f"({time.perf_counter() - start:.0f} s)")
+    heading = (
+        f"## random URDF worlds {seed}-{seed + worlds - 1}: clean {100 * stats['clean_rate']:.1f}%, lifted "
+        f"{100 * stats['lifted_rate']:.1f}% of {stats['attempts']} grasps"
+    )
+    doc = UNSEEN_DOC.format(command=command_line(), heading=heading, table=table)
+    write_keeping(out, doc)
+    out.with_suffix(".json").write_text(
+        json.dumps({"command": command_line(), "trials": rows}, indent=2) + "\n"
+    )
     console.print(f"wrote {out} and {out.with_suffix('.json')}")
 
 
@@ -89,18 +123,42 @@ GRASPING_DOC = """# Grasping: does the Panda lift the object the dialogue chose?
 Each trial takes the dialogue as having chosen right and grasps a true target: every object whose
 category repeats in its world (the objects dialogues are about), planned from the Scene that simulated
 perception reports (paper noise: a centimetre of position error, jittered boxes) and the robot camera's
-depth image, never from the world's ground truth. One grasp: build and settle the physics table, look,
-plan with IK, approach, descend, close, lift 10 cm, hold 1 s. Success: the target at least 5 cm above
-where it stood after the hold, touching both fingers.
+depth image through a consumer RGB-D camera's noise (`seeask.sim.world.depth_noise`: the RealSense D400
+RMS error formula, growing with distance squared, missing pixels at depth edges), never from the world's
+ground truth. The planner is `seeask.robot.grasp_planner`, the one a real robot uses. One grasp: build
+and settle the physics table, look, plan with IK, approach, descend, close, lift 10 cm, hold 1 s.
+*Lifted*: the target at least 5 cm above where it stood after the hold, touching both fingers. *Clean*
+(a success): lifted, and no other object moved over 2 cm or tipped over 20 degrees, the arm's contacts
+watched over the whole motion; a lift that moved a neighbour is *disturbed*, and *objects disturbed*
+counts the neighbours moved.
 
-Failures, by cause: *picked neighbour* (another object in the hand), *slipped* (touched, not held),
-*missed* (nothing held), *collision* (the arm or hand hit an object on the way down; grasps whose hand
-would meet what depth shows are tried last), *unreachable* (no IK solution within 1 cm from 9 starting
-poses, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's 8 cm stroke
-across its narrow side: untried).
+Failures, by cause: *disturbed*, *picked neighbour* (another object in the hand), *slipped* (touched,
+not held), *missed* (nothing held), *collision* (the arm or hand hit an object on the way down; grasps
+whose hand would meet what depth shows are tried last), *unreachable* (no IK solution within 1 cm from 9
+starting poses, straight down or tilted by 25 or 45 degrees), *too wide* (wider than the hand's 8 cm
+stroke across its narrow side: untried).
 
 {sections}
 """
 KEPT_MARKER = (
     "<!-- measured by other commands (named in each section); kept when the tables are regenerated -->"
 )
+
+
+UNSEEN_DOC = """# Grasping objects the planner was never tuned on: pybullet's random URDFs
+
+<!-- generated by `{command}` -->
+
+The worlds are `seeask.sim.world.random_urdfs`: 8 of the 1,000 generated objects that ship with
+pybullet (`pybullet_data/random_urdfs`) on the table, each scaled so its longest side is 5-12 cm, resting
+as it falls, at a random turn. Detections are the boxes of each object's visible pixels (a perfect
+detector), labelled `object`, so this measures the planner (`seeask.robot.grasp_planner`) and the arm,
+on the camera's noisy depth, as in the household benchmark (docs/grasping.md). A *clean* grasp lifts
+the object 5 cm and moves nothing else more than 2 cm or 20 degrees. Shapes are sorted by their true
+size as they lie: *flat* (under 2 cm high), *wider than the hand* (narrow side over 7.5 cm), *bar*
+(over twice as long as wide), *compact* (the rest).
+
+{heading}
+
+{table}
+"""
