@@ -211,7 +211,7 @@ def run_setting_sweep(
 ) -> None:
     """Every value of ``setting`` on the same episodes: a table, JSON and a plot of success and questions."""
     chosen = parse_methods(methods or setting.methods)
-    specs = benchmark_specs(protocol, episodes, seeds, seed, None, None)
+    specs = benchmark_specs(protocol, episodes, chosen_seeds(seeds, "calibration", seed), None, None)
     runs = len(values) * len(specs) * len(chosen)
     console.print(
         f"{len(values)} {setting.values_name} x {len(specs)} episodes x {len(chosen)} methods: "
