@@ -134,9 +134,8 @@ def test_execution_success_needs_the_right_choice_and_the_lift():
     specs = [EpisodeSpec(i, 5, "terse", "banana-1", "self", 0) for i in range(2)]
 
     def episode(i, grasped):
-        result = EpisodeResult(
-            "SeeAsk", 0, i, 5, "terse", "self", "banana-1", "the banana", 2, grasped, grasped == "banana-1"
-        )
+        result = EpisodeResult("SeeAsk", 0, i, 5, "terse", "self", "banana-1", "the banana", 2, grasped)
+        result.success = grasped == "banana-1"
         result.grasped_detection = perception_of(specs[i], "none", False).detection_of(grasped)
         return result
 
