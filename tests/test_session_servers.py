@@ -228,7 +228,7 @@ def test_sessions_survive_sigkill_with_the_outcomes_of_an_uninterrupted_run(tmp_
             while not step["finished"]:
                 step = answers(c, sid, _reply(user, step, scene))
                 said.append(step["action"]["text"])
-            assert step["action"]["target"] == reference.grasped, spec
+            assert step["action"]["target"] == reference.grasped_detection, spec  # the robot names detections
             assert said == [text for who, text in reference.transcript if who == "robot"], spec
             turns = c.get(f"/api/sessions/{sid}/transcript").json()["turns"]
             assert turns[-1]["questions_asked"] == reference.questions
