@@ -70,6 +70,21 @@ def test_nothing_matching_is_an_instruction_error(three_cups, text):
         seeask.ground(three_cups, text)
 
 
+def test_a_kin_of_a_runner_up_label_nothing_looks_like_is_refused_not_looped_on():
+    """The word "cherry" is kin (a fruit) of "apple", which perception gave only as a tray's runner-up label:
+    no object looks like a cherry, so the robot says what it sees (it once retried forever)."""
+    scene = seeask.Scene.from_dict(
+        {
+            "objects": [
+                {"id": "tray", "labels": {"tray": 0.95, "apple": 0.05}, "box": [0, 0, 50, 50]},
+                {"id": "mug", "label": "mug", "box": [100, 0, 150, 50]},
+            ]
+        }
+    )
+    with pytest.raises(NothingMatchesError, match="nothing in the scene looks like 'cherry'"):
+        seeask.ground(scene, "pick up the cherry one")
+
+
 def test_a_landmark_nothing_looks_like_is_left_out_and_the_rest_grounded(three_cups):
     """Issue 24's floor: "the cup next to the stapler" is a cup, and the grounder says what it left out."""
     entity, probs = Grounder(three_cups).understand("the red cup next to the stapler")

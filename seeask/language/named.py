@@ -35,13 +35,14 @@ def two_reading_nouns(labels: Sequence[str]) -> frozenset[str]:
 
 def narrow(entity: Entity, phrase: str, labels: Sequence[str]) -> bool:
     """Keep, of a target phrase that names nothing here, its first word naming a kind here, the rest
-    ignored; False when no word does."""
+    ignored; False when no word does, or the word is the whole phrase (a kin of a label that nothing
+    on the table looks like: "cherry" of an apple only perception's runner-up label)."""
     for reading in (entity, *entity.alternatives):
         if reading.phrase != phrase:
             continue
         words = phrase.split()
         named = _first_naming(words, labels)
-        if named is None:
+        if named is None or named == phrase:
             return False
         reading.phrase = named
         reading.ignored.append(" ".join(w for w in words if w != named))
