@@ -124,18 +124,22 @@ class Grounder:
         seen.
         """
         unread_relation(entity, self.labels)
+        tried = {entity.phrase}
         while True:
             try:
                 return entity, self.posterior(entity, context=context)
-            except NothingMatchesError as exc:
-                if drop_landmarks(entity, exc.phrase):
+            except InstructionError as exc:
+                if isinstance(exc, NothingMatchesError) and drop_landmarks(entity, exc.phrase):
                     entity.unseen.append(exc.phrase)
-                elif not narrow(entity, exc.phrase, self.labels):
-                    raise
-            except InstructionError:  # "bring it here", nothing under discussion: a word naming a kind
+                    continue
+                if isinstance(exc, NothingMatchesError) and narrow(entity, exc.phrase, self.labels):
+                    continue
+                # "bring it here" with nothing under discussion, or words the parse put out of the
+                # target ("wander off and snag me that mug"): the first word of the text naming a kind
                 named = None if text is None else named_in(text, self.labels)
-                if named is None or named.phrase == entity.phrase:
+                if named is None or named.phrase in tried:
                     raise
+                tried.add(named.phrase)
                 entity = named
 
     @cached_property

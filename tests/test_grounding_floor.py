@@ -14,6 +14,8 @@ import re
 import pytest
 from human_phrasing.evaluate import HERE, Expression, Outcome, ground_all, load_expressions, load_scene_dicts
 
+import seeask
+
 ROUND4 = HERE / "round4"
 # (name, data folder, first line, last line) of every block of people's phrasings
 BLOCKS = [
@@ -128,3 +130,39 @@ def test_the_blocks_cover_every_line():
         lines = {e.line for e in load_expressions(data, load_scene_dicts(data))}
         covered = {n for _, folder, first, last in BLOCKS if folder == data for n in range(first, last + 1)}
         assert lines <= covered, sorted(lines - covered)[:5]
+
+
+# a row of our own: a blue bowl, a silver kettle, a red and a green cup
+ROW = {
+    "image": {"width": 900, "height": 400},
+    "objects": [
+        {"id": f"{label}-{i}", "label": label, "box": [40 + 200 * i, 150, 160 + 200 * i, 300]}
+        | {"attributes": {"color": color}}
+        for i, (label, color) in enumerate(
+            [("bowl", "blue"), ("kettle", "silver"), ("cup", "red"), ("cup", "green")]
+        )
+    ],
+}
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("go fetch me that green cup", "cup-3"),
+        ("hey robot, come and get me the kettle thingy", "kettle-1"),
+        ("run and grab me that blue bowl", "bowl-0"),
+        ("go grab the red cup for me", "cup-2"),
+    ],
+)
+def test_a_verb_of_going_before_the_request_is_no_part_of_the_object(text, expected):
+    probs = seeask.ground(seeask.Scene.from_dict(ROW), text)
+    assert max(probs, key=probs.get) == expected
+
+
+@pytest.mark.parametrize(
+    "text", ["wander off and snag me that green cup", "yo, nip off then and nab me a cup"]
+)
+def test_words_the_parse_puts_out_of_the_object_still_name_it(text):
+    probs = seeask.ground(seeask.Scene.from_dict(ROW), text)  # refused before: "nothing looks like 'wander'"
+    assert max(probs, key=probs.get) in ("cup-2", "cup-3")
+    assert probs["cup-2"] + probs["cup-3"] > 0.9

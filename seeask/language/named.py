@@ -35,13 +35,16 @@ def two_reading_nouns(labels: Sequence[str]) -> frozenset[str]:
 
 def narrow(entity: Entity, phrase: str, labels: Sequence[str]) -> bool:
     """Keep, of a target phrase that names nothing here, its first word naming a kind here, the rest
-    ignored; False when no word does, or the word is the whole phrase (a kin of a label that nothing
-    on the table looks like: "cherry" of an apple only perception's runner-up label)."""
+    ignored; else the first such word of the reading said after the phrase ("go grab me that mug": the
+    phrase stopped at "me"). False when no word does, or the word is the whole phrase (a kin of a label
+    that nothing on the table looks like: "cherry" of an apple only perception's runner-up label)."""
     for reading in (entity, *entity.alternatives):
         if reading.phrase != phrase:
             continue
         words = phrase.split()
-        named = _first_naming(words, labels)
+        named = _first_naming(words, labels) or _first_naming(
+            [w for w in reading.words if w not in words], labels
+        )
         if named is None or named == phrase:
             return False
         reading.phrase = named

@@ -27,6 +27,7 @@ REQUEST_TAILS = (
 REQUEST_WORDS = frozenset(
     [
         "give",
+        "gimme",
         "hand",
         "pass",
         "get",

@@ -18,7 +18,7 @@ from seeask.language.lexicon import (
 )
 from seeask.language.nlp import load_nlp
 from seeask.language.spelling import is_changed_colour, is_dropped_or_swapped, is_english, is_swap
-from seeask.language.task_words import REQUEST_TAILS, REQUEST_WORDS
+from seeask.language.task_words import MOTION_VERBS, REQUEST_TAILS, REQUEST_WORDS
 from seeask.vocabulary import COLOR_SYNONYMS, COLORS, canonical_color, split_color_compound
 
 
@@ -101,9 +101,14 @@ def respelled(word: str, *, before_noun: bool = False) -> str:
 
 
 def strip_request(tokens: list[Token]) -> list[Token]:
-    """Drop the request around the object phrase: "could you please give me ..." and "... for me"."""
+    """Drop the request around the object phrase: "could you please give me ..." and "... for me",
+    with a verb of going said before the request's verb ("go grab me ...", "come and get ...")."""
     i = 0
-    while i < len(tokens) and (tokens[i].text in REQUEST_WORDS or tokens[i].pos in ("AUX", "INTJ", "SCONJ")):
+    while i < len(tokens) and (
+        tokens[i].text in REQUEST_WORDS
+        or tokens[i].pos in ("AUX", "INTJ", "SCONJ")
+        or _goes_to_request(tokens, i)
+    ):
         if tokens[i].text == "it" or (tokens[i].text in ("that", "this") and i + 1 < len(tokens)):
             break
         i += 1
@@ -113,3 +118,12 @@ def strip_request(tokens: list[Token]) -> list[Token]:
             end -= len(tail)
             break
     return tokens[i:end]
+
+
+def _goes_to_request(tokens: list[Token], i: int) -> bool:
+    """True at a verb of going (or the "and" after it) that leads on to the request's verb: "go" of "go
+    grab me the mug", "come and get the cup", "go snag me the jar"."""
+    k = i
+    while k < len(tokens) and (tokens[k].lemma in MOTION_VERBS or tokens[k].text == "and"):
+        k += 1
+    return k > i and k < len(tokens) and (tokens[k].text in REQUEST_WORDS or tokens[k].pos == "VERB")
