@@ -253,6 +253,32 @@ def test_closest_to_beats_the_other_side():
     assert probs["cup-a"] + probs["cup-b"] > 0.9 and probs["cup-d"] < 0.02
 
 
+# a bowl left of two red apples, a bowl right of them and left of a green apple, all in one row
+COUNTED = scene_of(
+    [
+        ("bowl-left", "bowl", (100, 500, 220, 580), {"attributes": {"color": "white"}}),
+        ("apple-1", "apple", (400, 510, 460, 570), {"attributes": {"color": "red"}}),
+        ("apple-2", "apple", (520, 510, 580, 570), {"attributes": {"color": "red"}}),
+        ("bowl-right", "bowl", (760, 500, 880, 580), {"attributes": {"color": "white"}}),
+        ("apple-3", "apple", (1200, 510, 1260, 570), {"attributes": {"color": "green"}}),
+    ]
+)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("the bowl left of the two red apples", "bowl-left"),
+        ("the bowl to the right of two red apples", "bowl-right"),
+        ("the bowl on the left of 2 red apples", "bowl-left"),
+        ("grab the white bowl just right of the two red apples", "bowl-right"),
+    ],
+)
+def test_a_counted_landmark_with_a_colour_is_the_landmark_not_the_head(text, expected):
+    assert parse_expression(text).phrase == "bowl"
+    assert best(COUNTED, text)[0] == expected
+
+
 # -- the speaker's frame ---------------------------------------------------------------------------
 
 # the camera (and the robot) look from the image bottom; in viewpoint "user" the user stands opposite

@@ -17,6 +17,7 @@ from seeask.language.lexicon import (
     DETERMINERS,
     DIRECTION_WORDS,
     FILLER_WORDS,
+    GENERIC_NOUNS,
     LOCATION_FILLER,
     NEEDS_LANDMARK,
     OPPOSITE_STACKING_PHRASES,
@@ -26,7 +27,7 @@ from seeask.language.lexicon import (
     RELATION_PHRASES,
 )
 from seeask.language.scanner import Rule, Scanner
-from seeask.vocabulary import RELATIONS
+from seeask.vocabulary import RELATIONS, canonical_color
 
 _MAX_PHRASE = max(len(p) for p in (*RELATION_PHRASES, *ANAPHORIC_RELATIONS))
 _MAX_NOTHING = max(len(p) for p in RELATED_TO_NOTHING)
@@ -81,18 +82,25 @@ def _the_others(s: Scanner, k: int = 0) -> int:
 
 def _names_a_landmark(s: Scanner, k: int) -> bool:
     """True when, k tokens ahead, a landmark's own modifiers (a count, an ordinal, a place word) come
-    before a noun: "near the left apple", "on top of two boxes", "right of the three bottles", "on the
-    top shelf". The modifiers then describe the landmark, and the noun is its head."""
+    before a noun, perhaps after its colours and adjectives: "near the left apple", "on top of two
+    boxes", "right of the three bottles", "right of two black shoes", "on the top shelf". The modifiers
+    then describe the landmark, and the noun is its head ("of the three red ones" counts candidates)."""
     j = s.i + k
     while j < len(s.tokens) and s.tokens[j].text in DETERMINERS:
         j += 1
     first = j
     while j < len(s.tokens) and s.tokens[j].text in _LANDMARK_MODIFIERS:
         j += 1
-    if j == first or j >= len(s.tokens):
+    if j == first:
+        return False
+    while j + 1 < len(s.tokens) and (
+        s.tokens[j].pos == "ADJ" or canonical_color(s.tokens[j].text) is not None
+    ):
+        j += 1
+    if j >= len(s.tokens):
         return False
     tok = s.tokens[j]
-    return tok.pos in ("NOUN", "PROPN") and tok.text not in _PLACE_PARTS | FILLER_WORDS
+    return tok.pos in ("NOUN", "PROPN") and tok.text not in _PLACE_PARTS | FILLER_WORDS | GENERIC_NOUNS
 
 
 def _relation(s: Scanner) -> bool:
