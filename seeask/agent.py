@@ -262,7 +262,7 @@ class Agent:
         said += [parsed.response] if question.kind == "what_color" and parsed.response in COLORS else []
         color_yes, candidate = self.grounder.concepts.color_yes, self.config.candidate_belief
         self._remarks += unseen_colours(said, color_yes, self._belief, candidate)
-        self._belief = update(self._belief, *likelihoods)
+        self._belief = self.nouns.hear_kin(question, parsed.response, update(self._belief, *likelihoods))
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target

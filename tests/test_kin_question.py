@@ -33,6 +33,7 @@ def table(*objects: tuple[str, str]) -> seeask.Scene:
         ("soldier", ["toy", "bowl"], ["toy"]),  # a toy soldier, likewise
         ("bottle", ["can", "fork"], ["can"]),  # sibling containers
         ("glass", ["cup", "fork"], ["cup"]),  # a WordNet sibling MiniLM puts close
+        ("laptop", ["notebook", "pen"], ["notebook"]),  # siblings (portable computers), however close
         ("elephant", ["cup", "plate", "bowl"], []),  # no animals, no toys
         ("elephant", ["toy", "cup"], []),  # WordNet files no toy elephant
         ("stapler", ["cup", "bowl"], []),
@@ -96,3 +97,32 @@ def test_a_synonym_of_a_label_is_grounded_at_once_without_a_kin_question():
     agent = seeask.Agent(table(("mug", "red"), ("plate", "white")))
     action = agent.instruct("the mugs")
     assert action.kind == "grasp" and action.target == "mug-0" and "don't see" not in action.text
+
+
+def test_a_laptop_beside_a_paper_notebook_asks_about_it_and_a_yes_grasps_it():
+    agent = seeask.Agent(table(("cup", "white"), ("notebook", "green"), ("pen", "black")))
+    first = agent.instruct("could you pass me the laptop")
+    assert first.text == "I don't see a laptop. Do you mean the notebook?"
+    assert (first.question, first.target) == ("do_you_mean", "notebook-1")
+    done = agent.answer("yes")
+    assert (done.kind, done.target) == ("grasp", "notebook-1") and agent.belief["notebook-1"] > 0.999
+
+
+def test_a_yes_to_a_kin_question_naming_one_of_two_settles_on_it():
+    agent = seeask.Agent(table(("plate", "white"), ("toy", "green"), ("toy", "red")))
+    first = agent.instruct("hand me the soldier")
+    assert first.text in (
+        "I don't see a soldier. Do you mean the green toy?",
+        "I don't see a soldier. Do you mean the red toy?",
+    )
+    done = agent.answer("yes please")
+    assert (done.kind, done.target) == ("grasp", first.target)
+
+
+def test_a_no_to_the_only_kin_rules_it_out_and_the_rest_of_the_words_count():
+    agent = seeask.Agent(table(("bowl", "red"), ("toy", "red"), ("cup", "blue"), ("plate", "red")))
+    first = agent.instruct("the blue bear")
+    assert first.target == "toy-1"
+    after = agent.answer("no")
+    assert after.target != "toy-1" and agent.belief["toy-1"] < 1e-3
+    assert max(agent.belief, key=agent.belief.get) == "cup-2"  # the blue thing, once the toy is ruled out

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from seeask.language.nouns import NounMatcher, tokens
+from seeask.language.nouns import SIBLING, NounMatcher, tokens
 from seeask.language.wordnet import Synset
 
 SAME_KIND = 0.6  # the scorer's same-kind similarity (seeask.perception.simulated.SAME_KIND)
@@ -28,10 +28,13 @@ HYPONYM_DEPTH = 2  # steps down from a label to the compounds it files (toy, pla
 
 
 def names_kind(noun: str, labels: Sequence[str], matcher: NounMatcher) -> bool:
-    """True when some label is the noun's kind for the scorer ("mug" and a cup, "cpu" and a cup)."""
+    """True when some label is the noun's kind for the scorer ("notepad" and a notebook, "cpu" and a
+    cup); never a label WordNet files beside the noun as another kind of one thing, however close MiniLM
+    puts them (a laptop and a notebook, both portable computers: kin, asked about)."""
     if not labels:
         return False
-    return bool((matcher.similarity([noun], list(labels)) >= SAME_KIND).any())
+    close = matcher.similarity([noun], list(labels))[0] >= SAME_KIND
+    return any(c and matcher.lexical(noun, label) != SIBLING for c, label in zip(close, labels, strict=True))
 
 
 def kin_labels(noun: str, labels: Sequence[str], matcher: NounMatcher) -> list[str]:

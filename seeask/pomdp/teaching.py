@@ -47,6 +47,7 @@ class Nouns:
         self.noun: str | None = None  # the word the user named this dialogue's target by
         self.learning: str | None = None  # that word, while the robot does not know what it names
         self.kin: int | None = None  # the object to ask about first: kin of a noun that is not here
+        self.without_noun: Entity | None = None  # the instruction read as its kin, its noun left out
 
     @property
     def labels(self) -> list[str]:
@@ -76,6 +77,7 @@ class Nouns:
         elif phrase is not None and self.grounder.unnamed_fit(phrase) is not None:
             notices.append(f"I don't know what {with_article(word_forms(phrase)[0])} looks like.")
         entity, belief = self.grounder.settle(entity, text)
+        self.without_noun = replace(entity, phrase=None) if kin is not None else None
         notices += [f"I can't see {with_article(p)}." for p in entity.unseen]
         notices += [f"I didn't get {' '.join(p.split())!r}." for p in entity.ignored if p.strip()]
         return belief, notices
@@ -93,6 +95,24 @@ class Nouns:
             self.kin = int(np.argmax(fits * scene.prior))
         unknown = kin is None and phrase is not None and self.grounder.unnamed_fit(phrase) is not None
         self.learning = self.noun if unknown else None
+
+    def hear_kin(self, question: Question, response: str | None, belief: np.ndarray) -> np.ndarray:
+        """The belief once the kin question is answered: a yes settles on the kin ("Do you mean the black
+        pen?" names one object); a no rules it out, and where nothing else is of the kin's kind the noun
+        said nothing of the rest, so the rest of the instruction is read alone ("the black laptop", the
+        notebook ruled out: the black things)."""
+        if self.kin is None or question.target != self.kin:
+            return belief
+        kin, self.kin = self.kin, None
+        is_kin = np.arange(len(belief)) == kin
+        if response == YES_NO[0]:
+            return update(belief, is_kin)
+        if response != YES_NO[1]:
+            return belief
+        kinds = np.array([obj.name for obj in self.grounder.scene.objects])
+        if self.without_noun is not None and not (kinds[~is_kin] == kinds[kin]).any():
+            belief = self.grounder.settle(self.without_noun)[1]
+        return update(belief, ~is_kin)
 
     def is_new_word(self, word: str) -> bool:
         """True when a naming ("that's a stapler") teaches ``word``: the word being learned, one taught
