@@ -42,12 +42,14 @@ class Preload:
 
 
 def language_models() -> None:
-    """spaCy's pipeline (one parse), the MiniLM embedder with the household names embedded, WordNet."""
-    from seeask.language.embeddings import default_embedder
+    """spaCy's pipeline (one parse), the MiniLM embedder with the household names embedded, and
+    WordNet's senses, compounds and contents of every household name: each grounding compares its noun
+    with all of them (``SimulatedScorer``'s presence), which costs a first instruction seconds otherwise."""
     from seeask.language.expression import parse_expression
-    from seeask.language.wordnet import default_wordnet
+    from seeask.language.nouns import default_matcher
     from seeask.vocabulary import HOUSEHOLD_OBJECTS
 
     parse_expression("give me the cup on the left")
-    default_embedder().encode(list(HOUSEHOLD_OBJECTS))
-    default_wordnet().synsets("cup")
+    matcher = default_matcher()
+    matcher.similarity(["cup"], list(HOUSEHOLD_OBJECTS))
+    matcher.wordnet.compounds("cup")
