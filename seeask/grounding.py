@@ -136,7 +136,9 @@ class Grounder:
                     continue
                 # "bring it here" with nothing under discussion, or words the parse put out of the
                 # target ("wander off and snag me that mug"): the first word of the text naming a kind
-                named = None if text is None else named_in(text, self.labels)
+                # (not a landmark's, beside which an absent target was said: "the elephant by the mug")
+                absent = entity if isinstance(exc, NothingMatchesError) else None
+                named = None if text is None else named_in(text, self.labels, absent)
                 if named is None or named.phrase in tried:
                     raise
                 tried.add(named.phrase)

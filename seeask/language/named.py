@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from seeask.language.entity import Entity
+from seeask.language.entity import Entity, walk
 from seeask.language.kin import is_kin
 from seeask.language.lexicon import GENERIC_NOUNS, TWO_READINGS
 from seeask.language.nouns import EXACT, default_matcher
@@ -74,11 +74,14 @@ def unread_relation(entity: Entity, labels: Sequence[str]) -> None:
         reading.ignored.append(" ".join(words[end : lead + 1]))
 
 
-def named_in(text: str, labels: Sequence[str]) -> Entity | None:
+def named_in(text: str, labels: Sequence[str], absent: Entity | None = None) -> Entity | None:
     """The object the first word of ``text`` naming a kind here names, the rest ignored; None when no
-    word names one."""
+    word does, or the word is a landmark's of ``absent``, a reading whose target names nothing here
+    ("the elephant next to the mug": the mug is where the elephant would be, not the object meant)."""
     words = [t.text for t in tokens_of(text)]
     named = _first_naming(words, labels)
+    if absent is not None and named in {e.phrase for e in walk(absent)} - {absent.phrase}:
+        return None
     if named is None:
         return None
     return Entity(phrase=named, ignored=[" ".join(w for w in words if w != named)])
