@@ -166,3 +166,9 @@ def test_words_the_parse_puts_out_of_the_object_still_name_it(text):
     probs = seeask.ground(seeask.Scene.from_dict(ROW), text)  # refused before: "nothing looks like 'wander'"
     assert max(probs, key=probs.get) in ("cup-2", "cup-3")
     assert probs["cup-2"] + probs["cup-3"] > 0.9
+
+
+@pytest.mark.parametrize("text", ["the elephant next to the green cup", "go grab me the stapler on the bowl"])
+def test_an_absent_thing_said_beside_a_landmark_here_is_still_refused(text):
+    with pytest.raises(seeask.InstructionError, match="nothing in the scene looks like"):
+        seeask.ground(seeask.Scene.from_dict(ROW), text)
