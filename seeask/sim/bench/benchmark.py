@@ -16,7 +16,7 @@ import signal
 import time
 from collections import Counter, defaultdict
 from collections.abc import Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
@@ -50,12 +50,17 @@ AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's fir
 def _pool_deaf_to_ctrl_c(workers: int):
     """A spawned pool whose workers ignore Ctrl-C from their first instruction: they inherit SIGINT
     ignored (Python then installs no KeyboardInterrupt handler), so a Ctrl-C while they still import
-    spaCy and torch prints no traceback of theirs. Leaving the block terminates and joins them."""
+    spaCy and torch prints no traceback of theirs. A Ctrl-C meanwhile is held back, not lost: SIGINT is
+    blocked while ignored (Linux keeps a blocked signal pending), and arrives once the handler is back;
+    so the pool is made before any other thread (the progress bar's) could take the signal and drop
+    it. Leaving the block terminates and joins them."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         pool = get_context("spawn").Pool(workers, initializer=_worker_init)
     finally:
         signal.signal(signal.SIGINT, previous)
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
     with pool:
         yield pool
 
@@ -112,7 +117,21 @@ def run_benchmark(
         TextColumn("eta"),
         TimeRemainingColumn(),
     )
-    with Progress(*columns, console=console, transient=False) as progress:
+    run = partial(
+        _run_spec,
+        method_names=names,
+        noise=noise,
+        user_error=user_error,
+        max_questions=max_questions,
+        log=log,
+        gesture_error=gesture_error,
+    )
+    # the pool first (see _pool_deaf_to_ctrl_c); leaving the block (finished, failed or interrupted)
+    # terminates and joins the workers
+    with (
+        _pool_deaf_to_ctrl_c(workers) if workers > 1 else nullcontext() as pool,
+        Progress(*columns, console=console, transient=False) as progress,
+    ):
         task = progress.add_task(label, total=len(specs), rate="-")
         start = time.perf_counter()
 
@@ -123,23 +142,8 @@ def run_benchmark(
             finished = progress.tasks[task].completed
             progress.update(task, rate=f"{finished / (time.perf_counter() - start):.2f}")
 
-        if workers <= 1:
-            for spec in specs:
-                done(_run_spec(spec, names, noise, user_error, max_questions, log, gesture_error))
-        else:
-            run = partial(
-                _run_spec,
-                method_names=names,
-                noise=noise,
-                user_error=user_error,
-                max_questions=max_questions,
-                log=log,
-                gesture_error=gesture_error,
-            )
-            # leaving the block (finished, failed or interrupted) terminates and joins the workers
-            with _pool_deaf_to_ctrl_c(workers) as pool:
-                for rs in pool.imap_unordered(run, specs):
-                    done(rs)
+        for rs in map(run, specs) if pool is None else pool.imap_unordered(run, specs):
+            done(rs)
     for rs in results.values():
         rs.sort(key=lambda r: (r.seed, r.index))
     return dict(results)
