@@ -238,9 +238,24 @@ def bench_perception(
         Path | None,
         typer.Option(help="Instead, measure what the detector mistakes each category for; write JSON here."),
     ] = None,
+    any_object: Annotated[
+        Path | None,
+        typer.Option(
+            help="Instead, 'any object' recall of Perceiver.perceive with depth on catalogue and "
+            "random_urdfs worlds; write JSON here (tables beside it, .md)."
+        ),
+    ] = None,
+    depth: Annotated[
+        str, typer.Option(help="With --any-object: the depth given, noisy, exact or none.")
+    ] = "noisy",
     seed: int = 0,
 ) -> None:
     """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
+    if any_object is not None:
+        from seeask.app.bench.any_object import write_any_object
+
+        write_any_object(range(seed, seed + worlds), depth, any_object, console)
+        return
     if confusions is not None:
         from seeask.app.bench.perception import write_confusions
 
