@@ -82,9 +82,9 @@ def test_a_wrong_depth_or_world_kind_is_refused_by_name(perceiver):
 
 def test_the_command_writes_the_json_and_its_tables(tmp_path):
     out = tmp_path / "any.json"
+    command = ["bench", "perception", "--worlds", "1", "--seed", "5", "--any-object", str(out)]
     done = subprocess.run(
-        [sys.executable, "-m", "seeask.app.cli", "bench", "perception", "--worlds", "1", "--seed", "5"]
-        + ["--any-object", str(out)],
+        [sys.executable, "-m", "seeask.app.cli", *command],
         capture_output=True,
         text=True,
         timeout=300,
