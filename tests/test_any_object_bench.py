@@ -94,3 +94,10 @@ def test_the_command_writes_the_json_and_its_tables(tmp_path):
     report = json.loads(out.read_text())
     assert report["seeds"] == [5] and report["depth"] == "noisy"
     assert markdown(report) in out.with_suffix(".md").read_text()
+
+
+def test_the_docs_table_is_the_committed_runs():
+    report = json.loads((ROOT / "docs" / "perception-any-object.json").read_text())
+    docs = (ROOT / "docs" / "perception.md").read_text()
+    assert f"`{report['command']}`" in " ".join(docs.split())  # the command that wrote it, named
+    assert markdown(report) in docs
