@@ -9,6 +9,7 @@ is the one the committed JSON gives.
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -40,7 +41,9 @@ class RecordingPerceiver(Perceiver):
 
 @pytest.fixture(scope="module")
 def perceiver():
-    return RecordingPerceiver()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("HF_HUB_OFFLINE", "1")  # the packaged tier, as on a machine without weights
+        return RecordingPerceiver()
 
 
 def test_the_random_urdf_worlds_are_rendered_from_pybullets_meshes_and_perceived_with_noisy_depth(perceiver):
@@ -88,7 +91,7 @@ def test_the_command_writes_the_json_and_its_tables(tmp_path):
         capture_output=True,
         text=True,
         timeout=300,
-        env={"PYTHONPATH": str(ROOT), "HF_HUB_OFFLINE": "1", "PATH": "/usr/bin:/bin"},
+        env={**os.environ, "PYTHONPATH": str(ROOT), "HF_HUB_OFFLINE": "1"},
     )
     assert done.returncode == 0, done.stderr
     report = json.loads(out.read_text())
