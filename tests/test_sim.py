@@ -257,12 +257,26 @@ def test_benchmark_smoke_run_writes_every_output(small_run, tmp_path):
         "success_vs_questions.png",
         "paired_differences.png",
         "ablations.png",
+        "reliability.png",
     }
     assert (tmp_path / "success_vs_questions.png").read_bytes()[:4] == b"\x89PNG"
+    assert (tmp_path / "reliability.png").read_bytes()[:4] == b"\x89PNG"
+    calibration = json.loads((tmp_path / "summary.json").read_text())["grasp_calibration"]
+    assert calibration["bins"] == 10 and set(calibration["methods"]) == {m.name for m in METHODS}
+    for name, rep in calibration["methods"].items():  # every grasp logged its belief, and the ECE is of those
+        grasps = [r for r in results[name] if r.grasped_detection is not None]
+        assert rep["n"] == len(grasps) and all(0 < r.grasp_belief <= 1 for r in grasps)
+        assert rep["top1"] == pytest.approx(np.mean([r.success for r in grasps]))
     with (tmp_path / "episodes.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 8 * len(METHODS)
-    assert {"truth_gain_bits", "entropy_drop_bits", "first_entropy_bits", "fitting_objects"} <= set(rows[0])
+    assert {
+        "truth_gain_bits",
+        "entropy_drop_bits",
+        "first_entropy_bits",
+        "fitting_objects",
+        "grasp_belief",
+    } <= set(rows[0])
     text = (tmp_path / "summary.md").read_text()
     assert text.count("| Greedy Asking | success |") == 1
 

@@ -35,6 +35,7 @@ from rich.progress import (
 from rich.table import Table
 
 from seeask.sim.bench.breakdown import breakdown
+from seeask.sim.bench.calibration import grasp_calibration, plot_grasp_reliability
 from seeask.sim.bench.comparisons import UNITS, best_baseline, compare
 from seeask.sim.bench.episode import EpisodeResult, EpisodeSpec, run_episode
 from seeask.sim.bench.knowno import KNOWNO, coverage
@@ -255,6 +256,15 @@ def ambiguity_markdown(report: dict) -> str:
     return "\n".join(lines)
 
 
+def calibration_markdown(calibration: dict) -> str:
+    """Each method's grasps, their accuracy and the ECE of the belief they were made at."""
+    lines = ["| method | grasps | right % | ECE |", "|---|---:|---:|---:|"]
+    for method, rep in calibration["methods"].items():
+        right = "-" if rep["top1"] is None else f"{100 * rep['top1']:.1f}"
+        lines.append(f"| {method} | {rep['n']} | {right} | {rep['ece']:.3f} |")
+    return "\n".join(lines)
+
+
 def question_mix(results: dict[str, list[EpisodeResult]]) -> dict[str, dict[str, int]]:
     """How often each method asked each question type (and pointed)."""
     return {
@@ -283,6 +293,7 @@ def write_outputs(
     primary = best_baseline({s.method: s.success.mean for s in summaries}, ablations, reference)
     comparisons = compare(results, reference, baselines, primary) if reference in results else []
     ambiguity = ambiguity_report(results)
+    calibration = grasp_calibration(results)
     meta = {**meta, "command": command, "machine": f"{platform.machine()} {platform.python_version()}"}
     summary = strict(
         {
@@ -298,6 +309,7 @@ def write_outputs(
             "ambiguity": ambiguity,
             "question_types": question_mix(results),
             "breakdown": breakdown(results, reference, meta.get("max_questions", 5)),
+            "grasp_calibration": calibration,
             **({"knowno": coverage(results[KNOWNO])} if KNOWNO in results else {}),
         }
     )
@@ -317,6 +329,10 @@ def write_outputs(
         "Ambiguity of the episodes:",
         "",
         ambiguity_markdown(ambiguity),
+        "",
+        f"Calibration of the belief at grasp time ({calibration['bins']} equal-width bins; reliability.png):",
+        "",
+        calibration_markdown(calibration),
     ]
     (out / "summary.md").write_text("\n".join(sections) + "\n", encoding="utf-8")
     from seeask.sim.bench.plots import plot_ablations, plot_paired_differences, plot_success_vs_questions
@@ -325,6 +341,7 @@ def write_outputs(
     paths.append(plot_success_vs_questions(summaries, out / "success_vs_questions.png", meta))
     if comparisons:
         paths.append(plot_paired_differences(comparisons, out / "paired_differences.png"))
+    paths.append(plot_grasp_reliability(calibration, out / "reliability.png"))
     ablation = plot_ablations(summaries, out / "ablations.png")
     if ablation is not None:
         paths.append(ablation)

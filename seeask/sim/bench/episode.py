@@ -55,6 +55,7 @@ class EpisodeResult:
     grasped: str | None = None  # the world object grasped (None: a spurious detection, or nothing)
     grasped_detection: str | None = None  # the detection the robot chose
     success: bool = False
+    grasp_belief: float | None = None  # the agent's belief in the detection it grasped, as it grasped
     questions: int = 0
     reward: float = 0.0
     first_entropy_bits: float = float("nan")  # entropy of the belief after the instruction alone
@@ -211,6 +212,7 @@ def run_episode(
     result.grasped = seen.truth[action.target]
     result.grasped_detection = action.target
     result.success = result.grasped == spec.target
+    result.grasp_belief = float(action.args["confidence"])
     result.questions = agent.questions_asked
     result.question_types = [agent.questions[i].kind for i in agent.asked]  # a repeated question counts once
     result.reward = (10.0 if result.success else -10.0) - result.questions

@@ -2,10 +2,8 @@
 
 ``seeask bench noise`` draws the perception of many worlds and, for every detection of a real object,
 pairs the top label's probability with whether the top label is the truth (category and colour apart).
-Confidences are binned (BINS equal-width bins over [0, 1]); a bin's accuracy against its mean
-confidence is the reliability diagram, and the expected calibration error is the share-weighted mean
-gap, ECE = sum over bins of n_b / n |accuracy_b - confidence_b|. It also counts top-1 and how often the
-truth keeps some probability when the top label is wrong.
+Their reliability diagram and expected calibration error are ``seeask.sim.bench.calibration``'s. It
+also counts top-1 and how often the truth keeps some probability when the top label is wrong.
 """
 
 from __future__ import annotations
@@ -15,10 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
+from seeask.sim.bench.calibration import reliability
 from seeask.sim.bench.simulated_perception import perceive
 from seeask.sim.world.tabletop import generate_world
-
-BINS = 10
 
 
 def draws(seeds: Iterable[int], style: str, noise: str, per_world: int = 3) -> dict[str, dict[str, list]]:
@@ -44,30 +41,6 @@ def draws(seeds: Iterable[int], style: str, noise: str, per_world: int = 3) -> d
                     if top != true:
                         out[attribute]["truth_kept"].append(dist.get(true, 0.0) > 0)
     return out
-
-
-def reliability(confidence: list[float], right: list[bool], bins: int = BINS) -> dict:
-    """Per bin: its range, count, mean confidence and accuracy; and the ECE over all."""
-    c, r = np.asarray(confidence, float), np.asarray(right, float)
-    edges = np.linspace(0.0, 1.0, bins + 1)
-    which = np.clip(np.digitize(c, edges[1:-1]), 0, bins - 1)
-    rows, ece = [], 0.0
-    for b in range(bins):
-        inside = which == b
-        if not inside.any():
-            continue
-        conf, acc = float(c[inside].mean()), float(r[inside].mean())
-        ece += inside.mean() * abs(acc - conf)
-        rows.append(
-            {
-                "low": edges[b],
-                "high": edges[b + 1],
-                "n": int(inside.sum()),
-                "confidence": conf,
-                "accuracy": acc,
-            }
-        )
-    return {"bins": rows, "ece": float(ece), "top1": float(r.mean()), "n": len(r)}
 
 
 def report(seeds: Iterable[int], style: str, noise: str, per_world: int = 3) -> dict:
