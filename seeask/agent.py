@@ -11,7 +11,7 @@ Action carries structured fields (question type, target, args) so a program can 
 the text, and the belief is always available as {object_id: probability}. A grasp below
 ``AgentConfig.sure_belief`` says it is a guess, with its odds and why the robot asks no more ("I've used
 up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason
-(``pomdp.stopping``).
+(``pomdp.stopping``). ``max_wrong_grasp`` sets the belief a grasp needs (``pomdp.risk``).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
@@ -36,16 +36,16 @@ from seeask.pomdp.conformal import conformal_question
 from seeask.pomdp.greedy import greedy_question
 from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
-from seeask.pomdp.questions import YES_NO, Question, build_questions
+from seeask.pomdp.questions import YES_NO, Question, build_questions, named_by, question_action, restates
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
 from seeask.pomdp.rephrase import rephrase
-from seeask.pomdp.stopping import grasp_words, stop_reason
+from seeask.pomdp.risk import allows
+from seeask.pomdp.stopping import declined, grasp_words, offer, stop_reason, why_no_more
 from seeask.pomdp.teaching import Nouns
 from seeask.scene import Scene
 from seeask.vocabulary import COLORS, REGIONS
 
-RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 HEDGED_WEIGHT = 0.5  # share of a response's contrast kept when the user says they are not sure
 MAX_REPEATS = 3  # a question said again on request at most this often, then the robot moves on
 
@@ -72,6 +72,7 @@ class Agent:
     ):
         self.scene = scene
         self.config = config or AgentConfig()
+        allows(1.0, self.config.max_wrong_grasp)  # a rate the calibration cannot certify fails here, at once
         self.grounder = Grounder(
             scene, scorer, self.config.viewpoint, use_location=self.config.grounding_location
         )
@@ -92,6 +93,8 @@ class Agent:
         self.nouns = Nouns(self.grounder)  # the target's noun: kin asked about, words being learned
         self._lowered: set[int] = set()  # detections the user said are not there
         self._remarks: list[str] = []  # what the robot says before its next action
+        self._offered: int | None = None  # what it asked to try anyway (max_wrong_grasp, budget spent)
+        self._declined = False  # the user said no to trying it: the next words are the instruction again
 
     # -- the scene's decision model, built once ---------------------------------------------------------
 
@@ -176,6 +179,8 @@ class Agent:
         """
         if self.finished and isinstance(text, str) and (rest := rejection(text)) is not None:
             return self.correct(text, rest)
+        if self._declined or self._offered is not None:  # "shall I try it anyway?" asked, or declined
+            return self.instruct(text) if self._declined else self._try_anyway(text)
         parsed = self.observe(text)
         self.last_move = "answer"
         if parsed.clarify and self._repeats < MAX_REPEATS:
@@ -243,7 +248,7 @@ class Agent:
             raise DialogueError("no question is pending: the robot has not asked anything to answer")
         question = self._pending
         self._remarks = []
-        named = _named_by(question)
+        named = named_by(question)
         if named is not None and isinstance(text, str) and denies_seeing(text):
             return self._not_there(text, named)
         taught = naming(text) if isinstance(text, str) else None
@@ -282,18 +287,17 @@ class Agent:
         self._asked.append(index)
         self._pending = question
         self._repeats = 0
-        action = _action_for(question, self.scene)
+        action = question_action(question, self.scene)
         self.history.append(Turn("robot", action.text))
         return action
 
-    def grasp(self, target: int) -> Action:
-        """Grasp object ``target`` (an index into scene.objects), ending the dialogue."""
+    def grasp(self, target: int, stop: str | None = None) -> Action:
+        """Grasp object ``target`` (an index into scene.objects), ending the dialogue; ``stop``: why."""
         self._grasped = target
-        self._pending = None
-        taught = self.nouns.name_of(target)
-        expression = f"the {taught}" if taught else self.referring.describe(target).text
+        self._pending = self._offered = None
+        expression = self._expression(target)
         confidence = float(self.belief_vector[target])
-        stop = stop_reason(confidence, self.config, len(self._asked), self.last_plan)
+        stop = stop or stop_reason(confidence, self.config, len(self._asked), self.last_plan)
         action = Action(
             "grasp",
             grasp_words(stop, expression, confidence),
@@ -317,10 +321,8 @@ class Agent:
         self._said = Said()
         self._said.hear(entity, self.grounder.posterior)
         self.history = [Turn("user", text)]
-        self._asked = []
-        self._pending = None
-        self._grasped = None
-        self._confirmed = None
+        self._asked, self._declined = [], False
+        self._pending = self._grasped = self._confirmed = self._offered = None
         self._remarks = []
 
     def _teach(self, text: str, named: Naming, question: Question) -> Answer:
@@ -380,7 +382,7 @@ class Agent:
             antecedent = self._antecedent(question)
             try:
                 fit = self.grounder.likelihood(described, antecedent, context=self._belief)
-                if not (out and _restates(fit, question, eps)):
+                if not (out and restates(fit, question, eps)):
                     out.append(description_likelihood(fit, eps))
             except NothingMatchesError as exc:
                 problem = str(exc)
@@ -416,7 +418,7 @@ class Agent:
         """The pending question again, said more explicitly (seeask.pomdp.rephrase)."""
         question = self._pending
         text = rephrase(question, self.scene, self.grounder.concepts, self.referring, self._belief)
-        action = replace(_action_for(question, self.scene), text=text)
+        action = replace(question_action(question, self.scene), text=text)
         self.history.append(Turn("robot", action.text))
         return action
 
@@ -453,7 +455,38 @@ class Agent:
         odd += sorted(leaning_on(self.questions, self.referring, self._lowered)) if self._lowered else []
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
+        if plan.question is None and not allows(self._belief[plan.grasp], self.config.max_wrong_grasp):
+            return self._held_back(plan)
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
+
+    def _expression(self, x: int) -> str:
+        taught = self.nouns.name_of(x)
+        return f"the {taught}" if taught else self.referring.describe(x).text
+
+    def _held_back(self, plan: Plan) -> Action:
+        """The planner would grasp, the risk rule forbids it: the planner's best question instead, or with
+        none left (budget spent, none useful) the robot says so and asks whether to try anyway."""
+        if np.isfinite(plan.question_values).any():
+            return self.ask(int(np.argmax(plan.question_values)))
+        self._offered = x = plan.grasp
+        stop = why_no_more(self.config, len(self._asked), plan)
+        action = offer(stop, self._expression(x), self.scene.ids[x])
+        self.history.append(Turn("robot", action.text))
+        return action
+
+    def _try_anyway(self, text: str) -> Action:
+        """The answer to "shall I try it anyway?": a yes grasps it, a no grasps nothing and waits for the
+        instruction said again (``instruct``)."""
+        parsed = parse_answer(text, None)
+        if parsed.response not in YES_NO:
+            raise AnswerError(f"answer yes or no: shall I try it anyway? (got {text.strip()!r})")
+        self.history.append(Turn("user", text))
+        self.last_answer, self.last_move = parsed, "answer"
+        if parsed.response == "yes":
+            return self.grasp(self._offered, stop="asked_to_try")
+        self._offered, self._declined = None, True
+        self.history.append(Turn("robot", declined().text))
+        return declined()
 
 
 def _parsed(text: str | None) -> Entity | None:
@@ -464,36 +497,3 @@ def _parsed(text: str | None) -> Entity | None:
         return parse_expression(text, allow_anaphora=True)
     except InstructionError:
         return None
-
-
-def _named_by(question: Question) -> int | None:
-    """The object a question names to the user: a relational question's landmark, the object asked
-    about or pointed at; None for questions about colour or place."""
-    return question.reference if question.reference is not None else question.target
-
-
-def _restates(fit: np.ndarray, question: Question, eps: float) -> bool:
-    """True when a description only says the yes or no again ("no, it's not blue" to "Is it blue?").
-
-    Counting it as well would square one observation, and a wrong "no" could then hardly be taken back.
-    """
-    if question.outcomes != YES_NO:
-        return False
-    asked = (question.likelihood[0] - eps) / (1 - 2 * eps)  # P(yes | x) before the user-error mix
-    return min(np.abs(fit - asked).max(), np.abs(fit - (1 - asked)).max()) < RESTATEMENT_TOLERANCE
-
-
-def _action_for(question: Question, scene: Scene) -> Action:
-    args: dict[str, Any] = {"options": list(question.outcomes)}
-    if question.color is not None:
-        args["color"] = question.color
-    if question.region is not None:
-        args["location"] = question.region
-    if question.relation is not None:
-        args["relation"] = question.relation
-    if question.reference is not None:
-        args["reference"] = scene.ids[question.reference]
-    target = scene.ids[question.target] if question.target is not None else None
-    if question.kind == "point":
-        return Action("point", question.text, question=None, target=target, args=args)
-    return Action("ask", question.text, question=question.kind, target=target, args=args)

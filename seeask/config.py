@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 QUESTION_TYPES: tuple[str, ...] = (
     "what_color",
@@ -39,6 +39,9 @@ class AgentConfig(BaseModel):
     max_questions: int = Field(5, ge=0)
     # the robot calls a grasp sure at this belief; below it (budget spent, or no asking) it says it is unsure
     sure_belief: float = Field(0.9, gt=0.0, le=1.0)
+    # at most this share of grasps wrong (seeask.pomdp.risk): the robot grasps only at the belief calibrated
+    # for it, asking the planner's questions until then; None: the planner alone decides when to grasp
+    max_wrong_grasp: float | None = Field(None, gt=0.0, lt=1.0)
     depth: int = Field(3, ge=1, le=5)
     reward_correct: float = 10.0
     reward_wrong: float = -10.0
@@ -63,6 +66,14 @@ class AgentConfig(BaseModel):
         if unknown:
             raise ValueError(f"unknown question types {unknown}; choose from {list(QUESTION_TYPES)}")
         return types
+
+    @model_validator(mode="after")
+    def _risk_needs_the_planner(self) -> AgentConfig:
+        if self.max_wrong_grasp is not None and self.policy != "pomdp":
+            raise ValueError(
+                f"max_wrong_grasp needs policy 'pomdp' (the planner picks the questions), not {self.policy!r}"
+            )
+        return self
 
     @property
     def enabled_questions(self) -> tuple[str, ...]:

@@ -5,6 +5,7 @@ from truthful_user import TruthfulUser, run_dialogue
 
 import seeask
 from seeask.config import AgentConfig
+from seeask.pomdp.questions import question_action
 
 
 @pytest.mark.parametrize(("scene_name", "target"), EXAMPLE_TARGETS)
@@ -80,7 +81,7 @@ def test_a_wrong_no_is_recovered_from(three_cups):
 def test_structured_args_name_what_is_asked(example_scenes):
     agent = seeask.Agent(example_scenes["mugs_and_bowls"])
     for q in agent.questions:
-        action = seeask.agent._action_for(q, agent.scene)
+        action = question_action(q, agent.scene)
         assert action.args["options"] == list(q.outcomes)
         if action.question in ("where_relative", "is_relative"):
             assert action.args["reference"] in agent.scene.ids

@@ -450,3 +450,10 @@ def test_a_bad_gesture_error_is_one_error_line(monkeypatch, capsys, tmp_path, ar
     assert code == 2 and err.startswith("error: ") and len(err.strip().splitlines()) == 1, err
     assert "--gesture-error" in err or "--errors" in err
     assert not any(tmp_path.iterdir())
+
+
+def test_chat_refuses_a_wrong_grasp_rate_that_is_not_a_share(monkeypatch, capsys):
+    code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "1.5")
+    assert code == 2 and "error: --risk must lie between 0 and 1 (a share of grasps), got 1.5" in err
+    code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "0.01")
+    assert code == 2 and "error: --risk 0.01 is stricter than the" in err and "calibration grasps" in err

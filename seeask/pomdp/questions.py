@@ -26,15 +26,19 @@ with it even where colour tells the candidates apart at a glance; it also "confi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from seeask.action import Action
 from seeask.config import AgentConfig
 from seeask.perception.concepts import SceneConcepts, region_probabilities
 from seeask.pomdp.referring import ReferringExpressionGenerator
+from seeask.scene import Scene
 from seeask.vocabulary import CELL_REGIONS, COLORS, REGIONS, RELATION_PHRASES, RELATIONS
 
 YES_NO = ("yes", "no")
+RESTATEMENT_TOLERANCE = 0.1  # a description this close to the question's own yes/no model adds nothing
 RELATIVE_OPTIONS = (*RELATIONS, "itself")
 
 
@@ -170,3 +174,37 @@ def build_questions(
                 )
             )
     return out
+
+
+def restates(fit: np.ndarray, question: Question, eps: float) -> bool:
+    """True when a description only says the yes or no again ("no, it's not blue" to "Is it blue?").
+
+    Counting it as well would square one observation, and a wrong "no" could then hardly be taken back.
+    """
+    if question.outcomes != YES_NO:
+        return False
+    asked = (question.likelihood[0] - eps) / (1 - 2 * eps)  # P(yes | x) before the user-error mix
+    return min(np.abs(fit - asked).max(), np.abs(fit - (1 - asked)).max()) < RESTATEMENT_TOLERANCE
+
+
+def question_action(question: Question, scene: Scene) -> Action:
+    """The Action that asks ``question``: its words and structured fields (options, colour, place...)."""
+    args: dict[str, Any] = {"options": list(question.outcomes)}
+    if question.color is not None:
+        args["color"] = question.color
+    if question.region is not None:
+        args["location"] = question.region
+    if question.relation is not None:
+        args["relation"] = question.relation
+    if question.reference is not None:
+        args["reference"] = scene.ids[question.reference]
+    target = scene.ids[question.target] if question.target is not None else None
+    if question.kind == "point":
+        return Action("point", question.text, question=None, target=target, args=args)
+    return Action("ask", question.text, question=question.kind, target=target, args=args)
+
+
+def named_by(question: Question) -> int | None:
+    """The object a question names to the user: a relational question's landmark, the object asked
+    about or pointed at; None for questions about colour or place."""
+    return question.reference if question.reference is not None else question.target

@@ -146,6 +146,22 @@ def bench_knowno(
         run_knowno(protocol, noise, workers, out, console)
 
 
+@bench_app.command("risk")
+def bench_risk(
+    out: Annotated[Path, typer.Option(help="Where to write the calibration grasps (JSON).")] = Path(
+        "bench-out/grasp_risk.json"
+    ),
+    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+) -> None:
+    """SeeAsk's grasps on the calibration range, which `--risk` is calibrated on (never the held-out)."""
+    from seeask.app.bench.risk import run_risk
+
+    with _stopped_by_ctrl_c():
+        run_risk(protocol, noise, workers, out, console)
+
+
 @bench_app.command("robustness")
 def bench_robustness(
     rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",

@@ -37,6 +37,10 @@ def chat(
     viewpoint: ViewpointOpt = "robot",
     max_questions: Annotated[int, typer.Option(min=0, help="Most questions before grasping.")] = 5,
     pointing: Annotated[bool, typer.Option(help="Allow pointing at an object.")] = True,
+    risk: Annotated[
+        float | None,
+        typer.Option(help="At most this share of grasps wrong (0.05: 5 in 100); asks until it may grasp."),
+    ] = None,
     show_belief: Annotated[
         bool, typer.Option(help="Show the belief after every turn as a bar chart of the likeliest objects.")
     ] = False,
@@ -52,8 +56,13 @@ def chat(
 
     if (scene is None) == (image is None):
         raise SeeAskError("give a scene file or --image photo.jpg (one of them)")
+    if risk is not None and not 0 < risk < 1:
+        raise SeeAskError(f"--risk must lie between 0 and 1 (a share of grasps), got {risk:g}")
     config = AgentConfig(
-        viewpoint=checked_viewpoint(viewpoint), max_questions=max_questions, pointing=pointing
+        viewpoint=checked_viewpoint(viewpoint),
+        max_questions=max_questions,
+        pointing=pointing,
+        max_wrong_grasp=risk,
     )
     options = (detector, clip, device, threshold)
     loaded = load_scene(scene) if scene is not None else None

@@ -1,0 +1,159 @@
+"""A wrong-grasp rate the user sets (AgentConfig.max_wrong_grasp): the calibrated threshold, the agent
+asking until the rule holds, the budget line, and that nothing of the simulated users reaches the agent."""
+
+import ast
+import json
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from pydantic import ValidationError
+from truthful_user import TruthfulUser
+
+import seeask
+import seeask.pomdp.risk as risk
+from seeask.config import AgentConfig
+from seeask.pomdp.risk import RiskError, binomial_p_value, calibrated_threshold
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_the_binomial_p_value_matches_the_hand_computation():
+    assert binomial_p_value(0, 30, 0.1) == pytest.approx(0.9**30)
+    assert binomial_p_value(1, 10, 0.1) == pytest.approx(0.9**10 + 10 * 0.1 * 0.9**9)
+    assert binomial_p_value(0, 0, 0.1) == 1.0  # no grasps certify nothing
+
+
+def test_the_threshold_on_a_small_synthetic_set_matches_the_hand_computation():
+    # 30 right grasps at 0.995 and 10 at 0.85 of which 5 wrong. For eps = 0.1 every t from 0.99 down to
+    # 0.86 sees the 30 right ones alone: P(Binom(30, 0.1) = 0) = 0.9^30 = 0.042 <= 0.05, rejected; at
+    # 0.85 the 10 join, P(Binom(40, 0.1) <= 5) = 0.79: not rejected, the sequence stops. t = 0.86.
+    beliefs, right = [0.995] * 30 + [0.85] * 10, [True] * 30 + [True, False] * 5
+    assert 0.9**30 < risk.DELTA < binomial_p_value(5, 40, 0.1)
+    assert calibrated_threshold(beliefs, right, 0.1) == pytest.approx(0.86)
+    # 28 right grasps are not enough (0.9^28 = 0.052 > 0.05), though none of them was wrong: the
+    # finite-sample correction refuses what the point estimate 0/28 <= 0.1 would allow
+    assert risk.DELTA < 0.9**28 and calibrated_threshold(beliefs[2:], right[2:], 0.1) is None
+    # a looser rate certifies a lower threshold from the same grasps: 5/40 wrong is fine for eps = 0.3
+    assert calibrated_threshold(beliefs, right, 0.3) == pytest.approx(0.5)
+    with pytest.raises(RiskError, match="max_wrong_grasp must lie in"):
+        calibrated_threshold(beliefs, right, 0.0)
+
+
+@pytest.fixture
+def strict_calibration(tmp_path, monkeypatch):
+    """Calibration grasps that give t = 0.99 for eps = 0.05: 100 right at 0.999 (0.95^100 = 0.006), then
+    50 at 0.985 of which 25 wrong."""
+    data = tmp_path / "grasp_risk.json"
+    data.write_text(
+        json.dumps({"beliefs": [0.999] * 100 + [0.985] * 50, "right": [True] * 125 + [False] * 25})
+    )
+    monkeypatch.setattr(risk, "DATA", data)
+    risk._calibration.cache_clear()
+    risk.grasp_threshold.cache_clear()
+    assert risk.grasp_threshold(0.05) == pytest.approx(0.99)
+    yield
+    risk._calibration.cache_clear()
+    risk.grasp_threshold.cache_clear()
+
+
+def _dialogue(scene, config, target="cup-green"):
+    user, agent = TruthfulUser(scene, target), seeask.Agent(scene, config)
+    action = agent.instruct("give me the cup")
+    while action.kind != "grasp":
+        action = agent.answer(user.reply(action))
+    return agent, action
+
+
+def test_with_a_wrong_grasp_rate_the_agent_asks_until_the_calibrated_rule_holds(
+    three_cups, strict_calibration
+):
+    _, plain = _dialogue(three_cups, AgentConfig())
+    assert plain.args["confidence"] < 0.99  # "green" alone leaves the planner 98% sure, and it grasps
+    agent, ruled = _dialogue(three_cups, AgentConfig(max_wrong_grasp=0.05))
+    assert ruled.target == "cup-green" and ruled.args["confidence"] >= 0.99
+    assert agent.questions_asked > 1  # the planner's next best question, asked because the rule said so
+    assert AgentConfig().max_wrong_grasp is None  # the default is today's behaviour
+
+
+def test_when_the_budget_ends_before_the_rule_holds_the_robot_says_so_and_asks_to_try(
+    three_cups, strict_calibration
+):
+    config = AgentConfig(max_wrong_grasp=0.05, max_questions=1)
+    agent = seeask.Agent(three_cups, config)
+    assert agent.instruct("give me the cup").question == "what_color"
+    offer = agent.answer("green")
+    assert offer.kind == "ask" and offer.question == "try_anyway" and offer.target == "cup-green"
+    assert offer.text == "I've used up my questions and I'm still not sure; shall I try the green cup anyway?"
+    with pytest.raises(seeask.AnswerError, match="answer yes or no"):
+        agent.answer("the mug")
+    grasp = agent.answer("yes, go ahead")
+    assert grasp.kind == "grasp" and grasp.target == "cup-green" and grasp.args["stop"] == "asked_to_try"
+    assert grasp.text.startswith("All right, I'll try the green cup (98")
+
+    agent = seeask.Agent(three_cups, config)
+    agent.instruct("give me the cup")
+    agent.answer("green")
+    declined = agent.answer("no")
+    assert declined.kind == "ask" and declined.target is None and not agent.finished
+    assert "won't grasp anything" in declined.text
+    again = agent.answer("the green cup")  # the instruction said again: a new dialogue, a new budget
+    assert agent.history[0] == seeask.agent.Turn("user", "the green cup") and again.kind in (
+        "ask",
+        "point",
+        "grasp",
+    )
+
+
+def test_a_rate_the_calibration_cannot_certify_is_refused_in_one_line(three_cups, strict_calibration):
+    with pytest.raises(RiskError, match=r"--risk 0.001 is stricter than the 150 calibration grasps"):
+        seeask.Agent(three_cups, AgentConfig(max_wrong_grasp=0.001)).instruct("give me the cup")
+    with pytest.raises(ValidationError, match="max_wrong_grasp needs policy 'pomdp'"):
+        AgentConfig(policy="greedy", max_wrong_grasp=0.05)
+
+
+def test_the_committed_calibration_grasps_give_the_thresholds_their_run_wrote():
+    data = json.loads(risk.DATA.read_text())
+    assert data["seeds"] == [0, 1, 2, 3, 4] and len(data["beliefs"]) == len(data["right"]) > 500
+    assert data["delta"] == risk.DELTA and data["grid"] == [risk.GRID[0], risk.GRID[-1]]
+    for rate, t in data["thresholds"].items():
+        assert calibrated_threshold(data["beliefs"], data["right"], float(rate)) == t
+    least = risk.smallest_certified_rate(data["beliefs"], data["right"])
+    t = risk.grasp_threshold(least)  # the guarantee's own test holds at the threshold the agent uses
+    allowed = [r for b, r in zip(data["beliefs"], data["right"], strict=True) if b >= t]
+    assert binomial_p_value(len(allowed) - sum(allowed), len(allowed), least) <= risk.DELTA
+    with pytest.raises(RiskError, match=f"the smallest rate they certify is {least:g}"):
+        risk.grasp_threshold(round(least - 0.01, 2))
+
+
+# -- the agent never reads the simulated users' settings -------------------------------------------------
+
+AGENT_SIDE = [
+    ROOT / "seeask" / "agent.py",
+    ROOT / "seeask" / "config.py",
+    *(ROOT / "seeask" / "pomdp").glob("*.py"),
+]
+
+
+def test_no_module_of_the_agent_imports_the_simulated_users_or_the_simulator():
+    for path in AGENT_SIDE:
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            names += [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            assert not [n for n in names if n.startswith("seeask.sim")], path
+
+
+def test_changing_a_users_error_rate_changes_nothing_the_agent_uses(monkeypatch):
+    import seeask.sim.users.user_profiles as profiles
+
+    before = AgentConfig().model_dump()
+    beliefs, right = risk._calibration()
+    erring = tuple(replace(p, error_rate=0.4) for p in profiles.PROFILES)
+    monkeypatch.setattr(profiles, "PROFILES", erring)
+    risk._calibration.cache_clear()
+    risk.grasp_threshold.cache_clear()
+    assert AgentConfig().model_dump() == before
+    again = risk._calibration()  # the grasps the rule is calibrated on, read afresh
+    assert (again[0] == beliefs).all() and (again[1] == right).all()
+    assert not math.isclose(AgentConfig().user_error, 0.4)
