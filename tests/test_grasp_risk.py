@@ -157,3 +157,18 @@ def test_changing_a_users_error_rate_changes_nothing_the_agent_uses(monkeypatch)
     again = risk._calibration()  # the grasps the rule is calibrated on, read afresh
     assert (again[0] == beliefs).all() and (again[1] == right).all()
     assert not math.isclose(AgentConfig().user_error, 0.4)
+
+
+def test_bench_risk_writes_the_grasps_of_the_calibration_episodes(monkeypatch, tmp_path):
+    import seeask.app.bench.knowno as knowno_app
+    from seeask.app.bench.risk import run_risk
+    from seeask.app.commands.console import console
+    from seeask.sim.bench.protocol import protocol_episodes
+
+    monkeypatch.setattr(knowno_app, "benchmark_specs", lambda *args: protocol_episodes("paper", 0, 3))
+    run_risk("paper", "paper", 1, tmp_path / "risk.json", console)
+    data = json.loads((tmp_path / "risk.json").read_text())
+    assert data["episodes"] == 3 and len(data["beliefs"]) == len(data["right"]) == data["calibration"]["n"]
+    assert all(0 < b <= 1 for b in data["beliefs"]) and data["seeds"] == [0]
+    for rate, t in data["thresholds"].items():
+        assert t == calibrated_threshold(data["beliefs"], data["right"], float(rate))

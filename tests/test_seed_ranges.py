@@ -14,7 +14,8 @@ from seeask.sim.bench import seed_ranges
 from seeask.sim.bench.protocol import WORLDS_PER_SEED_LIMIT, protocol_episodes
 
 ROOT = Path(__file__).resolve().parent.parent
-CALIBRATING = ("seeask/sim/bench/knowno.py", "seeask/app/bench/knowno.py")  # code that tunes on results
+# code that tunes on results
+CALIBRATING = ("seeask/sim/bench/knowno.py", "seeask/app/bench/knowno.py", "seeask/app/bench/risk.py")
 
 
 def test_the_ranges_are_frozen_and_disjoint():

@@ -11,13 +11,10 @@ from pathlib import Path
 
 from rich.console import Console
 
-from seeask.app.bench.dialogues import benchmark_specs, check_noise, estimate
+from seeask.app.bench.knowno import calibration_results
 from seeask.app.bench.provenance import command_line
-from seeask.pomdp.risk import DELTA, GRID, calibrated_threshold
-from seeask.sim.bench.benchmark import run_benchmark
+from seeask.pomdp.risk import DELTA, GRID, calibrated_threshold, smallest_certified_rate
 from seeask.sim.bench.calibration import grasp_calibration
-from seeask.sim.bench.methods import BY_NAME
-from seeask.sim.bench.seed_ranges import CALIBRATION
 from seeask.sim.bench.strict_json import write_json
 
 METHOD = "SeeAsk"
@@ -26,14 +23,8 @@ SHOWN_RATES = (0.01, 0.02, 0.05, 0.1, 0.2)
 
 def run_risk(protocol: str, noise: str, workers: int, out: Path, console: Console) -> None:
     """SeeAsk's grasps on every episode of the calibration range, written to ``out``."""
-    method = BY_NAME[METHOD]
-    specs = benchmark_specs(protocol, None, list(CALIBRATION), None, None)
-    which = f"seeds {CALIBRATION[0]}-{CALIBRATION[-1]}"
-    console.print(f"grasps of {METHOD} on the calibration range ({which}): {estimate(len(specs), workers)}")
-    results = run_benchmark(
-        specs, [method], check_noise(noise), workers=workers, console=console, label="risk calibration"
-    )
-    grasps = [r for r in results[METHOD] if r.grasp_belief is not None]
+    results = calibration_results(METHOD, protocol, noise, workers, console, "risk calibration")
+    grasps = [r for r in results if r.grasp_belief is not None]
     beliefs, right = [r.grasp_belief for r in grasps], [r.success for r in grasps]
     thresholds = {f"{e:g}": calibrated_threshold(beliefs, right, e) for e in SHOWN_RATES}
     report = {
@@ -41,12 +32,12 @@ def run_risk(protocol: str, noise: str, workers: int, out: Path, console: Consol
         "protocol": protocol,
         "noise": noise,
         "method": METHOD,
-        "seeds": list(CALIBRATION),
-        "episodes": len(specs),
+        "seeds": sorted({r.seed for r in results}),
+        "episodes": len(results),
         "delta": DELTA,
         "grid": [float(GRID[0]), float(GRID[-1])],
         "thresholds": thresholds,
-        "calibration": grasp_calibration(results)["methods"][METHOD],
+        "calibration": grasp_calibration({METHOD: results})["methods"][METHOD],
         "beliefs": [round(b, 6) for b in beliefs],
         "right": right,
     }
@@ -54,5 +45,6 @@ def run_risk(protocol: str, noise: str, workers: int, out: Path, console: Consol
     write_json(out, report)
     shown = ", ".join(f"ε {e}: {'-' if t is None else f'{t:.2f}'}" for e, t in thresholds.items())
     console.print(
-        f"{len(grasps)} grasps, ECE {report['calibration']['ece']:.3f}; thresholds {shown}; wrote {out}"
+        f"{len(grasps)} grasps, ECE {report['calibration']['ece']:.3f}; thresholds {shown}; the smallest "
+        f"rate they certify: {smallest_certified_rate(beliefs, right)}; wrote {out}"
     )
