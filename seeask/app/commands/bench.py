@@ -146,6 +146,22 @@ def bench_knowno(
         run_knowno(protocol, noise, workers, out, console)
 
 
+@bench_app.command("risk")
+def bench_risk(
+    out: Annotated[Path, typer.Option(help="Where to write the calibration grasps (JSON).")] = Path(
+        "bench-out/grasp_risk.json"
+    ),
+    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+) -> None:
+    """SeeAsk's grasps on the calibration range, which `--risk` is calibrated on (never the held-out)."""
+    from seeask.app.bench.risk import run_risk
+
+    with _stopped_by_ctrl_c():
+        run_risk(protocol, noise, workers, out, console)
+
+
 @bench_app.command("robustness")
 def bench_robustness(
     rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",
@@ -238,9 +254,24 @@ def bench_perception(
         Path | None,
         typer.Option(help="Instead, measure what the detector mistakes each category for; write JSON here."),
     ] = None,
+    any_object: Annotated[
+        Path | None,
+        typer.Option(
+            help="Instead, 'any object' recall of Perceiver.perceive with depth on catalogue and "
+            "random_urdfs worlds; write JSON here (tables beside it, .md)."
+        ),
+    ] = None,
+    depth: Annotated[
+        str, typer.Option(help="With --any-object: the depth given, noisy, exact or none.")
+    ] = "noisy",
     seed: int = 0,
 ) -> None:
     """The packaged detector and pixel colours on rendered worlds: recall, precision, colour top-1."""
+    if any_object is not None:
+        from seeask.app.bench.any_object import write_any_object
+
+        write_any_object(range(seed, seed + worlds), depth, any_object, console)
+        return
     if confusions is not None:
         from seeask.app.bench.perception import write_confusions
 

@@ -16,7 +16,7 @@ import signal
 import time
 from collections import Counter, defaultdict
 from collections.abc import Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
@@ -35,6 +35,7 @@ from rich.progress import (
 from rich.table import Table
 
 from seeask.sim.bench.breakdown import breakdown
+from seeask.sim.bench.calibration import grasp_calibration, plot_grasp_reliability
 from seeask.sim.bench.comparisons import UNITS, best_baseline, compare
 from seeask.sim.bench.episode import EpisodeResult, EpisodeSpec, run_episode
 from seeask.sim.bench.knowno import KNOWNO, coverage
@@ -50,12 +51,17 @@ AMBIGUITY_METHODS = ("ReCLIP", "SeeAsk")  # one-shot grounding, and SeeAsk's fir
 def _pool_deaf_to_ctrl_c(workers: int):
     """A spawned pool whose workers ignore Ctrl-C from their first instruction: they inherit SIGINT
     ignored (Python then installs no KeyboardInterrupt handler), so a Ctrl-C while they still import
-    spaCy and torch prints no traceback of theirs. Leaving the block terminates and joins them."""
+    spaCy and torch prints no traceback of theirs. A Ctrl-C meanwhile is held back, not lost: SIGINT is
+    blocked while ignored (Linux keeps a blocked signal pending), and arrives once the handler is back;
+    so the pool is made before any other thread (the progress bar's) could take the signal and drop
+    it. Leaving the block terminates and joins them."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         pool = get_context("spawn").Pool(workers, initializer=_worker_init)
     finally:
         signal.signal(signal.SIGINT, previous)
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
     with pool:
         yield pool
 
@@ -112,7 +118,21 @@ def run_benchmark(
         TextColumn("eta"),
         TimeRemainingColumn(),
     )
-    with Progress(*columns, console=console, transient=False) as progress:
+    run = partial(
+        _run_spec,
+        method_names=names,
+        noise=noise,
+        user_error=user_error,
+        max_questions=max_questions,
+        log=log,
+        gesture_error=gesture_error,
+    )
+    # the pool first (see _pool_deaf_to_ctrl_c); leaving the block (finished, failed or interrupted)
+    # terminates and joins the workers
+    with (
+        _pool_deaf_to_ctrl_c(workers) if workers > 1 else nullcontext() as pool,
+        Progress(*columns, console=console, transient=False) as progress,
+    ):
         task = progress.add_task(label, total=len(specs), rate="-")
         start = time.perf_counter()
 
@@ -123,23 +143,8 @@ def run_benchmark(
             finished = progress.tasks[task].completed
             progress.update(task, rate=f"{finished / (time.perf_counter() - start):.2f}")
 
-        if workers <= 1:
-            for spec in specs:
-                done(_run_spec(spec, names, noise, user_error, max_questions, log, gesture_error))
-        else:
-            run = partial(
-                _run_spec,
-                method_names=names,
-                noise=noise,
-                user_error=user_error,
-                max_questions=max_questions,
-                log=log,
-                gesture_error=gesture_error,
-            )
-            # leaving the block (finished, failed or interrupted) terminates and joins the workers
-            with _pool_deaf_to_ctrl_c(workers) as pool:
-                for rs in pool.imap_unordered(run, specs):
-                    done(rs)
+        for rs in map(run, specs) if pool is None else pool.imap_unordered(run, specs):
+            done(rs)
     for rs in results.values():
         rs.sort(key=lambda r: (r.seed, r.index))
     return dict(results)
@@ -255,6 +260,15 @@ def ambiguity_markdown(report: dict) -> str:
     return "\n".join(lines)
 
 
+def calibration_markdown(calibration: dict) -> str:
+    """Each method's grasps, their accuracy and the ECE of the belief they were made at."""
+    lines = ["| method | grasps | right % | ECE |", "|---|---:|---:|---:|"]
+    for method, rep in calibration["methods"].items():
+        right = "-" if rep["top1"] is None else f"{100 * rep['top1']:.1f}"
+        lines.append(f"| {method} | {rep['n']} | {right} | {rep['ece']:.3f} |")
+    return "\n".join(lines)
+
+
 def question_mix(results: dict[str, list[EpisodeResult]]) -> dict[str, dict[str, int]]:
     """How often each method asked each question type (and pointed)."""
     return {
@@ -283,6 +297,7 @@ def write_outputs(
     primary = best_baseline({s.method: s.success.mean for s in summaries}, ablations, reference)
     comparisons = compare(results, reference, baselines, primary) if reference in results else []
     ambiguity = ambiguity_report(results)
+    calibration = grasp_calibration(results)
     meta = {**meta, "command": command, "machine": f"{platform.machine()} {platform.python_version()}"}
     summary = strict(
         {
@@ -298,6 +313,7 @@ def write_outputs(
             "ambiguity": ambiguity,
             "question_types": question_mix(results),
             "breakdown": breakdown(results, reference, meta.get("max_questions", 5)),
+            "grasp_calibration": calibration,
             **({"knowno": coverage(results[KNOWNO])} if KNOWNO in results else {}),
         }
     )
@@ -317,6 +333,10 @@ def write_outputs(
         "Ambiguity of the episodes:",
         "",
         ambiguity_markdown(ambiguity),
+        "",
+        f"Calibration of the belief at grasp time ({calibration['bins']} equal-width bins; reliability.png):",
+        "",
+        calibration_markdown(calibration),
     ]
     (out / "summary.md").write_text("\n".join(sections) + "\n", encoding="utf-8")
     from seeask.sim.bench.plots import plot_ablations, plot_paired_differences, plot_success_vs_questions
@@ -325,6 +345,7 @@ def write_outputs(
     paths.append(plot_success_vs_questions(summaries, out / "success_vs_questions.png", meta))
     if comparisons:
         paths.append(plot_paired_differences(comparisons, out / "paired_differences.png"))
+    paths.append(plot_grasp_reliability(calibration, out / "reliability.png"))
     ablation = plot_ablations(summaries, out / "ablations.png")
     if ablation is not None:
         paths.append(ablation)
