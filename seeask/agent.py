@@ -160,8 +160,7 @@ class Agent:
         the first action's text says so ("I can't see a vase. Where is it on the table?"). A noun that is
         not here but has kin here asks about the kin ("I don't see a bear. Do you mean the toy?"); one
         that may name a thing the detector has no name for points ("I don't know what a pencil looks
-        like. Is it this one?"). After a grasp, words that reject it ("no wait, the other one") go on
-        with the dialogue instead (``correct``).
+        like. Is it this one?"). After a grasp, words rejecting it ("no wait, the other one") correct it.
         """
         if self.finished and isinstance(text, str) and (rest := rejection(text)) is not None:
             return self.correct(text, rest)
@@ -266,8 +265,9 @@ class Agent:
         said = [t.color for t in (described.colors if described is not None else []) if not t.negated]
         said += [parsed.response] if question.kind == "what_color" and parsed.response in COLORS else []
         color_yes, candidate = self.grounder.concepts.color_yes, self.config.candidate_belief
-        self._remarks += unseen_colours(said, color_yes, self._belief, candidate)
-        self._belief = self.nouns.hear_kin(question, parsed.response, update(self._belief, *likelihoods))
+        heard = self.nouns.hear_kin(question, parsed.response, self._belief)  # the kin ruled in or out
+        self._remarks += unseen_colours(said, color_yes, heard, candidate)
+        self._belief = update(heard, *likelihoods)
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
             self._confirmed = question.target

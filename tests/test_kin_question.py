@@ -126,3 +126,14 @@ def test_a_no_to_the_only_kin_rules_it_out_and_the_rest_of_the_words_count():
     after = agent.answer("no")
     assert after.target != "toy-1" and agent.belief["toy-1"] < 1e-3
     assert max(agent.belief, key=agent.belief.get) == "cup-2"  # the blue thing, once the toy is ruled out
+
+
+def test_a_no_with_a_description_to_the_kin_rules_it_out_and_grounds_the_description():
+    agent = seeask.Agent(table(("notebook", "green"), ("pen", "red"), ("pen", "black"), ("cup", "black")))
+    first = agent.instruct("hand me the laptop")
+    assert first.target == "notebook-0"
+    after = agent.answer("no, the black pen")
+    assert "looks black" not in after.text  # the black things are there once the notebook is ruled out
+    assert agent.belief["notebook-0"] < 1e-3
+    assert max(agent.belief, key=agent.belief.get) == "pen-2"
+    assert after.target == "pen-2"  # grasped, or asked about to confirm it

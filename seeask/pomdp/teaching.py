@@ -97,10 +97,11 @@ class Nouns:
         self.learning = self.noun if unknown else None
 
     def hear_kin(self, question: Question, response: str | None, belief: np.ndarray) -> np.ndarray:
-        """The belief once the kin question is answered: a yes settles on the kin ("Do you mean the black
-        pen?" names one object); a no rules it out, and where nothing else is of the kin's kind the noun
-        said nothing of the rest, so the rest of the instruction is read alone ("the black laptop", the
-        notebook ruled out: the black things)."""
+        """The belief the answer to the kin question is heard against, before its evidence: a yes
+        settles on the kin ("Do you mean the black pen?" names one object); a no rules it out, and where
+        nothing else is of the kin's kind the noun said nothing of the rest, so the rest of the
+        instruction is read alone ("the black laptop", the notebook ruled out: the black things). What
+        else the reply says ("no, the black marker") is evidence on top of this belief."""
         if self.kin is None or question.target != self.kin:
             return belief
         kin, self.kin = self.kin, None
