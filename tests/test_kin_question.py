@@ -137,3 +137,12 @@ def test_a_no_with_a_description_to_the_kin_rules_it_out_and_grounds_the_descrip
     assert agent.belief["notebook-0"] < 1e-3
     assert max(agent.belief, key=agent.belief.get) == "pen-2"
     assert after.target == "pen-2"  # grasped, or asked about to confirm it
+
+
+@pytest.mark.parametrize("said", ["pass me the teddy bear", "could you grab that teddy bear thingy"])
+def test_a_compound_whose_head_has_kin_asks_about_the_kin(said):
+    agent = seeask.Agent(table(("plate", "white"), ("cup", "blue"), ("toy", "brown")))
+    first = agent.instruct(said)
+    assert first.text == "I don't see a teddy bear. Do you mean the toy?"
+    done = agent.answer("yes")
+    assert (done.kind, done.target) == ("grasp", "toy-2")

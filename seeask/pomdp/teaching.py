@@ -23,7 +23,7 @@ from seeask.errors import AnswerError, InstructionError
 from seeask.grounding import NOTHING_MATCHES, Grounder, NothingMatchesError
 from seeask.language.expression import Entity, parse_expression
 from seeask.language.kin import kin_labels
-from seeask.language.nouns import default_matcher
+from seeask.language.nouns import default_matcher, tokens
 from seeask.language.replies import Naming, word_forms
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.questions import YES_NO, Question
@@ -55,12 +55,19 @@ class Nouns:
         objects = self.grounder.scene.objects
         return sorted({k for obj in objects for k in obj.label_distribution if k != UNKNOWN})
 
-    def kin_label(self, phrase: str | None) -> str | None:
-        """The label to ask about when ``phrase`` names no label here but has kin here; else None."""
+    def kin_of(self, phrase: str | None) -> tuple[str, str] | None:
+        """The noun as the robot says it and the label to ask about, when ``phrase`` names no label here
+        but has kin here; else None. A compound with no kin of its own is its head's kind ("teddy bear":
+        a bear, kin of a toy); words WordNet does not know are no part of the noun ("bear thingy")."""
         if phrase is None or not word_forms(phrase) or self.grounder.taught_fit(phrase) is not None:
             return None
-        kin = kin_labels(word_forms(phrase)[0], self.labels, default_matcher())
-        return kin[0] if kin else None
+        wordnet = default_matcher().wordnet
+        forms = word_forms(" ".join(w for w in tokens(phrase) if wordnet.knows(w)) or phrase)
+        for noun in dict.fromkeys([forms[0], forms[-1]] if " " in forms[0] else forms[:1]):
+            kin = kin_labels(noun, self.labels, default_matcher())
+            if kin:
+                return forms[0], kin[0]
+        return None
 
     def ground(self, entity: Entity, text: str | None = None) -> tuple[np.ndarray, list[str]]:
         """The belief an instruction's words give, and what the robot must say of them first: a noun
@@ -70,10 +77,10 @@ class Nouns:
         ignored ("I didn't get 'parallel to'."): ``Grounder.settle``, the floor of one-shot grounding."""
         notices = []
         phrase = entity.phrase
-        kin = self.kin_label(phrase)
+        kin = self.kin_of(phrase)
         if kin is not None:
-            notices.append(f"I don't see {with_article(word_forms(phrase)[0])}.")
-            entity = replace(entity, phrase=kin)
+            notices.append(f"I don't see {with_article(kin[0])}.")
+            entity = replace(entity, phrase=kin[1])
         elif phrase is not None and self.grounder.unnamed_fit(phrase) is not None:
             notices.append(f"I don't know what {with_article(word_forms(phrase)[0])} looks like.")
         entity, belief = self.grounder.settle(entity, text)
@@ -87,11 +94,11 @@ class Nouns:
         phrase = entity.phrase
         forms = word_forms(phrase) if phrase is not None else []
         self.noun = forms[0] if forms else None
-        kin = self.kin_label(phrase)
+        kin = self.kin_of(phrase)
         self.kin = None
         if kin is not None:
             scene = self.grounder.scene
-            fits = np.array([obj.label_distribution.get(kin, 0.0) for obj in scene.objects])
+            fits = np.array([obj.label_distribution.get(kin[1], 0.0) for obj in scene.objects])
             self.kin = int(np.argmax(fits * scene.prior))
         unknown = kin is None and phrase is not None and self.grounder.unnamed_fit(phrase) is not None
         self.learning = self.noun if unknown else None
