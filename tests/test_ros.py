@@ -89,12 +89,14 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     node_log = (tmp_path / "node.err").read_text() if (tmp_path / "node.err").exists() else ""
     assert result.returncode == 0, result.stderr + node_log
     out = last_json(result.stdout)
-    assert out["perceive"][0] and out["perceive"][1].startswith("Scene: 10 objects"), out["perceive"]
+    # every thing on the table, the knife, remote and wine glass the detector misses found in depth
+    on_table = len(json.loads((rendered_world / "truth.json").read_text()))
+    assert out["perceive"][0] and out["perceive"][1].startswith(f"Scene: {on_table} objects"), out["perceive"]
     markers = out["markers"]
     assert markers[0][1] == 3  # the action DELETEALL first: the previous scene's boxes go
     boxes = [m for m in markers if m[0] == "seeask_objects"]
     labels = [m for m in markers if m[0] == "seeask_labels"]
-    assert len(boxes) == len(labels) == 10 and all(m[3] == "base_link" for m in markers)
+    assert len(boxes) == len(labels) == on_table and all(m[3] == "base_link" for m in markers)
     assert sum("sports ball" in m[2] for m in labels) >= 2  # the look-alikes the dialogue is about
     assert "xylophone" in out["refused"]  # said on ~/say; the dialogue did not start
     turns = out["turns"]

@@ -69,7 +69,14 @@ def stand_out(depth: np.ndarray, boxes: np.ndarray) -> np.ndarray:
     threshold = max(MIN_RISE, SPREAD * spread)
     above = np.nan_to_num(rise, nan=-1.0) > threshold
     parts = _parts(_closed(above) & ~_steps(small), boxes, step, (h, w))
-    return np.array([_full_resolution(d, box, plane, threshold, step) for box in parts]).reshape(-1, 4)
+    found = np.array([_full_resolution(d, box, plane, threshold, step) for box in parts]).reshape(-1, 4)
+    return found[[not _explained(box, boxes) for box in found]].reshape(-1, 4)
+
+
+def _explained(box: np.ndarray, boxes: np.ndarray) -> bool:
+    """True when a detection's box overlaps the part at ``EXPLAINED``: asked of the coarse part and again
+    of its full-resolution box, which can come out tighter (a mug's body inside the mug's box)."""
+    return bool(len(boxes)) and float(_iou(box, boxes).max()) >= EXPLAINED
 
 
 def _full_resolution(depth: np.ndarray, box: np.ndarray, plane: np.ndarray, threshold: float, step: int):
@@ -155,7 +162,7 @@ def _parts(above: np.ndarray, boxes: np.ndarray, step: int, size: tuple[int, int
         if pixels < MIN_PIXELS * above.size or bw * bh > MAX_AREA * above.size:
             continue
         box = np.array([x * step, y * step, min(w, (x + bw) * step), min(h, (y + bh) * step)], float)
-        if len(boxes) and _iou(box, boxes).max() >= EXPLAINED:
+        if _explained(box, boxes):
             continue
         out.append(box)
     return np.array(out, float).reshape(-1, 4)

@@ -125,11 +125,9 @@ def locate_objects(scene: Scene, frame: RGBDFrame) -> Scene:
 
 
 def perceive_rgbd(perceiver: Perceiver, rgb, frame: RGBDFrame, instruction: str | None = None) -> Perception:
-    """Detect the objects of the colour image, then place them in 3D with the frame's depth. (What
-    stands out of the table that no detection found, ``Perceiver.perceive(depth=...)``, is not added
-    here yet: with it, the simulator's seed-7 table of 10 objects, seen through the D400 depth noise,
-    came out as 13 in tests/test_ros.py, 4 of them "object"s from depth.)"""
-    perception = perceiver.perceive(rgb, instruction)
+    """Detect the objects of the colour image and what stands out of the table that no detection
+    found (``Perceiver.perceive(depth=...)``), then place them in 3D with the frame's depth."""
+    perception = perceiver.perceive(rgb, instruction, depth=frame.depth)
     scene = locate_objects(perception.scene, frame)
     scorer = perception.scorer  # CLIP's scorer keeps its image features; the annotation scorer is rebuilt
     rebuilt = SimulatedScorer(scene) if isinstance(scorer, SimulatedScorer) else scorer.for_scene(scene)
