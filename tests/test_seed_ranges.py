@@ -15,7 +15,13 @@ from seeask.sim.bench.protocol import WORLDS_PER_SEED_LIMIT, protocol_episodes
 
 ROOT = Path(__file__).resolve().parent.parent
 # code that tunes on results
-CALIBRATING = ("seeask/sim/bench/knowno.py", "seeask/app/bench/knowno.py", "seeask/app/bench/risk.py")
+CALIBRATING = (
+    "seeask/sim/bench/knowno.py",
+    "seeask/app/bench/knowno.py",
+    "seeask/app/bench/risk.py",
+    "seeask/sim/bench/fit_observations.py",
+    "seeask/app/bench/calibrate.py",
+)
 
 
 def test_the_ranges_are_frozen_and_disjoint():
@@ -40,6 +46,14 @@ def test_the_benchmark_reports_the_held_out_range_unless_told_otherwise(monkeypa
     assert code == 2 and "seed 100 is in the held-out range" in err  # the default, refused in a test
     code, _, err = run_main(monkeypatch, capsys, "bench", "--range", "held-out", "--seeds", "6")
     assert code == 2 and "the held-out range has 5 seeds" in err
+
+
+def test_the_observation_models_are_never_fitted_on_the_held_out_range(monkeypatch, capsys, tmp_path):
+    out = tmp_path / "models.json"
+    code, _, err = run_main(
+        monkeypatch, capsys, "bench", "calibrate", "--seeds", "100-104", "--out", str(out)
+    )
+    assert code == 2 and "calibration range (seeds 0-4) only; got 100, 101" in err and not out.exists()
 
 
 def test_no_test_or_calibration_code_names_the_held_out_range():

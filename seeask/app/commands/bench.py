@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 
+from seeask.app.commands.bench_calibrate import bench_calibrate
 from seeask.app.commands.bench_grasping import GRASP_COMMANDS
 from seeask.app.commands.console import console, err_console
 from seeask.errors import SeeAskError
@@ -18,6 +19,7 @@ bench_app = typer.Typer(
 )
 for _name, _command in GRASP_COMMANDS.items():
     bench_app.command(_name)(_command)
+bench_app.command("calibrate")(bench_calibrate)
 
 
 @bench_app.callback(invoke_without_command=True)
