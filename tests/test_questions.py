@@ -22,10 +22,14 @@ def test_observation_models_are_distributions_over_answers(agent):
         assert np.all(q.likelihood > 0)  # a user can always err
 
 
-def test_pointing_is_exact_up_to_user_error(agent):
+def test_pointing_is_exact_up_to_its_own_error_rate(example_scenes):
+    config = AgentConfig(user_error=0.05, point_error=0.2)
+    agent = seeask.Agent(example_scenes["mugs_and_bowls"], config)
     point = next(q for q in agent.questions if q.kind == "point" and q.target == 2)
     yes = point.likelihood[0]
-    assert yes[2] == pytest.approx(0.95) and np.allclose(np.delete(yes, 2), 0.05)
+    assert yes[2] == pytest.approx(0.8) and np.allclose(np.delete(yes, 2), 0.2)
+    spoken = next(q for q in agent.questions if q.kind == "do_you_mean")
+    assert spoken.likelihood[0].max() <= 0.95 + 1e-9  # spoken yes/no questions keep user_error
 
 
 def test_referring_expressions_single_out_their_object(example_scenes):

@@ -2,8 +2,10 @@
 
 A question's observation model is a (K, N) matrix: P(answer k | the target is object n), built from the
 scene's concepts and mixed with the user-error rate (a user says the wrong yes/no, or a wrong option,
-with probability ``user_error``). Columns sum to 1. The planner sees only these matrices; the agent uses
-the same ones to update its belief from a parsed response, so planning and updating agree.
+with probability ``user_error``; to "Is it this one?" while pointing, with ``point_error``; both fitted
+to logged dialogues by ``seeask bench calibrate``). Columns sum to 1. The planner sees only these
+matrices; the agent uses the same ones to update its belief from a parsed response, so planning and
+updating agree.
 
 Location answers are modelled as coarse: a person asked where an object is judges the table's thirds by
 eye and names the neighbouring third with probability ``location_confusion`` per axis (more often for an
@@ -168,7 +170,7 @@ def build_questions(
                     "point",
                     "Is it this one?",
                     YES_NO,
-                    _yes_no(np.arange(n) == x, eps),
+                    _yes_no(np.arange(n) == x, config.point_error),
                     config.point_cost,
                     target=x,
                 )
