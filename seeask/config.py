@@ -7,8 +7,6 @@ The defaults are SeeAsk as in the paper: all seven question types of Table I and
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
@@ -23,18 +21,6 @@ QUESTION_TYPES: tuple[str, ...] = (
     "do_you_mean",
 )
 RELATIONAL_QUESTIONS = frozenset({"where_relative", "is_relative"})
-
-# the user model `seeask bench calibrate` fitted to logged calibration dialogues (docs/calibration.md);
-# where the file is absent (a trimmed install) the hand-set rates below stand in for it
-OBSERVATION_MODELS = Path(__file__).parent / "pomdp" / "data" / "observation_models.json"
-HAND_SET_RATES = {"user_error": 0.05, "pointing": 0.05}
-
-
-def fitted_rate(name: str) -> float:
-    """The fitted rate ``name`` ("user_error" or "pointing"), or its hand-set fallback without the file."""
-    if not OBSERVATION_MODELS.is_file():
-        return HAND_SET_RATES[name]
-    return float(json.loads(OBSERVATION_MODELS.read_text(encoding="utf-8"))[name]["rate"])
 
 
 class AgentConfig(BaseModel):
@@ -61,8 +47,9 @@ class AgentConfig(BaseModel):
     reward_wrong: float = -10.0
     ask_cost: float = Field(1.0, ge=0.0)  # the paper's -1 per question
     point_cost: float = Field(1.2, ge=0.0)  # pointing moves the arm: a spoken question wins a tie
-    user_error: float = Field(fitted_rate("user_error"), ge=0.0, lt=0.5)  # P(a wrong yes/no or option)
-    point_error: float = Field(fitted_rate("pointing"), ge=0.0, lt=0.5)  # P(a wrong yes/no to "this one?")
+    user_error: float = Field(0.05, ge=0.0, lt=0.5)  # the planner's model of a wrong yes/no or option
+    # ... of a wrong yes/no to "Is it this one?" while pointing; docs/calibration.md fits both to dialogues
+    point_error: float = Field(0.05, ge=0.0, lt=0.5)
     # P(a person asked where an object is names the neighbouring third of the table), per axis: people
     # judge thirds coarsely, so a location answer carries less information than the 3x3 grid suggests
     location_confusion: float = Field(0.1, ge=0.0, le=1.0 / 3.0)

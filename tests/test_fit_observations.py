@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
-from seeask import config
 from seeask.dialogue_log import DialogueRecord, Outcome, ParsedAnswer, TurnRecord
 from seeask.sim.bench.fit_observations import FitError, check_calibration_seeds, fit, wilson
 
@@ -93,13 +90,3 @@ def test_the_fit_refuses_seeds_outside_the_calibration_range():
         check_calibration_seeds([3, 5])
     with pytest.raises(FitError, match="no seeds"):
         check_calibration_seeds([])
-
-
-def test_the_agent_defaults_are_the_fitted_rates_and_the_hand_set_ones_without_the_file(
-    monkeypatch, tmp_path
-):
-    fitted = json.loads(config.OBSERVATION_MODELS.read_text(encoding="utf-8"))
-    assert config.AgentConfig().user_error == fitted["user_error"]["rate"]
-    assert config.AgentConfig().point_error == fitted["pointing"]["rate"]
-    monkeypatch.setattr(config, "OBSERVATION_MODELS", tmp_path / "absent.json")
-    assert config.fitted_rate("user_error") == 0.05 and config.fitted_rate("pointing") == 0.05

@@ -70,7 +70,7 @@ def test_with_a_wrong_grasp_rate_the_agent_asks_until_the_calibrated_rule_holds(
     three_cups, strict_calibration
 ):
     _, plain = _dialogue(three_cups, AgentConfig())
-    assert plain.args["confidence"] < 0.99  # "green" alone leaves the planner 97-98% sure, and it grasps
+    assert plain.args["confidence"] < 0.99  # "green" alone leaves the planner 98% sure, and it grasps
     agent, ruled = _dialogue(three_cups, AgentConfig(max_wrong_grasp=0.05))
     assert ruled.target == "cup-green" and ruled.args["confidence"] >= 0.99
     assert agent.questions_asked > 1  # the planner's next best question, asked because the rule said so
@@ -90,8 +90,7 @@ def test_when_the_budget_ends_before_the_rule_holds_the_robot_says_so_and_asks_t
         agent.answer("the mug")
     grasp = agent.answer("yes, go ahead")
     assert grasp.kind == "grasp" and grasp.target == "cup-green" and grasp.args["stop"] == "asked_to_try"
-    assert grasp.text == f"All right, I'll try the green cup ({grasp.args['confidence']:.0%})."
-    assert 0.9 < grasp.args["confidence"] < 0.99  # "green" alone: sure, short of the strict rule's 0.99
+    assert grasp.text.startswith("All right, I'll try the green cup (98")
 
     agent = seeask.Agent(three_cups, config)
     agent.instruct("give me the cup")

@@ -2,8 +2,8 @@
 
 A question's observation model is a (K, N) matrix: P(answer k | the target is object n), built from the
 scene's concepts and mixed with the user-error rate (a user says the wrong yes/no, or a wrong option,
-with probability ``user_error``; to "Is it this one?" while pointing, with ``point_error``; both fitted
-to logged dialogues by ``seeask bench calibrate``). Columns sum to 1. The planner sees only these
+with probability ``user_error``; to "Is it this one?" while pointing, with ``point_error``;
+``seeask bench calibrate`` fits both to logged dialogues). Columns sum to 1. The planner sees only these
 matrices; the agent uses the same ones to update its belief from a parsed response, so planning and
 updating agree.
 
