@@ -48,6 +48,8 @@ class AgentConfig(BaseModel):
     ask_cost: float = Field(1.0, ge=0.0)  # the paper's -1 per question
     point_cost: float = Field(1.2, ge=0.0)  # pointing moves the arm: a spoken question wins a tie
     user_error: float = Field(0.05, ge=0.0, lt=0.5)  # the planner's model of a wrong yes/no or option
+    # ... of a wrong yes/no to "Is it this one?" while pointing; docs/calibration.md fits both to dialogues
+    point_error: float = Field(0.05, ge=0.0, lt=0.5)
     # P(a person asked where an object is names the neighbouring third of the table), per axis: people
     # judge thirds coarsely, so a location answer carries less information than the 3x3 grid suggests
     location_confusion: float = Field(0.1, ge=0.0, le=1.0 / 3.0)
