@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -255,6 +256,9 @@ def test_ctrl_c_in_a_benchmark_is_one_line_and_exit_130(tmp_path):
         codec_errors="replace",
         timeout=240,
         dimensions=(40, 200),
+        # as typed on a terminal: a runner started in the background of a script (`.ci/run &`) hands its
+        # children SIGINT ignored, and a Python started so never raises KeyboardInterrupt
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     child.expect_exact("episode runs, roughly")  # the estimate comes before the long run
     child.expect_exact("episodes/s")  # the progress bar: the pool is starting
