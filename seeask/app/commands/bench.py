@@ -11,6 +11,7 @@ import typer
 
 from seeask.app.commands.bench_calibrate import bench_calibrate
 from seeask.app.commands.bench_grasping import GRASP_COMMANDS
+from seeask.app.commands.bench_options import Noise, Protocol, Workers
 from seeask.app.commands.console import console, err_console
 from seeask.errors import SeeAskError
 
@@ -52,7 +53,7 @@ def bench(
             help="Comma-separated user profiles (default: the 10 people-like ones); 'literal': old users."
         ),
     ] = None,
-    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    noise: Noise = "paper",
     user_error: Annotated[
         float | None, typer.Option(help="Every user's rate of wrong answers (default: per profile).")
     ] = None,
@@ -63,7 +64,7 @@ def bench(
         ),
     ] = None,
     methods: Annotated[str | None, typer.Option(help="Comma-separated method names (default: all).")] = None,
-    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+    workers: Workers = 2,
     seed: Annotated[
         int | None, typer.Option(help="First seed, instead of --range (the output says which range).")
     ] = None,
@@ -137,9 +138,9 @@ def bench_knowno(
     out: Annotated[Path, typer.Option(help="Where to write the threshold (JSON).")] = Path(
         "bench-out/knowno.json"
     ),
-    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
-    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
-    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+    protocol: Protocol = "paper",
+    noise: Noise = "paper",
+    workers: Workers = 2,
 ) -> None:
     """Calibrate KnowNo's conformal threshold on the calibration range (seeds 0-4, never the held-out)."""
     from seeask.app.bench.knowno import run_knowno
@@ -153,9 +154,9 @@ def bench_risk(
     out: Annotated[Path, typer.Option(help="Where to write the calibration grasps (JSON).")] = Path(
         "bench-out/grasp_risk.json"
     ),
-    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
-    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
-    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+    protocol: Protocol = "paper",
+    noise: Noise = "paper",
+    workers: Workers = 2,
 ) -> None:
     """SeeAsk's grasps on the calibration range, which `--risk` is calibrated on (never the held-out)."""
     from seeask.app.bench.risk import run_risk
@@ -167,7 +168,7 @@ def bench_risk(
 @bench_app.command("robustness")
 def bench_robustness(
     rates: Annotated[str, typer.Option(help="Comma-separated user error rates.")] = "0,0.05,0.1,0.2",
-    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    protocol: Protocol = "paper",
     episodes: int = 200,
     seeds: Annotated[int, typer.Option(help="Independent seeds (disjoint worlds), from --seed on.")] = 1,
     noise: str = "paper",
@@ -193,7 +194,7 @@ def bench_gestures(
     errors: Annotated[
         str, typer.Option(help="Comma-separated gesture reading errors, degrees.")
     ] = "0,2,4,6,8,10,15",
-    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
+    protocol: Protocol = "paper",
     episodes: Annotated[
         int | None, typer.Option(help="Episodes per seed (default: the protocol's 200).")
     ] = None,

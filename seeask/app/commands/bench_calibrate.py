@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from seeask.app.commands.bench_options import Noise, Protocol, Workers
 from seeask.app.commands.console import console
 from seeask.errors import SeeAskError
 
@@ -31,9 +32,9 @@ def bench_calibrate(
     out: Annotated[Path, typer.Option(help="Where to write the fitted models (JSON).")] = Path(
         "bench-out/observation_models.json"
     ),
-    protocol: Annotated[str, typer.Option(help="Episode protocol: 'paper' or 'easy'.")] = "paper",
-    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
-    workers: Annotated[int, typer.Option(help="Worker processes.")] = 2,
+    protocol: Protocol = "paper",
+    noise: Noise = "paper",
+    workers: Workers = 2,
 ) -> None:
     """Fit user_error and the pointing model to SeeAsk's logged dialogues on calibration seeds (0-4 only)."""
     from seeask.app.bench.calibrate import run_calibrate

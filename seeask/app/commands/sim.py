@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
+from seeask.app.commands.bench_options import Noise
 from seeask.app.commands.chat import EndChat, Restart, read_line
 from seeask.app.commands.console import console, err_console
 from seeask.errors import SeeAskError
@@ -56,7 +57,7 @@ def sim_run(
             "for it, so words about another object end in a wrong choice."
         ),
     ] = None,
-    noise: Annotated[str, typer.Option(help="Perception noise: none, low, paper or high.")] = "paper",
+    noise: Noise = "paper",
     frames: Annotated[
         int,
         typer.Option(min=1, help="At most this many animation frames of the arm (10 a simulated second)."),
