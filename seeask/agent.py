@@ -40,7 +40,7 @@ from seeask.pomdp.questions import YES_NO, Question, build_questions, named_by, 
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
 from seeask.pomdp.rephrase import rephrase
-from seeask.pomdp.risk import allows
+from seeask.pomdp.risk import allows, check_rate
 from seeask.pomdp.stopping import declined, grasp_words, offer, stop_reason, why_no_more
 from seeask.pomdp.teaching import Nouns
 from seeask.scene import Scene
@@ -72,7 +72,7 @@ class Agent:
     ):
         self.scene = scene
         self.config = config or AgentConfig()
-        allows(1.0, self.config.max_wrong_grasp)  # a rate the calibration cannot certify fails here, at once
+        check_rate(self.config.max_wrong_grasp)  # a rate the calibration cannot certify fails here, at once
         self.grounder = Grounder(
             scene, scorer, self.config.viewpoint, use_location=self.config.grounding_location
         )

@@ -460,4 +460,5 @@ def test_chat_refuses_a_wrong_grasp_rate_that_is_not_a_share(monkeypatch, capsys
     code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "1.5")
     assert code == 2 and "error: --risk must lie between 0 and 1 (a share of grasps), got 1.5" in err
     code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "0.01")
-    assert code == 2 and "error: --risk 0.01 is stricter than the" in err and "calibration grasps" in err
+    refused = "error: a wrong-grasp rate of 0.01 (max_wrong_grasp, --risk) is stricter than the"
+    assert code == 2 and refused in err and "calibration grasps" in err

@@ -2,12 +2,14 @@
 asking until the rule holds, the budget line, and that nothing of the simulated users reaches the agent."""
 
 import ast
+import io
 import json
 import math
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from PIL import Image
 from pydantic import ValidationError
 from truthful_user import TruthfulUser
 
@@ -107,7 +109,8 @@ def test_when_the_budget_ends_before_the_rule_holds_the_robot_says_so_and_asks_t
 
 
 def test_a_rate_the_calibration_cannot_certify_is_refused_in_one_line(three_cups, strict_calibration):
-    with pytest.raises(RiskError, match=r"--risk 0.001 is stricter than the 150 calibration grasps"):
+    refused = r"rate of 0.001 \(max_wrong_grasp, --risk\) is stricter than the 150 calibration grasps"
+    with pytest.raises(RiskError, match=refused):
         seeask.Agent(three_cups, AgentConfig(max_wrong_grasp=0.001)).instruct("give me the cup")
     with pytest.raises(ValidationError, match="max_wrong_grasp needs policy 'pomdp'"):
         AgentConfig(policy="greedy", max_wrong_grasp=0.05)
@@ -172,3 +175,71 @@ def test_bench_risk_writes_the_grasps_of_the_calibration_episodes(monkeypatch, t
     assert all(0 < b <= 1 for b in data["beliefs"]) and data["seeds"] == [0]
     for rate, t in data["thresholds"].items():
         assert t == calibrated_threshold(data["beliefs"], data["right"], float(rate))
+
+
+def _http_dialogue(clients, scene, body):
+    """A session created through the first client and answered through the others in turn (each server
+    rebuilds the agent from the stored session); returns the grasp and the stored transcript."""
+    from seeask.action import Action
+
+    created = clients[0].post("/api/sessions", json=body)
+    assert created.status_code == 201, created.text
+    sid, user = created.json()["session_id"], TruthfulUser(scene, "cup-green")
+    step = clients[0].post(f"/api/sessions/{sid}/instruct", json={"text": "give me the cup"}).json()
+    turn = 1
+    while not step["finished"]:
+        reply = user.reply(Action(**step["action"]))
+        step = clients[turn % len(clients)].post(f"/api/sessions/{sid}/answer", json={"text": reply}).json()
+        turn += 1
+    return step["action"], clients[0].get(f"/api/sessions/{sid}/transcript").json()
+
+
+def test_a_wrong_grasp_rate_set_on_an_http_session_is_kept_by_every_server(three_cups, strict_calibration):
+    """max_wrong_grasp in the session's create request holds for the whole dialogue, also on a second
+    server that rebuilds the session from the shared store (the rate is stored with the session)."""
+    from fastapi.testclient import TestClient
+
+    from seeask.app.server import create_app
+    from seeask.app.sessions import MemoryBackend, SessionStore
+
+    backend = MemoryBackend()
+    clients = [TestClient(create_app(SessionStore(backend))) for _ in range(2)]
+    plain, _ = _http_dialogue(clients, three_cups, {"example": "three_cups"})
+    assert plain["kind"] == "grasp" and plain["args"]["confidence"] < 0.99
+    body = {"example": "three_cups", "max_wrong_grasp": 0.05}
+    ruled, transcript = _http_dialogue(clients, three_cups, body)
+    assert ruled["target"] == "cup-green" and ruled["args"]["confidence"] >= 0.99
+    assert transcript["config"]["max_wrong_grasp"] == 0.05
+    asked = [t for t in transcript["turns"] if t["action"]["kind"] in ("ask", "point")]
+    assert len(asked) > 1  # the rule made it ask on, as the agent does (the test above)
+
+
+@pytest.mark.parametrize(
+    "value, status, message",
+    [
+        (1.5, 422, "field 'max_wrong_grasp': Input should be less than 1"),
+        (0, 422, "field 'max_wrong_grasp': Input should be greater than 0"),
+        ("often", 422, "field 'max_wrong_grasp': Input should be a valid number"),
+        (0.001, 400, "a wrong-grasp rate of 0.001 (max_wrong_grasp, --risk) is stricter than the 150"),
+    ],
+)
+def test_a_bad_or_uncertifiable_rate_over_http_is_refused_naming_it(
+    strict_calibration, value, status, message
+):
+    from fastapi.testclient import TestClient
+
+    from seeask.app.server import create_app
+
+    app = create_app()
+    client = TestClient(app)
+    response = client.post("/api/sessions", json={"example": "three_cups", "max_wrong_grasp": value})
+    assert response.status_code == status and message in response.json()["error"], response.text
+    photo = io.BytesIO()
+    Image.new("RGB", (64, 48), "white").save(photo, format="PNG")
+    response = client.post(
+        "/api/sessions/photo",
+        files={"image": ("t.png", photo.getvalue(), "image/png")},
+        data={"max_wrong_grasp": str(value)},
+    )
+    assert response.status_code == status and message in response.json()["error"], response.text
+    assert len(app.state.store) == 0 and app.state.perceiver is None  # nothing stored, nothing perceived

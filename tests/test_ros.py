@@ -14,6 +14,8 @@ import pytest
 from loopback_namespace import namespace_unavailable, ros_unavailable, run_in_namespace
 from synthetic_rgbd import render_frames
 
+from seeask.pomdp.risk import grasp_threshold
+
 pytestmark = [
     pytest.mark.skipif(
         namespace_unavailable() is not None, reason=f"no loopback namespace: {namespace_unavailable()}"
@@ -82,7 +84,7 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     node = (
         "python3 -m seeask ros --ros-args -p color_topic:=/sim/color/image_raw "
         "-p depth_topic:=/sim/depth/image_raw -p camera_info_topic:=/sim/color/camera_info "
-        f'-p "camera_to_base:=[{pose}]" 2> "{tmp_path}/node.err"'
+        f'-p "camera_to_base:=[{pose}]" -p max_wrong_grasp:=0.3 2> "{tmp_path}/node.err"'
     )
     client = f'python3 "$PROGRAMS/seeask_client.py" "{rendered_world}" ball-2 "give me the ball"'
     result = run_in_namespace(beside(node, client), timeout=300, env={"HF_HUB_OFFLINE": "1"})
@@ -111,6 +113,9 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     approach = np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])
     assert approach @ [0.0, 0.0, -1.0] > 0.99  # the hand comes straight down
     assert out["reset"] == [True, "ready for a new instruction"]
+    assert out["last_belief"]["max_wrong_grasp"] == 0.3  # the node's rate, which its sessions keep
+    needs = grasp_threshold(0.3)
+    assert out["last_belief"]["action"]["args"]["confidence"] >= needs
     plan = out["last_belief"]["grasp_plan"]  # the whole GraspPlan, on ~/belief
     assert plan["graspable"] and plan["target_id"] == out["last_belief"]["action"]["target"]
     assert plan["planner"].startswith("depth footprint")
@@ -140,10 +145,18 @@ def execute_pose_stamped(pose: dict, opening: float, transform: dict, target: st
 
 
 @needs_ros
-def test_a_bad_parameter_stops_the_node_with_one_line():
+@pytest.mark.parametrize(
+    "parameter, message",
+    [
+        ('"camera_to_base:=[1.0, 2.0]"', "error: a transform is 7 numbers x y z qx qy qz qw"),
+        ("max_wrong_grasp:=1.5", "error: max_wrong_grasp must lie in (0, 1), got 1.5"),
+        ("max_wrong_grasp:=0.02", "error: a wrong-grasp rate of 0.02 (max_wrong_grasp, --risk) is stricter"),
+    ],
+    ids=["transform", "rate-out-of-range", "rate-not-certifiable"],
+)
+def test_a_bad_parameter_stops_the_node_with_one_line(parameter, message):
     result = run_in_namespace(
-        'python3 -m seeask.app.ros_node --ros-args -p "camera_to_base:=[1.0, 2.0]" || echo "exit $?"',
-        timeout=60,
+        f'python3 -m seeask.app.ros_node --ros-args -p {parameter} || echo "exit $?"', timeout=60
     )
-    assert "error: a transform is 7 numbers x y z qx qy qz qw" in result.stderr, result.stderr
+    assert message in result.stderr, result.stderr
     assert "exit 2" in result.stdout and "Traceback" not in result.stderr

@@ -24,6 +24,13 @@ class CreateSession(BaseModel):
     seed: int | None = Field(
         None, ge=0, le=2**31 - 1, description="generate a simulated world with this seed"
     )
+    max_wrong_grasp: float | None = Field(
+        None,
+        gt=0.0,
+        lt=1.0,
+        description="at most this share of grasps wrong (0.05: 5 in 100); the robot asks until it may grasp "
+        "(seeask chat --risk); a rate the calibration grasps cannot certify is refused (400)",
+    )
 
 
 class TextIn(BaseModel):

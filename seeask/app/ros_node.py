@@ -5,8 +5,9 @@
 Subscribes to a colour image, a depth image registered to it and the colour camera's CameraInfo
 (parameters ``color_topic``, ``depth_topic``, ``camera_info_topic``), paired by stamp within
 ``sync_tolerance_s`` (``seeask.app.frame_sync``), and to ``~/utterance`` (``std_msgs/String``: the
-person's instruction or answer, as a speech recogniser would publish it). Publishes ``~/say`` (the
-robot's question or grasp sentence), ``~/belief`` (JSON: the belief, the action, the session),
+person's instruction or answer, as a speech recogniser would publish it); ``max_wrong_grasp`` is the
+wrong-grasp rate its dialogues keep (as ``seeask chat --risk``). Publishes ``~/say`` (the robot's
+question or grasp sentence), ``~/belief`` (JSON: the belief, the action, the session, that rate),
 ``~/detections`` (``visualization_msgs/MarkerArray``: a labelled box per object), ``~/grasp_pose`` and
 ``~/point_pose`` (``geometry_msgs/PoseStamped``, in the base frame when ``camera_to_base`` is set, else
 the camera's optical frame). Services: ``~/perceive`` (perceive the newest frame and start afresh on
@@ -52,8 +53,10 @@ from seeask.app.ros_messages import (
 )
 from seeask.app.sessions import open_store
 from seeask.app.show import scene_summary
+from seeask.config import AgentConfig
 from seeask.errors import SeeAskError
 from seeask.perception.pipeline import Perceiver, Perception
+from seeask.pomdp.risk import check_rate
 from seeask.robot.grasp_planner import plan_grasp
 from seeask.robot.pointing import point_pose
 from seeask.robot.rgbd import RGBDFrame, perceive_rgbd
@@ -73,6 +76,7 @@ PARAMETERS = {
     "clip": "",
     "device": "auto",
     "session_store": "memory",  # memory, sqlite or a redis:// URL, as seeask demo --store
+    "max_wrong_grasp": 0.0,  # at most this share of grasps wrong, as seeask chat --risk; 0.0: no rate set
 }
 
 
@@ -101,6 +105,9 @@ class SeeAskNode(Node):
         self.depth_scale = scale if scale > 0 else None
         pose = [float(v) for v in param("camera_to_base")]
         self.camera_to_base = None if pose == [0.0] else load_transform(pose, str(param("base_frame")))
+        risk = float(param("max_wrong_grasp")) or None
+        check_rate(risk)  # a rate out of (0, 1), or one the calibration cannot certify, stops the node
+        self.config = AgentConfig(max_wrong_grasp=risk)
         self.store = open_store(str(param("session_store")))
         self.perceiver = Perceiver(
             param("detector") or None, param("clip") or None, device=str(param("device"))
@@ -188,7 +195,7 @@ class SeeAskNode(Node):
             if self._session is None:
                 seen = self._perceive_newest(text)
                 session = self.store.create(
-                    seen.perception.scene, seen.image_png, "ros", scorer=seen.perception.scorer
+                    seen.perception.scene, seen.image_png, "ros", self.config, seen.perception.scorer
                 )
                 step = self.store.step(session.id, "instruct", text)
                 self._session = session.id
@@ -200,6 +207,7 @@ class SeeAskNode(Node):
             return
         seen, action, said = self._seen, step.action, step.action.text
         record = {"session": self._session, "belief": step.belief, "action": action.to_dict()}
+        record["max_wrong_grasp"] = self.config.max_wrong_grasp
         if action.kind == "grasp":
             plan = plan_grasp(seen.perception.scene, seen.frame, action.target)
             record["grasp_plan"] = plan.to_dict()

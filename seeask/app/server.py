@@ -67,8 +67,10 @@ from seeask.app.preload import Preload, language_models
 from seeask.app.session_errors import IdempotencyConflict, SessionBusy, SessionNotFound, TooManySessions
 from seeask.app.sessions import SessionStore
 from seeask.app.work_pool import Overloaded, WorkPool, limit_torch_threads, pools_from_env
+from seeask.config import AgentConfig
 from seeask.errors import DialogueError, ModelNotFoundError, SeeAskError
 from seeask.perception.image_input import ImageTooLarge, UnsupportedImageFormat
+from seeask.pomdp.risk import check_rate
 from seeask.scene import Scene, unused_keys_note
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -200,7 +202,8 @@ def create_app(
             scene, image, source = _generated(body.seed)
         if len(scene) > MAX_OBJECTS:
             raise SeeAskError(f"a scene may have at most {MAX_OBJECTS} objects, this one has {len(scene)}")
-        session = app.state.store.create(scene, image, source)
+        config = AgentConfig(max_wrong_grasp=body.max_wrong_grasp)
+        session = app.state.store.create(scene, image, source, config)
         out = session_out(session)
         out.warnings.extend(notes)
         return out
@@ -222,13 +225,18 @@ def create_app(
             str | None, Form(description="the camera's pose in the robot's base, JSON")
         ] = None,
         depth_scale: Annotated[str | None, Form(description="metres per depth unit, or mm, tum, m")] = None,
+        max_wrong_grasp: Annotated[
+            float | None, Form(gt=0.0, lt=1.0, description="at most this share of grasps wrong, as in JSON")
+        ] = None,
     ) -> SessionOut:
         data = await image.read(MAX_BODY + 1)
         depth_data = None if depth is None else await depth.read(MAX_BODY + 1)
         if len(data) + len(depth_data or b"") > MAX_BODY:
             return _error(413, f"the image is over the limit of {MAX_BODY} bytes")
         rgbd = None if depth_data is None else (depth_data, camera, camera_to_base, depth_scale)
-        return await perception_pool.run(_perceive_photo, data, rgbd)
+        config = AgentConfig(max_wrong_grasp=max_wrong_grasp)
+        check_rate(max_wrong_grasp)  # refused before the photo is perceived
+        return await perception_pool.run(_perceive_photo, data, config, rgbd)
 
     def _perceiver():
         from seeask.perception.pipeline import Perceiver
@@ -239,7 +247,7 @@ def create_app(
                 print(app.state.perceiver.tier.summary, file=sys.stderr)
         return app.state.perceiver
 
-    def _perceive_photo(data: bytes, rgbd: tuple | None = None) -> SessionOut:
+    def _perceive_photo(data: bytes, config: AgentConfig, rgbd: tuple | None = None) -> SessionOut:
         from seeask.perception.image_input import decode_image
 
         picture = decode_image(data, max_side=PHOTO_SIDE)
@@ -259,7 +267,7 @@ def create_app(
         source = f"photo, {perceiver.tier.label}"  # the page's status line names the tier
         # the stored scene is the perception result (labels, scores, colours): any worker rebuilds it
         session = app.state.store.create(
-            perception.scene, buffer.getvalue(), source, scorer=perception.scorer
+            perception.scene, buffer.getvalue(), source, config, scorer=perception.scorer
         )
         return session_out(session)
 

@@ -207,10 +207,10 @@ class SessionStore:
             has_image=image_png is not None,
             words=self.word_store.words_for(scene) if self.word_store is not None else {},
         )
+        dialogue = Dialogue(scene, config, scorer, data.words)  # a config it refuses stores nothing
         self.backend.insert(
             data.id, data.model_dump_json(), image_png, time.time(), self.ttl_s, self.max_sessions
         )
-        dialogue = Dialogue(scene, config, scorer, data.words)
         self._keep(data.id, 1, dialogue)
         return self._session(data, 1, dialogue)
 

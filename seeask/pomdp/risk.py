@@ -85,10 +85,17 @@ def grasp_threshold(eps: float) -> float:
         least = smallest_certified_rate(beliefs, right)
         smallest = "none below 1" if least is None else f"the smallest rate they certify is {least:g}"
         raise RiskError(
-            f"--risk {eps:g} is stricter than the {len(beliefs)} calibration grasps can certify with "
-            f"{1 - DELTA:.0%} confidence ({smallest}; `seeask bench risk`)"
+            f"a wrong-grasp rate of {eps:g} (max_wrong_grasp, --risk) is stricter than the {len(beliefs)} "
+            f"calibration grasps can certify with {1 - DELTA:.0%} confidence "
+            f"({smallest}; `seeask bench risk`)"
         )
     return t
+
+
+def check_rate(eps: float | None) -> None:
+    """RiskError now, before a dialogue or a photo's perception, when ``eps`` cannot be certified."""
+    if eps is not None:
+        grasp_threshold(eps)
 
 
 def allows(belief: float, eps: float | None) -> bool:
