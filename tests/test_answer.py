@@ -53,6 +53,15 @@ def test_unsure(text):
         ("front left", CELL_REGIONS, "front left", None),
         ("on the left", CELL_REGIONS, "left", None),
         ("in the middle", CELL_REGIONS, "centre", None),
+        # "near" before "the" is a preposition, not the near (front) row; "the far edge" is the back: the
+        # simulated users' "near the far edge" was read as the front (docs/calibration.md)
+        ("near the far edge, on the right side of the table", CELL_REGIONS, "back right", None),
+        ("near the far edge", CELL_REGIONS, "back", None),
+        ("near the front edge", CELL_REGIONS, "front", None),
+        ("at the far end", CELL_REGIONS, "back", None),
+        ("on the far left", CELL_REGIONS, "left", None),
+        ("the near left corner", CELL_REGIONS, "front left", None),
+        ("on the left, near the edge", CELL_REGIONS, "left", None),
         ("behind it", RELATIVE_OPTIONS, "behind", None),
         ("no, to the left of it", RELATIVE_OPTIONS, "left", None),
         ("yes, that's the one", RELATIVE_OPTIONS, "itself", None),

@@ -308,6 +308,9 @@ def _landmark_view(text: str) -> Entity | None:
     return entity if named else None
 
 
+EDGE_WORDS = ("edge", "side", "end")
+
+
 def _region(words: list[str]) -> tuple[str | None, str]:
     """A grid region named by the words ("front left", "on the left", "in the middle")."""
     spatial = {
@@ -317,7 +320,8 @@ def _region(words: list[str]) -> tuple[str | None, str]:
         "centre": ("mid", 1),
         "center": ("mid", 1),
     } | {w: ("row", r) for w, r in ROW_WORDS.items()}
-    found = [(i, spatial[w.strip(".,!?")]) for i, w in enumerate(words) if w.strip(".,!?") in spatial]
+    place, to_edge = _place_words(words)
+    found = [(i, spatial[w]) for i, w in place if w in spatial]
     if not found:
         return None, " ".join(words)
     rows = {v for _, (k, v) in found if k == "row"}
@@ -335,11 +339,29 @@ def _region(words: list[str]) -> tuple[str | None, str]:
             if (row is None or r == row) and (col is None or c == col)
         }
         if set(covered) == want:
-            used = {i for i, _ in found}
+            used = {i for i, _ in found} | to_edge
             place_words = ("on", "the", "at", "in", "side", "corner", "far", "of", "table", "hand", "part")
+            place_words += EDGE_WORDS  # "near the far edge": no description left
             rest = [w for i, w in enumerate(words) if i not in used and w.strip(",") not in place_words]
             return name, " ".join(rest)
     return None, " ".join(words)
+
+
+def _place_words(words: list[str]) -> tuple[list[tuple[int, str]], set[int]]:
+    """The words that may name a place, as the region reader takes them, and the prepositions that only
+    lead to an edge: "near" before "the" or "to" is a preposition ("near the far edge" is at the back,
+    not the front; "near the bowl" names a landmark, no row), and "far" before "edge", "side" or "end"
+    says the back ("far" elsewhere says nothing of a row: "the far left" is the leftmost)."""
+    plain = [w.strip(".,!?") for w in words]
+    out, to_edge = [], set()
+    for i, w in enumerate(plain):
+        after = plain[i + 1] if i + 1 < len(plain) else ""
+        if w in ("near", "nearer") and after in ("the", "to", "a"):
+            if set(plain[i + 1 : i + 4]) & set(EDGE_WORDS):
+                to_edge.add(i)
+            continue
+        out.append((i, "back" if w == "far" and after in EDGE_WORDS else w))
+    return out, to_edge
 
 
 def _description(rest: str) -> str | None:
