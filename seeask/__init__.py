@@ -11,6 +11,7 @@ The names below are loaded on first use (PEP 562): ``import seeask`` loads none 
 from __future__ import annotations
 
 from importlib import import_module
+from importlib.util import find_spec
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # what type checkers and editors see; at run time __getattr__ loads each on first use
@@ -107,13 +108,19 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module 'seeask' has no attribute {name!r}")
-    value = getattr(import_module(home), name)
-    globals()[name] = value  # loaded once: later look-ups find it without coming here
-    return value
+if not TYPE_CHECKING:  # hidden from type checkers, so that a misspelt ``seeask.Agnet`` is an error there
+
+    def __getattr__(name: str) -> Any:
+        """An exported name from its module, or a submodule (``seeask.scene``), loaded on first use."""
+        home = _HOMES.get(name)
+        if home is not None:
+            value = getattr(import_module(home), name)
+        elif find_spec(f"{__name__}.{name}") is not None:
+            value = import_module(f"{__name__}.{name}")
+        else:
+            raise AttributeError(f"module 'seeask' has no attribute {name!r}")
+        globals()[name] = value  # loaded once: later look-ups find it without coming here
+        return value
 
 
 def __dir__() -> list[str]:

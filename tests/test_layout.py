@@ -69,6 +69,12 @@ def test_the_untouched_package_keeps_every_contract(tmp_path):
             "import seeask.grounding",
             "Simulated users import none of the agent's own code, directly or indirectly",
         ),
+        # an upward import for type checkers only is still an upward import
+        (
+            "seeask/perception/concepts.py",
+            "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import seeask.sim.bench.episode",
+            "Layers: a module imports only the layers below its own",
+        ),
         # a backend importing the store again: the cycle session_errors.py broke
         (
             "seeask/app/session_sqlite.py",
@@ -90,11 +96,12 @@ def test_an_import_against_a_contract_breaks_it(tmp_path, module, line, broken):
 MAX_LINES = 500
 
 
+def module_lines(path: Path) -> int:
+    return len(path.read_text(encoding="utf-8").splitlines())
+
+
 def test_no_module_is_over_500_lines():
-    lines = {
-        p.relative_to(ROOT).as_posix(): p.read_text(encoding="utf-8").count("\n")
-        for p in (ROOT / "seeask").rglob("*.py")
-    }
+    lines = {p.relative_to(ROOT).as_posix(): module_lines(p) for p in (ROOT / "seeask").rglob("*.py")}
     over = {module: n for module, n in lines.items() if n > MAX_LINES}
     assert not over, f"split these by idea: {over}"
 
@@ -141,7 +148,16 @@ def test_import_seeask_loads_the_package_alone():
     assert not {m.split(".")[0] for m in loaded} & {*HEAVY, "numpy", "pydantic"}
 
 
-@pytest.mark.parametrize("module", ["seeask.agent", "seeask.grounding", "seeask.sim.bench.episode"])
+@pytest.mark.parametrize(
+    "module",
+    [
+        "seeask.agent",
+        "seeask.grounding",
+        "seeask.sim.bench.episode",
+        "seeask.perception.pipeline",
+        "seeask.robot.rgbd",
+    ],
+)
 def test_importing_the_library_loads_no_heavy_library(module):
     """spaCy comes with the first parse, torch with the first embedding, the rest with their commands."""
     loaded = loaded_by(f"import {module}")
@@ -160,6 +176,12 @@ def test_seeask_help_loads_only_the_command_line():
     assert all(m.startswith("seeask.app") for m in ours), sorted(ours)  # no layer below the app
 
 
+def test_a_module_without_a_final_newline_is_counted_whole(tmp_path):
+    module = tmp_path / "long.py"
+    module.write_text("x = 1\n" * MAX_LINES + "x = 2", encoding="utf-8")  # 501 lines, no final newline
+    assert module_lines(module) == MAX_LINES + 1
+
+
 def test_the_lazy_names_are_the_objects_of_their_modules():
     import importlib
 
@@ -172,6 +194,7 @@ def test_the_lazy_names_are_the_objects_of_their_modules():
     assert seeask.Agent is importlib.import_module("seeask.agent").Agent
     with pytest.raises(AttributeError, match="no attribute 'Agnet'"):
         _ = seeask.Agnet
+    assert seeask.scene is importlib.import_module("seeask.scene")  # a submodule, as an eager package gave
     star: dict = {}
     exec("from seeask import *", star)
     assert set(seeask.__all__) <= set(star)

@@ -1,1 +1,1 @@
-"""Applications: the command line (and, as they land, the HTTP API and the web page)."""
+"""Applications: the command line, the HTTP API and its web page, the ROS 2 node, the benchmark commands."""

@@ -20,6 +20,7 @@ for neither either.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cache
 
 import numpy as np
 from PIL import Image
@@ -37,8 +38,10 @@ SURVEYED = ("red", "orange", "yellow", "green", "blue", "purple", "pink")
 SURVEY_SHARE = 0.9  # a survey name counts for a colour that gets this much of it (not "light blue")
 
 
+@cache
 def _prototypes() -> tuple[np.ndarray, np.ndarray]:
-    """(P, 3) CIELAB prototypes and (P,) the index in COLORS each names."""
+    """(P, 3) CIELAB prototypes and (P,) the index in COLORS each names; made on first use (the survey
+    comes from matplotlib, which importing the perception pipeline should not wait for)."""
     from matplotlib.colors import XKCD_COLORS, to_rgb
 
     rgb, names = [COLOR_RGB[c] for c in COLORS], list(range(len(COLORS)))
@@ -51,16 +54,14 @@ def _prototypes() -> tuple[np.ndarray, np.ndarray]:
     return to_lab(np.array(rgb, dtype=np.uint8)), np.array(names)
 
 
-PROTOTYPES, PROTOTYPE_NAMES = _prototypes()
-
-
 def name_distribution(lab: np.ndarray) -> np.ndarray:
     """(K, 13) soft colour names of K CIELAB colours."""
-    diff = lab[:, None, :] - PROTOTYPES[None]
+    prototypes, prototype_names = _prototypes()
+    diff = lab[:, None, :] - prototypes[None]
     diff[..., 0] *= LIGHTNESS_WEIGHT
     distance = np.sum(diff**2, axis=-1)  # (K, P)
     nearest = np.full((len(lab), len(COLORS)), np.inf)
-    np.minimum.at(nearest.T, PROTOTYPE_NAMES, distance.T)  # each name's nearest prototype
+    np.minimum.at(nearest.T, prototype_names, distance.T)  # each name's nearest prototype
     logits = -nearest / (2 * SIGMA**2)
     p = np.exp(logits - logits.max(axis=1, keepdims=True))
     return p / p.sum(axis=1, keepdims=True)

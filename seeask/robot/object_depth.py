@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import cv2
 import numpy as np
 
 from seeask.robot.table_plane import TableFrame
@@ -60,6 +59,8 @@ class ObjectDepth:
 
 def measure(table_points: np.ndarray, box, table: TableFrame, mask: np.ndarray | None = None) -> ObjectDepth:
     """The object of one detection (see the module docstring) from (H, W, 3) table-frame points."""
+    import cv2
+
     h, w = table_points.shape[:2]
     x0, y0 = max(int(np.floor(box[0])), 0), max(int(np.floor(box[1])), 0)
     x1, y1 = min(int(np.ceil(box[2])), w), min(int(np.ceil(box[3])), h)
@@ -106,6 +107,8 @@ def measure(table_points: np.ndarray, box, table: TableFrame, mask: np.ndarray |
 
 def _central_blob(patch: np.ndarray, solid: np.ndarray) -> np.ndarray | None:
     """The pixels of the blob filling the middle of the box, with the blobs standing over it."""
+    import cv2
+
     jump_x = np.linalg.norm(np.diff(patch, axis=1), axis=-1) > EDGE_JUMP_M
     jump_y = np.linalg.norm(np.diff(patch, axis=0), axis=-1) > EDGE_JUMP_M
     edge = np.zeros(solid.shape, dtype=bool)
@@ -148,6 +151,8 @@ def _support_level(heights: np.ndarray, band: float) -> float | None:
 def _base(patch: np.ndarray, own: np.ndarray, valid: np.ndarray, points: np.ndarray, band: float) -> float:
     """The height of what the object stands on: the surface seen just around it and below its lowest
     point (the table, a tray), else just under its lowest point; 0 when that is the table."""
+    import cv2
+
     lowest = float(np.percentile(points[:, 2], 1))
     ring = cv2.dilate(own.astype(np.uint8), np.ones((3, 3), np.uint8), iterations=SURROUND_PX).astype(bool)
     around = patch[ring & ~own & valid][:, 2]

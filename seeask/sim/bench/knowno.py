@@ -14,15 +14,12 @@ import json
 import math
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from seeask.errors import SeeAskError
 from seeask.pomdp.conformal import conformal_quantile
-
-if TYPE_CHECKING:
-    from seeask.sim.bench.episode import EpisodeResult
 
 KNOWNO = "KnowNo"  # the method's name in the tables
 COVERAGE = 0.95
@@ -30,7 +27,15 @@ DATA = Path(__file__).parent / "data" / "knowno.json"
 GROUNDING_METHOD = "SeeAsk w/o interaction"  # SeeAsk's grounding, no questions: the belief scored
 
 
-def calibration(results: list[EpisodeResult], coverage: float = COVERAGE) -> dict:
+class Scored(Protocol):
+    """What KnowNo reads of an episode (``episode.EpisodeResult`` has it; the episode module, which runs
+    the methods, is not imported here)."""
+
+    seed: int
+    first_target_belief: float
+
+
+def calibration(results: list[Scored], coverage: float = COVERAGE) -> dict:
     """q̂ and the threshold from the calibration episodes, with the coverage and set sizes they give."""
     scores = np.array([1.0 - r.first_target_belief for r in results])
     q_hat = conformal_quantile(scores, coverage)
@@ -53,7 +58,7 @@ def threshold() -> float:
     return float(json.loads(DATA.read_text(encoding="utf-8"))["threshold"])
 
 
-def coverage(results: list[EpisodeResult], at: float | None = None) -> dict:
+def coverage(results: list[Scored], at: float | None = None) -> dict:
     """How often the first prediction set held the target in these episodes (the guarantee's check on
     worlds it was not calibrated on), at the committed threshold unless ``at`` is given."""
     level = threshold() if at is None else at
