@@ -89,12 +89,15 @@ def strip(names: list[str]) -> tuple[Image.Image, np.ndarray]:
 
 def test_squares_cover_a_wide_photo_and_photos_of_small_things_only():
     normal = np.array([[100, 100, 300, 320]], float)
-    assert tiling.tiles_for(640, 480, normal, 0.8) == []
-    squares = tiling.tiles_for(1800, 400, normal, 512 / 1800)
+    assert tiling.tiles_for(640, 480, normal, 512) == []
+    squares = tiling.tiles_for(1800, 400, normal, 512)
     assert {t.side for t in squares} == {400} and squares[0].x0 == 0 and squares[-1].box[2] == 1800
     for a, b in itertools.pairwise(squares):
         assert a.box[2] - b.x0 >= tiling.OVERLAP * 400
-    small = tiling.tiles_for(1200, 900, np.array([[10, 10, 40, 40]] * 3, float), 512 / 1200)
+    # objects of 100 pixels on a 4:1 photo are small in its letterbox, not in its squares: no closer look
+    ordinary = np.array([[700, 100, 800, 200]] * 3, float)
+    assert {t.side for t in tiling.tiles_for(1920, 480, ordinary, 512)} == {480}
+    small = tiling.tiles_for(1200, 900, np.array([[10, 10, 40, 40]] * 3, float), 512)
     assert {t.side for t in small} == {450}  # seen twice as large
     covered = np.zeros((900, 1200), int)
     for t in small:
@@ -112,6 +115,50 @@ def test_a_panorama_is_seen_in_squares_and_finds_more_than_the_whole():
         return sum(_iou(box, d.boxes).max() >= 0.5 for box in truth) if len(d) else 0
 
     assert found(tiled) >= found(whole) + 3, (found(tiled), found(whole), len(truth))
+
+
+def on_canvas(image: Image.Image, size: tuple[int, int], colour: int, left: bool) -> tuple[Image.Image, int, int]:
+    """``image`` pasted onto a plain canvas of ``size`` (at its left edge or centred), and its offset."""
+    canvas = Image.new("RGB", size, (colour,) * 3)
+    x = 0 if left else (size[0] - image.width) // 2
+    y = (size[1] - image.height) // 2
+    canvas.paste(image, (x, y))
+    return canvas, x, y
+
+
+@pytest.mark.parametrize("ratio", [2, 3, 4, 6])
+@pytest.mark.parametrize(("colour", "left"), [(200, False), (0, False), (255, True)])
+def test_a_desk_photo_on_a_wide_plain_canvas_gives_the_desks_objects_and_no_more(ratio, colour, left):
+    """Padding adds nothing to look at: the same five things, no piece of one boxed as another (the
+    letterbox once made them 'small', and squares so close that each boxed a piece: 5 objects became 10)."""
+    image = Image.open(photo("stuff").file).convert("RGB")
+    alone = PackagedDetector().detect(image).boxes
+    canvas, x, y = on_canvas(image, (ratio * image.height, image.height), colour, left)
+    padded = PackagedDetector().detect(canvas).boxes - [x, y, x, y]
+    assert len(padded) == len(alone) == len(photo("stuff").objects)
+    overlap = _iou_matrix(alone, padded)
+    assert (overlap.max(axis=1) >= 0.5).all() and (overlap.max(axis=0) >= 0.5).all()
+    assert len(set(overlap.argmax(axis=1))) == len(alone)  # one to one
+    for box in photo("stuff").boxes():
+        assert _iou(box, padded).max() >= 0.5
+
+
+def _iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.array([_iou(box, b) for box in a])
+
+
+def test_small_things_far_away_are_seen_in_closer_squares():
+    """The desk photo small in the middle of a large grey frame, as from farther away: the whole frame
+    at the network's input boxes under half of the desk's things; its squares find all five."""
+    image = Image.open(photo("stuff").file).convert("RGB")
+    canvas, x, y = on_canvas(image, (2560, 1920), 128, False)
+    truth = [box + [x, y, x, y] for box in photo("stuff").boxes()]
+
+    def found(d) -> int:
+        return sum(bool(len(d)) and _iou(box, d.boxes).max() >= 0.5 for box in truth)
+
+    assert found(PackagedDetector(tiles=False).detect(canvas)) <= 2
+    assert found(PackagedDetector().detect(canvas)) == len(truth)
 
 
 def test_things_standing_out_from_the_table_are_found_in_depth_where_no_detection_is():

@@ -193,11 +193,9 @@ class PackagedDetector:
         ``queries`` cannot widen a closed vocabulary and are not used."""
         image = image.convert("RGB")
         boxes, scores, classes = self._look(image)
-        squares = (
-            tiles_for(image.width, image.height, boxes, Letterbox.of(*image.size).scale) if self.tiles else []
-        )
+        squares = tiles_for(image.width, image.height, boxes, INPUT) if self.tiles else []
         if squares:  # each square keeps what lies whole inside it; the whole photo keeps the rest
-            left_to_squares = np.any([square.holds(boxes) for square in squares], axis=0)
+            left_to_squares = np.any([square.holds(boxes, *image.size) for square in squares], axis=0)
             looks = [(boxes[~left_to_squares], scores[~left_to_squares], classes[~left_to_squares])]
             for square in squares:
                 b, s, c = self._look(image.crop(square.box))
