@@ -11,6 +11,14 @@ from rich.markup import escape
 
 from seeask.app.chat_words import command_of, help_text
 from seeask.app.commands.console import console, err_console
+from seeask.app.commands.depth_options import (
+    CameraOpt,
+    CameraToBaseOpt,
+    DepthOpt,
+    DepthScaleOpt,
+    IntrinsicsOpt,
+    depth_frame,
+)
 from seeask.app.commands.scenes import (
     ClipOpt,
     DetectorOpt,
@@ -44,6 +52,11 @@ def chat(
     show_belief: Annotated[
         bool, typer.Option(help="Show the belief after every turn as a bar chart of the likeliest objects.")
     ] = False,
+    depth: DepthOpt = None,
+    camera: CameraOpt = None,
+    intrinsics: IntrinsicsOpt = None,
+    depth_scale: DepthScaleOpt = None,
+    camera_to_base: CameraToBaseOpt = None,
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
@@ -65,6 +78,7 @@ def chat(
         max_wrong_grasp=risk,
     )
     options = (detector, clip, device, threshold)
+    frame = depth_frame(image, depth, camera, intrinsics, depth_scale, camera_to_base, "--image")
     loaded = load_scene(scene) if scene is not None else None
     jobs = {"language": language_models}  # loaded while the person reads the prompt and types
     if image is not None:
@@ -79,11 +93,11 @@ def chat(
         from seeask.app.sessions import kept_words
 
         words = kept_words(data_dir)
-    session = _ChatSession(config, show_belief, image, options, Preload(jobs), words)
+    session = _ChatSession(config, show_belief, (image, frame), options, Preload(jobs), words)
     if loaded is not None:
         session.start(loaded)
     elif "perceiver" not in jobs:  # the packaged detector takes no queries: it looks at the photo now
-        perception = perceive_photo(image, None, *options)
+        perception = perceive_photo(image, None, *options, frame)
         session.start(perception.scene, perception.scorer)
     console.print("[dim]Type help for what you can say; quit or Ctrl-D to leave.[/]")
     try:
@@ -107,13 +121,11 @@ class Restart(Exception):
 class _ChatSession:
     """One terminal conversation: instructions and answers until the user leaves; the scene stays."""
 
-    def __init__(
-        self, config, show_belief: bool, image: Path | None, perception_options: tuple, preload, words=None
-    ):
+    def __init__(self, config, show_belief: bool, photo: tuple, options: tuple, preload, words=None):
         self.config = config
         self.show_belief = show_belief
-        self.image = image
-        self.perception_options = perception_options
+        self.image, self.frame = photo  # the photo's path (None for a scene file) and its RGB-D frame
+        self.perception_options = options
         self.preload = preload
         self.word_store = words  # the kept words (--remember-words), or None
         self.scene = self.agent = None
@@ -147,7 +159,7 @@ class _ChatSession:
                     with console.status("Looking at the photo..."):
                         perceiver = self.preload.result("perceiver")
                         perception = perceive_photo(
-                            self.image, text, *self.perception_options, perceiver=perceiver
+                            self.image, text, *self.perception_options, self.frame, perceiver
                         )
                     self.start(perception.scene, perception.scorer)
                 with console.status("Thinking..."):

@@ -13,6 +13,14 @@ import typer
 from rich.markup import escape
 
 from seeask.app.commands.console import console, err_console
+from seeask.app.commands.depth_options import (
+    CameraOpt,
+    CameraToBaseOpt,
+    DepthOpt,
+    DepthScaleOpt,
+    IntrinsicsOpt,
+    depth_frame,
+)
 from seeask.errors import SeeAskError
 
 ViewpointOpt = Annotated[str, typer.Option(help="Whose left and right: 'robot' (camera) or 'user'.")]
@@ -64,43 +72,6 @@ def perceive_photo(
     return perceive_rgbd(perceiver, image, frame, instruction)
 
 
-def rgbd_frame(image: Path, depth: Path, camera: Path | None, intrinsics: str | None, depth_scale, to_base):
-    """The RGB-D frame of ``seeask perceive --depth``: the camera model from a file or the short form
-    (for an image of the photo's size), the depth read with its scale, the camera-to-base transform."""
-    from seeask.perception.images import load_image
-    from seeask.robot.camera import from_intrinsics, load_camera
-    from seeask.robot.rgbd import RGBDFrame
-    from seeask.robot.transform import load_transform
-
-    if (camera is None) == (intrinsics is None):
-        raise SeeAskError("--depth needs the camera: --camera camera.json, or --intrinsics fx,fy,cx,cy")
-    if camera is not None:
-        model = load_camera(camera, depth_scale)
-    else:
-        width, height = load_image(image).size
-        model = from_intrinsics(intrinsics, width, height, depth_scale)
-    transform = None if to_base is None else load_transform(_transform_argument(to_base))
-    return RGBDFrame.read(depth, model, transform)
-
-
-def _transform_argument(text: str):
-    """--camera-to-base: a JSON file (a Transform dict, 7 numbers or a 4x4 matrix) or x,y,z,qx,qy,qz,qw."""
-    from seeask.robot.transform import TransformError
-
-    path = Path(text)
-    if path.suffix.lower() in (".json", ".yaml", ".yml") or path.is_file():
-        if not path.is_file():
-            raise TransformError(f"--camera-to-base {text}: no such file")
-        try:
-            return json.loads(path.read_text(encoding="utf-8"))
-        except ValueError as exc:
-            raise TransformError(f"--camera-to-base {text}: not valid JSON ({exc})") from None
-    try:
-        return [float(v) for v in text.replace(",", " ").split()]
-    except ValueError:
-        raise TransformError(f"--camera-to-base {text!r}: a JSON file or x,y,z,qx,qy,qz,qw") from None
-
-
 def ground(
     words: Annotated[
         list[str] | None,
@@ -115,17 +86,24 @@ def ground(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print {object_id: probability} as JSON.")] = False,
     viewpoint: ViewpointOpt = "robot",
+    depth: DepthOpt = None,
+    camera: CameraOpt = None,
+    intrinsics: IntrinsicsOpt = None,
+    depth_scale: DepthScaleOpt = None,
+    camera_to_base: CameraToBaseOpt = None,
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
     threshold: ThresholdOpt = None,
 ) -> None:
-    """Print P(object | instruction): `ground SCENE "text"` or `ground --image photo.jpg "text"`."""
+    """Print P(object | instruction): `ground SCENE "text"` or `ground --image photo.jpg "text"` (with
+    --depth and the camera, the photo's objects placed in metres)."""
     from seeask.grounding import ground as ground_text
 
+    frame = depth_frame(image, depth, camera, intrinsics, depth_scale, camera_to_base, "--image")
     if image is not None:
         text = " ".join(words or [])
-        perception = perceive_photo(image, text, detector, clip, device, threshold)
+        perception = perceive_photo(image, text, detector, clip, device, threshold, frame)
         loaded, scorer = perception.scene, perception.scorer
     else:
         if words is None or len(words) < 2:
@@ -150,26 +128,11 @@ def perceive(
     instruction: Annotated[
         str | None, typer.Option(help="Add this instruction's nouns to the queries.")
     ] = None,
-    depth: Annotated[
-        Path | None,
-        typer.Option(help="Depth image registered to the photo (16-bit PNG, float TIFF or .npy) for 3D."),
-    ] = None,
-    camera: Annotated[
-        Path | None, typer.Option(help="The camera model: CameraInfo JSON/YAML or a calibration file.")
-    ] = None,
-    intrinsics: Annotated[
-        str | None, typer.Option(help="The camera model's short form fx,fy,cx,cy (no distortion).")
-    ] = None,
-    depth_scale: Annotated[
-        str | None,
-        typer.Option(help="Metres per unit of 16-bit depth: a number, mm (RealSense), tum (5000/m) or m."),
-    ] = None,
-    camera_to_base: Annotated[
-        str | None,
-        typer.Option(
-            help="The camera's pose in the robot's base: a Transform JSON file or x,y,z,qx,qy,qz,qw."
-        ),
-    ] = None,
+    depth: DepthOpt = None,
+    camera: CameraOpt = None,
+    intrinsics: IntrinsicsOpt = None,
+    depth_scale: DepthScaleOpt = None,
+    camera_to_base: CameraToBaseOpt = None,
     detector: DetectorOpt = None,
     clip: ClipOpt = None,
     device: DeviceOpt = "auto",
@@ -179,13 +142,7 @@ def perceive(
     --depth and the camera, place every object in metres (docs/ros.md)."""
     if output is not None and (output.is_dir() or not output.parent.is_dir()):
         raise SeeAskError(f"--output {output}: no such folder to write the scene in, or it is a folder")
-    frame = None
-    if depth is not None:
-        frame = rgbd_frame(image, depth, camera, intrinsics, depth_scale, camera_to_base)
-    elif (
-        camera is not None or intrinsics is not None or depth_scale is not None or camera_to_base is not None
-    ):
-        raise SeeAskError("--camera, --intrinsics, --depth-scale and --camera-to-base go with --depth")
+    frame = depth_frame(image, depth, camera, intrinsics, depth_scale, camera_to_base)
     perception = perceive_photo(image, instruction, detector, clip, device, threshold, frame)
     from seeask.app.show import scene_summary
 
