@@ -12,6 +12,7 @@ import json
 import os
 import subprocess
 import sys
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +24,7 @@ from seeask.errors import SeeAskError
 from seeask.perception.pipeline import Perceiver
 from seeask.sim.world.random_urdfs import generate_urdf_world
 from seeask.sim.world.render import render
+from seeask.sim.world.tabletop import generate_world
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -74,6 +76,18 @@ def test_no_depth_means_none_is_given_and_both_kinds_are_scored(perceiver):
     for r in [*report["kinds"].values(), report["all"]]:
         assert 0 <= r["found"] <= r["objects"] and 0 < r["largest_box_share"] <= 1
     assert report["all"]["objects"] == sum(r["objects"] for r in report["kinds"].values())
+    # recall per category of the world's truth: the categories of what is in view, whatever it was called
+    frame = render(generate_world(0))
+    in_view = [o.category.name for o in generate_world(0).objects if frame.masks[o.id].any()]
+    catalogue = report["kinds"]["catalogue"]
+    by_category = catalogue["by_category"]
+    assert {name: c["objects"] for name, c in by_category.items()} == Counter(in_view)
+    assert sum(c["found"] for c in by_category.values()) == catalogue["found"]
+    missed = Counter(m["category"] for m in catalogue["misses"])
+    assert all(c["objects"] - c["found"] == missed[name] for name, c in by_category.items())
+    assert set(report["kinds"]["random-urdfs"]["by_category"]) == {"object"}
+    for name, c in by_category.items():
+        assert f"| {name} | {c['objects']} | {c['found']} | {c['recall']:.3f} |" in markdown(report)
 
 
 def test_a_wrong_depth_or_world_kind_is_refused_by_name(perceiver):

@@ -13,7 +13,9 @@ box, whatever its label, overlaps it by IoU >= 0.5, one box to one object (greed
 ``photo_bench.matches``). The largest reported box's share of the image says whether a box covers the
 table. Every missed object is described from the world's truth (never from perception): how many
 pixels show, the shorter side of its box, its height, the share of its projected box that shows, its
-distance from the camera and the best IoU any reported box reaches.
+distance from the camera and the best IoU any reported box reaches. Recall is also given per category
+of the world's truth (the catalogue's categories; a random URDF world's meshes are all ``object``),
+never per the detector's label.
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ class RenderedTable:
     rgb: np.ndarray
     depth: np.ndarray | None
     truth: np.ndarray  # (N, 4) boxes of the visible pixels
-    described: list[dict]  # per true object: id, category, visible pixels, height, shown share, distance
+    described: list[dict]  # per true object: id, category, shape, visible pixels, height, shown, distance
 
 
 def rendered_table(kind: str, seed: int, depth: str = "noisy") -> RenderedTable:
@@ -79,6 +81,7 @@ def rendered_table(kind: str, seed: int, depth: str = "noisy") -> RenderedTable:
         described.append(
             {
                 "id": obj.id,
+                "category": obj.category.name,
                 "shape": obj.urdf.name if obj.urdf is not None else obj.category.name,
                 "pixels": int(mask.sum()),
                 "short_side_px": int(min(box[2] - box[0], box[3] - box[1])),
@@ -120,7 +123,7 @@ def measure(seeds, kinds=WORLD_KINDS, depth: str = "noisy", perceiver=None) -> d
     report = {"seeds": seeds, "depth": depth, "iou": 0.5, "kinds": {}}
     for kind in kinds:
         found = objects = reported = over_half = 0
-        largest, misses = 0.0, []
+        largest, misses, categories = 0.0, [], {}
         for seed in seeds:
             table = rendered_table(kind, seed, depth)
             try:
@@ -135,6 +138,9 @@ def measure(seeds, kinds=WORLD_KINDS, depth: str = "noisy", perceiver=None) -> d
             hits = matches(table.truth, boxes, scores)
             reported += len(boxes)
             objects, found = objects + len(hits), found + int((hits >= 0).sum())
+            for obj, hit in zip(table.described, hits, strict=True):
+                tally = categories.setdefault(obj["category"], [0, 0])
+                tally[0], tally[1] = tally[0] + 1, tally[1] + int(hit >= 0)
             for i in np.flatnonzero(hits < 0):
                 best = float(_iou(table.truth[i], boxes).max()) if len(boxes) else 0.0
                 miss = {"seed": seed, **table.described[i], "best_iou": round(best, 2)}
@@ -148,6 +154,10 @@ def measure(seeds, kinds=WORLD_KINDS, depth: str = "noisy", perceiver=None) -> d
             "largest_box_share": largest,
             "boxes_over_half": over_half,
             "misses": misses,
+            "by_category": {  # from the truth's categories, not the labels perception gave
+                name: {"objects": n, "found": f, "recall": f / n}
+                for name, (n, f) in sorted(categories.items())
+            },
         }
     total = [report["kinds"][k] for k in kinds]
     objects, found = sum(k["objects"] for k in total), sum(k["found"] for k in total)
@@ -190,6 +200,10 @@ def markdown(report: dict) -> str:
         plain = sum(not x["why"] for x in m)
         partly = sum(0.1 <= x["best_iou"] < 0.5 for x in m)
         lines.append(f"| {kind} | {len(m)} | {' | '.join(map(str, counts))} | {plain} | {partly} |")
+    if "catalogue" in report["kinds"]:
+        lines += ["", "| catalogue category | objects | found | any-object recall |", "|---|---:|---:|---:|"]
+        for name, c in report["kinds"]["catalogue"]["by_category"].items():
+            lines.append(f"| {name} | {c['objects']} | {c['found']} | {c['recall']:.3f} |")
     return "\n".join(lines)
 
 
