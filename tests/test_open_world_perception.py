@@ -117,7 +117,7 @@ def test_a_panorama_is_seen_in_squares_and_finds_more_than_the_whole():
     assert found(tiled) >= found(whole) + 3, (found(tiled), found(whole), len(truth))
 
 
-def on_canvas(image: Image.Image, size: tuple[int, int], colour: int, left: bool) -> tuple[Image.Image, int, int]:
+def on_canvas(image: Image.Image, size: tuple[int, int], colour: int, left: bool):
     """``image`` pasted onto a plain canvas of ``size`` (at its left edge or centred), and its offset."""
     canvas = Image.new("RGB", size, (colour,) * 3)
     x = 0 if left else (size[0] - image.width) // 2
@@ -152,7 +152,7 @@ def test_small_things_far_away_are_seen_in_closer_squares():
     at the network's input boxes under half of the desk's things; its squares find all five."""
     image = Image.open(photo("stuff").file).convert("RGB")
     canvas, x, y = on_canvas(image, (2560, 1920), 128, False)
-    truth = [box + [x, y, x, y] for box in photo("stuff").boxes()]
+    truth = photo("stuff").boxes() + np.array([x, y, x, y])
 
     def found(d) -> int:
         return sum(bool(len(d)) and _iou(box, d.boxes).max() >= 0.5 for box in truth)
@@ -246,7 +246,7 @@ def test_a_dark_object_keeps_its_dark_pixels_and_a_lit_one_loses_its_shadow():
 
 
 def test_the_photo_benchmark_scores_what_it_is_given(tmp_path):
-    from seeask.sim.bench.photo_bench import PhotoResult, load_results, save_results, score
+    from seeask.sim.bench.photo_bench import PhotoResult, load_results, markdown, save_results, score
 
     photos = [photo("stuff"), photo("coffee")]
     perfect = {
@@ -260,6 +260,11 @@ def test_the_photo_benchmark_scores_what_it_is_given(tmp_path):
         n: PhotoResult(n, r.boxes + 200, r.scores, r.colours, r.hand_colours) for n, r in perfect.items()
     }
     assert score(photos, shifted)["all"]["recall"] < 0.3
+    # the split without its most crowded photo (the desk's 5 things, not the coffee's 3)
+    desk_missed = score(photos, {**perfect, "stuff": shifted["stuff"]})
+    assert desk_missed["all but the most crowded photo"]["left_out"] == "stuff"
+    assert desk_missed["all but the most crowded photo"]["recall"] == 1.0 > desk_missed["all"]["recall"]
+    assert "| all but stuff | 1 | 3 |" in markdown(desk_missed)
     save_results(perfect, tmp_path / "r.json", "test")
     assert score(photos, load_results(tmp_path / "r.json")) == score(photos, perfect)
     (tmp_path / "bad.json").write_text(json.dumps({"photos": {"stuff": {"boxes": []}}}))

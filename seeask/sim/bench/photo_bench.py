@@ -34,6 +34,7 @@ from seeask.vocabulary import COLORS
 
 IOU = 0.5
 GROUPS = ("with depth", "RGB only")
+ALL_BUT_CROWDED = "all but the most crowded photo"
 
 
 @dataclass(frozen=True)
@@ -117,6 +118,9 @@ def score(photos: list[TabletopPhoto], results: dict[str, PhotoResult]) -> dict:
         raise LabelsError(f"no result for photo(s) {', '.join(missing)}")
     per_photo = {p.name: _photo_counts(p, results[p.name]) for p in photos}
     groups = {"all": photos}
+    crowded = max(photos, key=lambda p: len(p.objects))  # one photo of many things can carry a whole split
+    if len(photos) > 1:
+        groups[ALL_BUT_CROWDED] = [p for p in photos if p is not crowded]
     for group in GROUPS:
         groups[group] = [p for p in photos if (p.depth is not None) == (group == GROUPS[0])]
     out = {}
@@ -126,6 +130,7 @@ def score(photos: list[TabletopPhoto], results: dict[str, PhotoResult]) -> dict:
         counts = {key: sum(per_photo[p.name][key] for p in members) for key in per_photo[members[0].name]}
         ap, ap50 = coco_average_precision(members, results)
         out[name] = {
+            **({"left_out": crowded.name} if name == ALL_BUT_CROWDED else {}),
             "photos": len(members),
             **_rates(counts),
             "photo_mean_recall": round(
@@ -369,11 +374,12 @@ def markdown(scores: dict) -> str:
         "colour top-1 (hand box) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for group in ("all", *GROUPS):
+    for group in ("all", ALL_BUT_CROWDED, *GROUPS):
         if group in scores:
             s = scores[group]
+            label = f"all but {s['left_out']}" if group == ALL_BUT_CROWDED else group
             lines.append(
-                f"| {group} | {s['photos']} | {s['objects']} | {s['reported']} | {_cell(s['recall'])} | "
+                f"| {label} | {s['photos']} | {s['objects']} | {s['reported']} | {_cell(s['recall'])} | "
                 f"{_cell(s['precision'])} | {s['ap']:.3f} | {s['ap50']:.3f} | "
                 f"{_cell(s['colour_top1_scene'])} ({s['boxed_coloured']}) | "
                 f"{_cell(s['colour_top1_hand_box'])} ({s['coloured']}) |"
