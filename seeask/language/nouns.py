@@ -118,14 +118,21 @@ class NounMatcher:
         KNOWN_APART: MiniLM's wrench/screwdriver 0.64 is relatedness, not a name for the same thing; the
         order among related kinds (cup before bottle for "mug") is kept.
         """
-        cos = self.embedder.similarity(list(queries), list(names))
-        lexical = np.zeros_like(cos)
-        for i, q in enumerate(queries):
-            for j, n in enumerate(names):
-                lexical[i, j] = self.lexical(q, n)
-                if self._both_known(q, n):
-                    cos[i, j] *= KNOWN_APART
-        return np.maximum(cos, lexical)
+        names = tuple(names)
+        if not queries:
+            return np.zeros((0, len(names)))
+        return np.stack([self._row(q, names) for q in queries])
+
+    @lru_cache(maxsize=8192)  # noqa: B019 - matchers live as long as the process (see default_matcher)
+    def _row(self, query: str, names: tuple[str, ...]) -> np.ndarray:
+        """One query against the names, kept: grounding asks the same few nouns of the same label lists
+        (a scene's, the household names) thousands of times while the robot checks its own wordings."""
+        cos = self.embedder.similarity([query], list(names))[0]
+        lexical = np.array([self.lexical(query, n) for n in names], dtype=float)
+        apart = np.array([self._both_known(query, n) for n in names], dtype=bool)
+        row = np.maximum(np.where(apart, cos * KNOWN_APART, cos), lexical)
+        row.flags.writeable = False
+        return row
 
     @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
     def _both_known(self, query: str, name: str) -> bool:
