@@ -11,7 +11,8 @@ Action carries structured fields (question type, target, args) so a program can 
 the text, and the belief is always available as {object_id: probability}. A grasp below
 ``AgentConfig.sure_belief`` says it is a guess, with its odds and why the robot asks no more ("I've used
 up my questions and I'm not sure; I'll try the red cup (33%)."); ``args["stop"]`` names that reason
-(``pomdp.stopping``). ``max_wrong_grasp`` sets the belief a grasp needs (``pomdp.risk``).
+(``pomdp.stopping``). ``max_wrong_grasp`` sets the belief at which the robot grasps, asking the planner's
+questions until then and grasping as soon as it is reached (``pomdp.risk``).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from seeask.pomdp.questions import YES_NO, Question, build_questions, named_by, 
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
 from seeask.pomdp.rephrase import rephrase
-from seeask.pomdp.risk import allows, check_rate
+from seeask.pomdp.risk import stop_belief
 from seeask.pomdp.stopping import declined, grasp_words, offer, stop_reason, why_no_more
 from seeask.pomdp.teaching import Nouns
 from seeask.scene import Scene
@@ -72,7 +73,7 @@ class Agent:
     ):
         self.scene = scene
         self.config = config or AgentConfig()
-        check_rate(self.config.max_wrong_grasp)  # a rate the calibration cannot certify fails here, at once
+        self._stop_at = stop_belief(self.config)  # a rate the calibration cannot certify fails here, at once
         self.grounder = Grounder(
             scene, scorer, self.config.viewpoint, use_location=self.config.grounding_location
         )
@@ -433,6 +434,8 @@ class Agent:
         )
 
     def _act(self) -> Action:
+        if self._stop_at is not None and self._belief.max() >= self._stop_at:  # the rule: grasp now
+            return self.grasp(int(np.argmax(self._belief)))
         if self.config.interaction and len(self._asked) < self.config.max_questions:
             nouns = self.nouns
             called = called_for(
@@ -455,7 +458,7 @@ class Agent:
         odd += sorted(leaning_on(self.questions, self.referring, self._lowered)) if self._lowered else []
         plan = self.planner.plan(self._belief, self._asked, depth=depth, excluded=odd)
         self.last_plan = plan
-        if plan.question is None and not allows(self._belief[plan.grasp], self.config.max_wrong_grasp):
+        if plan.question is None and self._stop_at is not None:  # below the rule's belief: no grasp yet
             return self._held_back(plan)
         return self.grasp(plan.grasp) if plan.question is None else self.ask(plan.question)
 

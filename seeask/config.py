@@ -39,9 +39,13 @@ class AgentConfig(BaseModel):
     max_questions: int = Field(5, ge=0)
     # the robot calls a grasp sure at this belief; below it (budget spent, or no asking) it says it is unsure
     sure_belief: float = Field(0.9, gt=0.0, le=1.0)
-    # at most this share of grasps wrong (seeask.pomdp.risk): the robot grasps only at the belief calibrated
-    # for it, asking the planner's questions until then; None: the planner alone decides when to grasp
+    # at most this share of dialogues ends in a wrong grasp (seeask.pomdp.risk): stop_belief is calibrated
+    # for it; None: the planner alone decides when to grasp
     max_wrong_grasp: float | None = Field(None, gt=0.0, lt=1.0)
+    # the robot grasps its most likely object as soon as that reaches this belief, and never below it but on
+    # the user's yes to trying anyway; the planner picks the questions until then (the rule `seeask bench
+    # risk` replays, set directly; max_wrong_grasp sets it from the calibration)
+    stop_belief: float | None = Field(None, gt=0.0, le=1.0)
     depth: int = Field(3, ge=1, le=5)
     reward_correct: float = 10.0
     reward_wrong: float = -10.0
@@ -71,10 +75,13 @@ class AgentConfig(BaseModel):
 
     @model_validator(mode="after")
     def _risk_needs_the_planner(self) -> AgentConfig:
-        if self.max_wrong_grasp is not None and self.policy != "pomdp":
-            raise ValueError(
-                f"max_wrong_grasp needs policy 'pomdp' (the planner picks the questions), not {self.policy!r}"
-            )
+        for name in ("max_wrong_grasp", "stop_belief"):
+            if getattr(self, name) is not None and self.policy != "pomdp":
+                raise ValueError(
+                    f"{name} needs policy 'pomdp' (the planner picks the questions), not {self.policy!r}"
+                )
+        if self.max_wrong_grasp is not None and self.stop_belief is not None:
+            raise ValueError("set max_wrong_grasp or stop_belief, not both: the rate sets the belief")
         return self
 
     @property

@@ -458,7 +458,7 @@ def test_a_bad_gesture_error_is_one_error_line(monkeypatch, capsys, tmp_path, ar
 
 def test_chat_refuses_a_wrong_grasp_rate_that_is_not_a_share(monkeypatch, capsys):
     code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "1.5")
-    assert code == 2 and "error: --risk must lie between 0 and 1 (a share of grasps), got 1.5" in err
-    code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "0.01")
-    refused = "error: a wrong-grasp rate of 0.01 (max_wrong_grasp, --risk) is stricter than the"
-    assert code == 2 and refused in err and "calibration grasps" in err
+    assert code == 2 and "error: --risk must lie between 0 and 1 (a share of dialogues), got 1.5" in err
+    code, _, err = run_main(monkeypatch, capsys, "chat", THREE_CUPS, "--risk", "0.001")
+    refused = "error: a wrong-grasp rate of 0.001 (max_wrong_grasp, --risk) is stricter than the"
+    assert code == 2 and refused in err and "calibration dialogues" in err

@@ -150,7 +150,7 @@ def execute_pose_stamped(pose: dict, opening: float, transform: dict, target: st
     [
         ('"camera_to_base:=[1.0, 2.0]"', "error: a transform is 7 numbers x y z qx qy qz qw"),
         ("max_wrong_grasp:=1.5", "error: max_wrong_grasp must lie in (0, 1), got 1.5"),
-        ("max_wrong_grasp:=0.02", "error: a wrong-grasp rate of 0.02 (max_wrong_grasp, --risk) is stricter"),
+        ("max_wrong_grasp:=0.001", "error: a wrong-grasp rate of 0.001 (max_wrong_grasp, --risk) is strict"),
     ],
     ids=["transform", "rate-out-of-range", "rate-not-certifiable"],
 )

@@ -28,8 +28,9 @@ class CreateSession(BaseModel):
         None,
         gt=0.0,
         lt=1.0,
-        description="at most this share of grasps wrong (0.05: 5 in 100); the robot asks until it may grasp "
-        "(seeask chat --risk); a rate the calibration grasps cannot certify is refused (400)",
+        description="at most this share of dialogues ends in a wrong grasp (0.05: 5 in 100); the robot asks "
+        "until it may grasp (seeask chat --risk); a rate the calibration dialogues cannot certify is refused "
+        "(400)",
     )
 
 

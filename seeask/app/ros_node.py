@@ -76,7 +76,7 @@ PARAMETERS = {
     "clip": "",
     "device": "auto",
     "session_store": "memory",  # memory, sqlite or a redis:// URL, as seeask demo --store
-    "max_wrong_grasp": 0.0,  # at most this share of grasps wrong, as seeask chat --risk; 0.0: no rate set
+    "max_wrong_grasp": 0.0,  # at most this share of dialogues grasps wrong, as chat --risk; 0.0: none
 }
 
 

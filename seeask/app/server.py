@@ -226,7 +226,7 @@ def create_app(
         ] = None,
         depth_scale: Annotated[str | None, Form(description="metres per depth unit, or mm, tum, m")] = None,
         max_wrong_grasp: Annotated[
-            float | None, Form(gt=0.0, lt=1.0, description="at most this share of grasps wrong, as in JSON")
+            float | None, Form(gt=0.0, lt=1.0, description="the wrong-grasp rate, as in JSON")
         ] = None,
     ) -> SessionOut:
         data = await image.read(MAX_BODY + 1)

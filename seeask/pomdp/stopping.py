@@ -4,8 +4,9 @@ A grasp at ``AgentConfig.sure_belief`` or above is sure. One below it is a try, 
 it asks no more: it may not ask, it has used up its questions, no question left tells the candidates
 apart, or the planner's look-ahead expects no question to gain more than it costs (it weighs a
 question's cost against the wrong grasps it would prevent). ``Action.args["stop"]`` names the reason.
-Under ``AgentConfig.max_wrong_grasp`` a grasp below the calibrated belief is not made but offered
-(``offer``: "shall I try it anyway?"), and made ("asked_to_try") only on the user's yes.
+Under ``AgentConfig.max_wrong_grasp`` (or ``stop_belief``) the robot grasps as soon as its belief reaches
+the rule's ("rule_met" below ``sure_belief``); a grasp below it is not made but offered (``offer``: "shall
+I try it anyway?"), and made ("asked_to_try") only on the user's yes.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ STOP_WORDS = {
     "not_worth_asking": "I'm not sure, but another question is unlikely to help enough; "
     "I'll try {it} ({odds}).",
     "asked_to_try": "All right, I'll try {it} ({odds}).",
+    "rule_met": "I'm sure enough for the risk I may take; I'll take {it} ({odds}).",
 }
 # AgentConfig.max_wrong_grasp withholds the grasp the belief does not support: the robot asks instead
 OFFER_WORDS = {
@@ -40,7 +42,10 @@ DECLINED = "All right, I won't grasp anything. Tell me again which one you mean.
 def stop_reason(confidence: float, config: AgentConfig, asked: int, last_plan: Plan | None) -> str:
     """Why the robot grasps now (a key of STOP_WORDS), after ``asked`` questions, the belief in the
     object grasped being ``confidence`` and ``last_plan`` the planner's last decision."""
-    return "sure" if confidence >= config.sure_belief else why_no_more(config, asked, last_plan)
+    if confidence >= config.sure_belief:
+        return "sure"
+    ruled = config.max_wrong_grasp is not None or config.stop_belief is not None
+    return "rule_met" if ruled else why_no_more(config, asked, last_plan)
 
 
 def why_no_more(config: AgentConfig, asked: int, last_plan: Plan | None) -> str:

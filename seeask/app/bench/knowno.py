@@ -17,10 +17,17 @@ from seeask.sim.bench.strict_json import write_json
 
 
 def calibration_results(
-    method: str, protocol: str, noise: str, workers: int, console: Console, what: str
+    method: str,
+    protocol: str,
+    noise: str,
+    workers: int,
+    console: Console,
+    what: str,
+    episodes: int | None = None,
 ) -> list[EpisodeResult]:
-    """One method on every episode of the calibration range (never the held-out), said as ``what``."""
-    specs = benchmark_specs(protocol, None, list(CALIBRATION), None, None)
+    """One method on every episode of the calibration range (never the held-out), said as ``what``;
+    ``episodes``: the first so many of each seed (None: the protocol's all)."""
+    specs = benchmark_specs(protocol, episodes, list(CALIBRATION), None, None)
     which = f"seeds {CALIBRATION[0]}-{CALIBRATION[-1]}"
     console.print(f"{what} on the calibration range ({which}): {estimate(len(specs), workers)}")
     results = run_benchmark(

@@ -1,8 +1,10 @@
-"""`seeask bench risk`: the calibration grasps that ``AgentConfig.max_wrong_grasp`` is calibrated on.
+"""`seeask bench risk`: the calibration dialogues that ``AgentConfig.max_wrong_grasp`` is calibrated on.
 
-SeeAsk (without the rule) runs every episode of the calibration range; the belief of each grasp and
-whether it was right are kept as data (``seeask.pomdp.risk``), with the thresholds they give for a few
-rates and the calibration of those beliefs (``seeask.sim.bench.calibration``).
+SeeAsk under the strictest stop rule (``STOP_CALIBRATION``) runs the episodes of the calibration range;
+each episode's trajectory (per step its top belief, whether that object is the target, the questions so
+far) is kept as data, with what its replay gives per threshold of the grid: the wrong grasps, the grasps
+and the mean questions (the trade-off), and the thresholds certified for a few rates
+(``seeask.pomdp.risk``).
 """
 
 from __future__ import annotations
@@ -13,38 +15,55 @@ from rich.console import Console
 
 from seeask.app.bench.knowno import calibration_results
 from seeask.app.bench.provenance import command_line
-from seeask.pomdp.risk import DELTA, GRID, calibrated_threshold, smallest_certified_rate
-from seeask.sim.bench.calibration import grasp_calibration
+from seeask.pomdp.risk import DELTA, GRID, calibrated_threshold, replay, smallest_certified_rate
+from seeask.sim.bench.methods import STOP_CALIBRATION
 from seeask.sim.bench.strict_json import write_json
 
-METHOD = "SeeAsk"
 SHOWN_RATES = (0.01, 0.02, 0.05, 0.1, 0.2)
 
 
-def run_risk(protocol: str, noise: str, workers: int, out: Path, console: Console) -> None:
-    """SeeAsk's grasps on every episode of the calibration range, written to ``out``."""
-    results = calibration_results(METHOD, protocol, noise, workers, console, "risk calibration")
-    grasps = [r for r in results if r.grasp_belief is not None]
-    beliefs, right = [r.grasp_belief for r in grasps], [r.success for r in grasps]
-    thresholds = {f"{e:g}": calibrated_threshold(beliefs, right, e) for e in SHOWN_RATES}
+def run_risk(
+    protocol: str, noise: str, workers: int, out: Path, console: Console, episodes: int | None = None
+) -> None:
+    """The calibration dialogues on the calibration range (``episodes`` of each seed), written to ``out``."""
+    method = STOP_CALIBRATION
+    what = "risk calibration"
+    results = calibration_results(method.name, protocol, noise, workers, console, what, episodes)
+    trajectories = [[[round(b, 6), right, q] for b, right, q in r.trajectory] for r in results]
+    replayed = replay(trajectories)
+    thresholds = {f"{e:g}": calibrated_threshold(trajectories, e) for e in SHOWN_RATES}
+    least = smallest_certified_rate(trajectories)
     report = {
         "command": command_line(),
         "protocol": protocol,
         "noise": noise,
-        "method": METHOD,
+        "method": method.name,
+        "stop_belief": method.config.stop_belief,
         "seeds": sorted({r.seed for r in results}),
         "episodes": len(results),
         "delta": DELTA,
         "grid": [float(GRID[0]), float(GRID[-1])],
         "thresholds": thresholds,
-        "calibration": grasp_calibration({METHOD: results})["methods"][METHOD],
-        "beliefs": [round(b, 6) for b in beliefs],
-        "right": right,
+        "smallest_certified_rate": least,
+        "replay": [
+            {
+                "t": float(t),
+                "wrong": int(wrong.sum()),
+                "grasped": int(grasped.sum()),
+                "mean_questions": round(float(asked.mean()), 4) if len(results) else None,
+            }
+            for t, wrong, grasped, asked in zip(
+                replayed.ts, replayed.wrong, replayed.grasped, replayed.questions, strict=True
+            )
+        ],
+        "trajectories": trajectories,
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     write_json(out, report)
     shown = ", ".join(f"ε {e}: {'-' if t is None else f'{t:.2f}'}" for e, t in thresholds.items())
+    strictest = report["replay"][0]
     console.print(
-        f"{len(grasps)} grasps, ECE {report['calibration']['ece']:.3f}; thresholds {shown}; the smallest "
-        f"rate they certify: {smallest_certified_rate(beliefs, right)}; wrote {out}"
+        f"{len(results)} dialogues; at t = {GRID[0]:g} {strictest['wrong']} wrong grasps, "
+        f"{len(results) - strictest['grasped']} without a grasp the rule allows; thresholds {shown}; "
+        f"the smallest rate they certify: {least}; wrote {out}"
     )

@@ -151,18 +151,21 @@ def bench_knowno(
 
 @bench_app.command("risk")
 def bench_risk(
-    out: Annotated[Path, typer.Option(help="Where to write the calibration grasps (JSON).")] = Path(
-        "bench-out/grasp_risk.json"
+    out: Annotated[Path, typer.Option(help="Where to write the calibration dialogues (JSON).")] = Path(
+        "bench-out/stop_risk.json"
     ),
     protocol: Protocol = "paper",
     noise: Noise = "paper",
     workers: Workers = 2,
+    episodes: Annotated[
+        int | None, typer.Option(min=1, help="The first so many episodes of each seed (default: all).")
+    ] = None,
 ) -> None:
-    """SeeAsk's grasps on the calibration range, which `--risk` is calibrated on (never the held-out)."""
+    """SeeAsk's dialogues on the calibration range, which `--risk` is calibrated on (never the held-out)."""
     from seeask.app.bench.risk import run_risk
 
     with _stopped_by_ctrl_c():
-        run_risk(protocol, noise, workers, out, console)
+        run_risk(protocol, noise, workers, out, console, episodes)
 
 
 @bench_app.command("robustness")

@@ -47,7 +47,7 @@ def chat(
     pointing: Annotated[bool, typer.Option(help="Allow pointing at an object.")] = True,
     risk: Annotated[
         float | None,
-        typer.Option(help="At most this share of grasps wrong (0.05: 5 in 100); asks until it may grasp."),
+        typer.Option(help="At most this share of dialogues ends in a wrong grasp (0.05: 5 in 100)."),
     ] = None,
     show_belief: Annotated[
         bool, typer.Option(help="Show the belief after every turn as a bar chart of the likeliest objects.")
@@ -70,7 +70,7 @@ def chat(
     if (scene is None) == (image is None):
         raise SeeAskError("give a scene file or --image photo.jpg (one of them)")
     if risk is not None and not 0 < risk < 1:
-        raise SeeAskError(f"--risk must lie between 0 and 1 (a share of grasps), got {risk:g}")
+        raise SeeAskError(f"--risk must lie between 0 and 1 (a share of dialogues), got {risk:g}")
     config = AgentConfig(
         viewpoint=checked_viewpoint(viewpoint),
         max_questions=max_questions,

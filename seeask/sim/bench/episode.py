@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from seeask.action import Action
+from seeask.agent import Agent
 from seeask.dialogue_log import Dialogue, dialogues
 from seeask.errors import AnswerError, InstructionError, SceneError
 from seeask.scene import Scene
@@ -68,11 +69,14 @@ class EpisodeResult:
     failure: str | None = None
     transcript: list[tuple[str, str]] = field(default_factory=list)
     dialogue: str | None = None  # the dialogue as a seeask.dialogue/1 JSON line, when logged
+    # after the instruction and each answer: the top belief, whether that object is the target, questions
+    # so far (the stop rule's calibration, seeask.pomdp.risk)
+    trajectory: list[tuple[float, bool, int]] = field(default_factory=list)
 
     def row(self) -> dict:
         """A flat CSV row (per-answer lists become their episode mean)."""
         d = asdict(self)
-        del d["dialogue"]
+        del d["dialogue"], d["trajectory"]
         for key in ("entropy_drop_bits", "truth_gain_bits"):
             d[key] = _mean(getattr(self, key))
         d["decision_ms"] = float(np.median(self.decision_ms)) if self.decision_ms else float("nan")
@@ -141,6 +145,14 @@ def truth_gain_bits(before: np.ndarray, after: np.ndarray, target: int | None) -
     return float(np.log2(after[target]) - np.log2(before[target]))
 
 
+def _step(agent: Agent, seen: Perceived, target: str, asked: int) -> tuple[float, bool, int]:
+    """The top belief now, whether its object is the target (the harness's truth), and ``asked``: the
+    questions asked before the robot's next decision (a grasp now would have asked no more)."""
+    belief = agent.belief_vector
+    top = int(np.argmax(belief))
+    return float(belief[top]), seen.truth[agent.scene.ids[top]] == target, asked
+
+
 def run_episode(
     spec: EpisodeSpec,
     method: Method,
@@ -188,9 +200,10 @@ def run_episode(
     result.first_entropy_bits = entropy_bits(agent.belief_vector)
     if target is not None:
         result.first_target_belief = float(agent.belief_vector[target])
-    while action.kind != "grasp":
+    result.trajectory.append(_step(agent, seen, spec.target, 0))
+    while action.kind != "grasp" and action.question != "try_anyway":
         result.transcript.append(("robot", action.text))
-        before = agent.belief_vector
+        before, answered = agent.belief_vector, agent.questions_asked
         asked = action
         gesture = gesture_of(asked, scene)
         reply = user.reply(asked, gesture)  # the robot's whole utterance, notices included, as heard
@@ -208,14 +221,19 @@ def run_episode(
         after = agent.belief_vector
         result.entropy_drop_bits.append(entropy_bits(before) - entropy_bits(after))
         result.truth_gain_bits.append(truth_gain_bits(before, after, target))
+        result.trajectory.append(_step(agent, seen, spec.target, answered))
     result.transcript.append(("robot", action.text))
-    result.grasped = seen.truth[action.target]
-    result.grasped_detection = action.target
-    result.success = result.grasped == spec.target
-    result.grasp_belief = float(action.args["confidence"])
     result.questions = agent.questions_asked
     result.question_types = [agent.questions[i].kind for i in agent.asked]  # a repeated question counts once
-    result.reward = (10.0 if result.success else -10.0) - result.questions
+    if action.kind == "grasp":
+        result.grasped = seen.truth[action.target]
+        result.grasped_detection = action.target
+        result.success = result.grasped == spec.target
+        result.grasp_belief = float(action.args["confidence"])
+        result.reward = (10.0 if result.success else -10.0) - result.questions
+    else:  # "shall I try it anyway?": the stop rule allowed no grasp, and the episode ends unanswered
+        result.failure = "no grasp the stop rule allows: offered to try anyway"
+        result.reward = -float(result.questions)
     if log:
         source = f"bench {method.name} seed {spec.seed} episode {spec.index} ({spec.profile}, {spec.kind})"
         record = dialogues(

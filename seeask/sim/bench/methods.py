@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from seeask.config import AgentConfig
+from seeask.pomdp.risk import GRID
 from seeask.sim.bench.knowno import KNOWNO, threshold
 
 CONFIRM_ONLY = ("do_you_mean",)
@@ -73,4 +74,9 @@ METHODS: tuple[Method, ...] = (
     Method("SeeAsk w/o relations", AgentConfig(relations=False), ablation=True),
 )
 
-BY_NAME: dict[str, Method] = {m.name: m for m in METHODS}
+# SeeAsk under the strictest stop rule: the calibration dialogues `seeask bench risk` replays for every
+# looser one (seeask.pomdp.risk); no method of the tables
+STRICTEST = float(GRID[0])
+STOP_CALIBRATION = Method(f"SeeAsk, stop at {STRICTEST:g}", AgentConfig(stop_belief=STRICTEST), ablation=True)
+
+BY_NAME: dict[str, Method] = {m.name: m for m in (*METHODS, STOP_CALIBRATION)}
