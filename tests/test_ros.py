@@ -84,7 +84,7 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     node = (
         "python3 -m seeask ros --ros-args -p color_topic:=/sim/color/image_raw "
         "-p depth_topic:=/sim/depth/image_raw -p camera_info_topic:=/sim/color/camera_info "
-        f'-p "camera_to_base:=[{pose}]" -p max_wrong_grasp:=0.3 2> "{tmp_path}/node.err"'
+        f'-p "camera_to_base:=[{pose}]" -p max_wrong_grasp:=0.1 2> "{tmp_path}/node.err"'
     )
     client = f'python3 "$PROGRAMS/seeask_client.py" "{rendered_world}" ball-2 "give me the ball"'
     result = run_in_namespace(beside(node, client), timeout=300, env={"HF_HUB_OFFLINE": "1"})
@@ -103,7 +103,8 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     assert "xylophone" in out["refused"]  # said on ~/say; the dialogue did not start
     turns = out["turns"]
     assert turns[0][1].endswith("?") and 2 <= len(turns) <= 6, turns
-    assert turns[-1][1].startswith("Grasping "), turns  # sure of it; which ball, the pose below says
+    # sure of it, or sure enough for the node's rate; which ball, the pose below says
+    assert turns[-1][1].startswith(("Grasping ", "I'm sure enough for the risk")), turns
     grasp = out["grasp_pose"]
     assert grasp["frame_id"] == "base_link" and out["grasp_stamp"][0] > 0
     centre = np.array(out["target_centre_base"])
@@ -113,8 +114,8 @@ def test_the_node_perceives_a_frame_holds_a_dialogue_and_hands_back_the_grasp_po
     approach = np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])
     assert approach @ [0.0, 0.0, -1.0] > 0.99  # the hand comes straight down
     assert out["reset"] == [True, "ready for a new instruction"]
-    assert out["last_belief"]["max_wrong_grasp"] == 0.3  # the node's rate, which its sessions keep
-    needs = grasp_threshold(0.3)
+    assert out["last_belief"]["max_wrong_grasp"] == 0.1  # the node's rate, which its sessions keep
+    needs = grasp_threshold(0.1)
     assert out["last_belief"]["action"]["args"]["confidence"] >= needs
     plan = out["last_belief"]["grasp_plan"]  # the whole GraspPlan, on ~/belief
     assert plan["graspable"] and plan["target_id"] == out["last_belief"]["action"]["target"]
