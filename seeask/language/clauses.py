@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from spacy.tokens import Doc, Token
 
 _SPINE = frozenset(["ROOT", "conj", "xcomp", "advcl", "ccomp", "parataxis"])
+_UNLABELLED = "dep"  # the small parser's label for a clause it could not name ("go there, then pass me X")
 _OBJECTS = frozenset(["dobj", "dative", "obj", "iobj"])
 _PRONOUNS = frozenset(["it", "them", "this", "that", "those", "these"])
 _SUBJECT_PRONOUNS = frozenset(["you", "i", "we", "u"])
@@ -79,7 +80,7 @@ def _is_action_verb(tok: Token) -> bool:
     """A verb on the sentence's spine (not inside a noun phrase: "the plate holding the banana") that is
     not a motion or a stative verb, said to the robot (no subject other than a pronoun, or a subject
     split off by a comma: "the sponge, throw it away")."""
-    if tok.pos_ != "VERB" or tok.dep_ not in _SPINE or (tok.i == 0 and tok.text in HOUSEHOLD_OBJECTS):
+    if tok.pos_ != "VERB" or not _on_spine(tok) or (tok.i == 0 and tok.text in HOUSEHOLD_OBJECTS):
         return False  # "fork on top of the tray": a noun the parser took for a verb
     if tok.lemma_ in MOTION_VERBS or tok.lemma_ in STATIVE_VERBS or tok.text in STATIVE_VERBS:
         return False
@@ -91,6 +92,19 @@ def _is_action_verb(tok: Token) -> bool:
             if not any(t.is_punct for t in between):
                 return False
     return True
+
+
+def _on_spine(tok: Token) -> bool:
+    """A clause of the sentence, also one joined by "then" that the parser left unlabelled ("head to the
+    kitchen, then pass me the jar": "pass" is a ``dep`` of "head")."""
+    if tok.dep_ in _SPINE:
+        return True
+    return (
+        tok.dep_ == _UNLABELLED
+        and tok.head is not tok
+        and tok.head.dep_ in _SPINE
+        and tok.head.pos_ == "VERB"
+    )
 
 
 def _action(verb: Token) -> _Action | None:
@@ -150,8 +164,10 @@ def _span(doc: Doc, action: _Action) -> ObjectSpan:
     said = any(c.text in DESTINATION_WORDS and c.i < action.obj.i for c in action.verb.children)
     if action.verb.lemma_ in PLACEMENT_VERBS and not (destination or said):  # not "put away the cup"
         end = _placed_at(doc, action, end)
-    while end > start and (doc[end - 1].is_punct or doc[end - 1].pos_ == "CCONJ"):
-        end -= 1
+    while end > start and (
+        doc[end - 1].is_punct or doc[end - 1].pos_ == "CCONJ" or doc[end - 1].head.i >= end
+    ):
+        end -= 1  # "bring me the cup, and then go ...": the "then" belongs to the next clause
     respelled: dict[int, str] = {}
     if action.verb.lemma_ in REMOVAL_VERBS:  # "take the mug off the tray": the mug on the tray
         for tok in doc[action.head.i + 1 : end]:
@@ -173,7 +189,7 @@ def _starts_clause(tok: Token, verb: Token) -> bool:
     if tok.is_punct:
         nxt = tok.doc[tok.i + 1] if tok.i + 1 < len(tok.doc) else None
         return nxt is not None and (nxt.pos_ in ("VERB", "AUX", "PRON", "SCONJ", "CCONJ", "ADV"))
-    return tok.pos_ == "VERB" and tok.dep_ in _SPINE and tok is not verb
+    return tok.pos_ == "VERB" and _on_spine(tok) and tok is not verb
 
 
 def _is_destination(tok: Token, action: _Action) -> bool:
