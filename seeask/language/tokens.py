@@ -7,6 +7,7 @@ before the scan: it says what to do with the object, not which object.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from seeask.language.clauses import object_span
 from seeask.language.lexicon import (
@@ -19,7 +20,11 @@ from seeask.language.lexicon import (
 from seeask.language.nlp import load_nlp
 from seeask.language.spelling import is_changed_colour, is_dropped_or_swapped, is_english, is_swap
 from seeask.language.task_words import MOTION_VERBS, REQUEST_TAILS, REQUEST_WORDS
+from seeask.language.wordnet import default_wordnet
 from seeask.vocabulary import COLOR_SYNONYMS, COLORS, canonical_color, split_color_compound
+
+if TYPE_CHECKING:
+    from spacy.tokens import Token as SpacyToken
 
 
 @dataclass
@@ -37,12 +42,20 @@ def tokens_of(text: str) -> list[Token]:
     indices = range(len(doc)) if span is None else span.indices
     respelled = {} if span is None else span.respelled
     tokens = [
-        Token(respelled[i], "ADP", respelled[i]) if i in respelled else Token(t.text, t.pos_, t.lemma_)
+        Token(respelled[i], "ADP", respelled[i]) if i in respelled else Token(t.text, t.pos_, _lemma(t))
         for i, t in ((i, doc[i]) for i in indices)
         if not t.is_punct and not t.is_space
     ]
     tokens = [part for tok in tokens for part in _split(tok)]
     return [_respelled(tok, tokens[k + 1] if k + 1 < len(tokens) else None) for k, tok in enumerate(tokens)]
+
+
+def _lemma(tok: SpacyToken) -> str:
+    """spaCy's lemma, but a plural noun WordNet names as a thing of its own keeps its form ("scissors",
+    "tongs": the lemmatizer's "scissor" and "tong" name nothing, and "the glasses" are no glass)."""
+    if tok.pos_ == "NOUN" and tok.lemma_ != tok.text and default_wordnet().is_plural_noun(tok.text):
+        return tok.text
+    return tok.lemma_
 
 
 # the closed word classes a slip is read back onto: colours and directions

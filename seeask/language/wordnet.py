@@ -106,6 +106,13 @@ class WordNet:
         """The multiword nouns whose head is ``word`` ("teddy_bear", "polar_bear" for "bear")."""
         return self._compounds.get(_key(word), ())
 
+    def is_plural_noun(self, word: str) -> bool:
+        """True when the plural ``word`` is a table-top noun of its own in WordNet ("scissors", "pliers",
+        "tongs", "glasses"): a thing English names only in the plural, or one its singular does not
+        name, so it keeps its form ("scissor" is no noun, "plier" is a person, "glass" a cup)."""
+        key = _key(word)
+        return key.endswith("s") and any(self.synset(o).lexname in TABLE_LEXNAMES for o in self.offsets(key))
+
     def knows(self, word: str) -> bool:
         """True when ``word`` (or its singular) is an English noun: not a typo."""
         return bool(self.base_forms(word))
