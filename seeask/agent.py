@@ -28,7 +28,7 @@ from seeask.config import AgentConfig
 from seeask.errors import AnswerError, DialogueError, InstructionError
 from seeask.grounding import Grounder, NothingMatchesError
 from seeask.language.answer import Answer, parse_answer
-from seeask.language.expression import Entity, parse_expression
+from seeask.language.expression import Entity, parse_description
 from seeask.language.replies import Naming, denies_seeing, naming, rejection
 from seeask.perception.scorer import Scorer
 from seeask.pomdp.belief import description_likelihood, update
@@ -38,7 +38,7 @@ from seeask.pomdp.natural import Said, ruled_out
 from seeask.pomdp.planner import Plan, Planner
 from seeask.pomdp.questions import YES_NO, Question, build_questions, named_by, question_action, restates
 from seeask.pomdp.referring import ReferringExpressionGenerator
-from seeask.pomdp.repairs import called_for, leaning_on, lowered, unseen_colours
+from seeask.pomdp.repairs import called_for, leaning_on, lowered, not_followed, unseen_colours
 from seeask.pomdp.rephrase import rephrase
 from seeask.pomdp.risk import allows
 from seeask.pomdp.stopping import declined, grasp_words, offer, stop_reason, why_no_more
@@ -195,7 +195,7 @@ class Agent:
         if self._grasped is None:
             raise DialogueError("nothing was grasped yet: there is no grasp to correct")
         grasped = self._grasped
-        entity = _parsed(rest)
+        entity = parse_description(rest)
         fresh = entity is not None and entity.phrase is not None and not self._fits(entity.phrase, grasped)
         if fresh:
             belief, notices = self._grounded(entity)
@@ -259,14 +259,14 @@ class Agent:
         if parsed.unsure or parsed.clarify:
             self.history.append(Turn("user", text))
             return parsed
-        described = _parsed(parsed.description)
+        described = parse_description(parsed.description)
         likelihoods = self._evidence(parsed, question, described)
         self.history.append(Turn("user", text))
         said = [t.color for t in (described.colors if described is not None else []) if not t.negated]
         said += [parsed.response] if question.kind == "what_color" and parsed.response in COLORS else []
         color_yes, candidate = self.grounder.concepts.color_yes, self.config.candidate_belief
         heard = self.nouns.hear_kin(question, parsed.response, self._belief)  # the kin ruled in or out
-        self._remarks += unseen_colours(said, color_yes, heard, candidate)
+        self._remarks += not_followed(described) + unseen_colours(said, color_yes, heard, candidate)
         self._belief = update(heard, *likelihoods)
         self._hear(question, parsed, described)
         if question.target is not None and parsed.response == "yes":
@@ -366,7 +366,7 @@ class Agent:
 
     def _evidence(self, parsed: Answer, question: Question, described: Entity | None) -> list[np.ndarray]:
         """Likelihood vectors of the response and the description (``described``, parsed); AnswerError
-        when neither is usable."""
+        when neither is usable, or the description names nothing here ("no, the keyboard": not used)."""
         eps = self.config.user_error
         out: list[np.ndarray] = []
         if parsed.response in question.outcomes:
@@ -384,8 +384,8 @@ class Agent:
                 fit = self.grounder.likelihood(described, antecedent, context=self._belief)
                 if not (out and restates(fit, question, eps)):
                     out.append(description_likelihood(fit, eps))
-            except NothingMatchesError as exc:
-                problem = str(exc)
+            except NothingMatchesError as exc:  # what the yes or no was said of is not seen
+                problem, out = str(exc), []
             except InstructionError:
                 problem = None
         if not out:
@@ -487,13 +487,3 @@ class Agent:
         self._offered, self._declined = None, True
         self.history.append(Turn("robot", declined().text))
         return declined()
-
-
-def _parsed(text: str | None) -> Entity | None:
-    """Words that describe an object, parsed; None when there are none or they describe nothing."""
-    if not text:
-        return None
-    try:
-        return parse_expression(text, allow_anaphora=True)
-    except InstructionError:
-        return None

@@ -25,6 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from seeask.errors import InstructionError
+from seeask.language.entity import names_anything, rank_order
 from seeask.language.expression import (
     ColorTerm,
     Entity,
@@ -35,7 +36,7 @@ from seeask.language.expression import (
     parse_expression,
 )
 from seeask.language.kin import kin_labels
-from seeask.language.named import named_in, narrow, two_reading_nouns, unread_relation
+from seeask.language.named import named_in, narrow, two_reading_nouns, unread_look, unread_relation
 from seeask.language.nouns import default_matcher
 from seeask.language.replies import word_forms
 from seeask.perception.concepts import SceneConcepts, Viewpoint, between, extract_concepts
@@ -174,8 +175,10 @@ class Grounder:
             try:
                 kind, evidence = self._reading(reading, antecedent, context)
             except NothingMatchesError as exc:  # "the mug or the stapler": the mug still counts
-                missing = missing or exc
-                continue
+                if not unread_look(reading, exc.phrase, self.labels):
+                    missing = missing or exc
+                    continue
+                kind, evidence = self._reading(reading, antecedent, context)  # "the long black one"
             kinds.append(kind)
             evidences.append(evidence)
         if not kinds:
@@ -204,7 +207,7 @@ class Grounder:
             evidence *= _maybe_not(self._location_fit(term, candidates), term.negated)
         for rel in entity.relations:
             evidence *= _maybe_not(self._relation_fit(rel, antecedent), rel.negated)
-        for sup in _rank_order(entity.superlatives):
+        for sup in rank_order(entity.superlatives):
             scale = len(entity.superlatives) > 1 and sup.scale is not None
             fit = self._rank_fit(sup, np.clip(pool * evidence, 0, 1), antecedent, scale)
             evidence *= _maybe_not(fit, sup.negated)
@@ -389,7 +392,7 @@ class Grounder:
             return 1.0 - np.prod(1.0 - related * member[None, :], axis=1)
         else:
             related = c.relation[:, :, RELATIONS.index(rel.kind)]
-        if _names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or
+        if names_anything(rel.landmark):  # "with something on it": any object will do, so noisy-or
             return 1.0 - np.prod(1.0 - related, axis=1)
         if rel.kind == "under":
             return self._on_top(rel, landmark)
@@ -411,7 +414,7 @@ class Grounder:
     def _on_top(self, rel: RelationTerm, landmark: np.ndarray) -> np.ndarray:
         """P(something the landmark names is on x): "with a banana on it" holds when any banana is."""
         related = self.concepts.on.T
-        if _names_anything(rel.landmark):
+        if names_anything(rel.landmark):
             return 1.0 - np.prod(1.0 - related, axis=1)
         member = landmark / max(float(landmark.max()), 1e-12)
         return 1.0 - np.prod(1.0 - related * member[None, :], axis=1)
@@ -452,21 +455,6 @@ class Grounder:
         return extreme(sign * value, candidates, sup.rank)
 
 
-def _names_anything(entity: Entity) -> bool:
-    """ "something", "anything", "nothing": a landmark that is any object at all."""
-    return (
-        entity.generic
-        and entity.phrase is None
-        and not (
-            entity.colors
-            or entity.locations
-            or entity.relations
-            or entity.superlatives
-            or entity.alternatives
-        )
-    )
-
-
 def _maybe_not(p: np.ndarray, negated: bool) -> np.ndarray:
     return 1.0 - p if negated else p
 
@@ -483,14 +471,6 @@ def _soften(evidence: np.ndarray, kind: np.ndarray) -> np.ndarray:
     best = float(evidence[named].max())
     relative = np.clip((evidence + 1e-9) / (best + 1e-9), 0.0, 1.0)  # the best of the kind gets exactly 1
     return kind * (EVIDENCE_FLOOR + (1.0 - EVIDENCE_FLOOR) * relative)
-
-
-def _rank_order(superlatives: list[Superlative]) -> list[Superlative]:
-    """The order ranks narrow the candidates in: sizes on their scale and counted sets first ("the darker
-    of the two small mugs", "the darkest big dot"), then the ranks, the one said nearest the noun first
-    ("the darkest big dot": among the big dots, the darkest)."""
-    first = [s for s in superlatives if s.within or s.scale is not None]
-    return first + [s for s in reversed(superlatives) if s not in first]
 
 
 def ground(scene: Scene, text: str, scorer: Scorer | None = None, viewpoint: Viewpoint = "robot") -> dict:

@@ -197,3 +197,26 @@ def drop_landmarks(entity: Entity, phrase: str) -> bool:
         ]
         found |= len(node.superlatives) < before
     return found
+
+
+def names_anything(entity: Entity) -> bool:
+    """ "something", "anything", "nothing": a landmark that is any object at all."""
+    return (
+        entity.generic
+        and entity.phrase is None
+        and not (
+            entity.colors
+            or entity.locations
+            or entity.relations
+            or entity.superlatives
+            or entity.alternatives
+        )
+    )
+
+
+def rank_order(superlatives: list[Superlative]) -> list[Superlative]:
+    """The order ranks narrow the candidates in: sizes on their scale and counted sets first ("the darker
+    of the two small mugs", "the darkest big dot"), then the ranks, the one said nearest the noun first
+    ("the darkest big dot": among the big dots, the darkest)."""
+    first = [s for s in superlatives if s.within or s.scale is not None]
+    return first + [s for s in reversed(superlatives) if s not in first]

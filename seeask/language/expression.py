@@ -51,6 +51,7 @@ __all__ = [
     "RelationTerm",
     "Superlative",
     "drop_landmarks",
+    "parse_description",
     "parse_expression",
     "respelled",
     "walk",
@@ -102,3 +103,14 @@ def parse_expression(
             f"{text.strip()!r} does not describe an object: name it, give its colour or say where it is"
         )
     return entity
+
+
+def parse_description(text: str | None) -> Entity | None:
+    """Words of an answer that describe an object, parsed ("it" allowed); None when there are none or
+    they describe nothing."""
+    if not text:
+        return None
+    try:
+        return parse_expression(text, allow_anaphora=True)
+    except InstructionError:
+        return None

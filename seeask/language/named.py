@@ -53,6 +53,20 @@ def narrow(entity: Entity, phrase: str, labels: Sequence[str]) -> bool:
     return False
 
 
+def unread_look(entity: Entity, phrase: str, labels: Sequence[str]) -> bool:
+    """ "the long black one", when nothing here looks like "long": a word of shape or size said of "one"
+    that the scene cannot score gives no evidence (it is left out, kept in ``ignored`` to be said back),
+    and the colour still does. True when ``entity`` was such a reading; not for a kin of a label ("the
+    cherry one" beside a runner-up apple label names a kind, and nothing looks like it)."""
+    if not entity.generic or entity.phrase != phrase or entity.anaphor or entity.other:
+        return False
+    if any(names_kind(w, labels) for w in phrase.split()):
+        return False
+    entity.phrase = None
+    entity.ignored.append(phrase)
+    return True
+
+
 # prepositions that, after an object's noun in words no construction read, lead to another object:
 # "the fork parallel to the knife", "the cup flush against the box"
 _LEADS_ON = frozenset(["to", "with", "from", "at", "against", "across", "along", "toward", "towards", "by"])

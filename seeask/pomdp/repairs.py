@@ -9,6 +9,8 @@
   place an object by it.
 * **A colour nothing has.** "purple" when no candidate looks purple: the robot says so
   (``unseen_colours``) and goes on.
+* **Words not followed.** "I didn't get 'long'.": words of an instruction or an answer that gave no
+  evidence (``not_followed``), said back so the person knows what counted.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from collections.abc import Collection, Sequence
 
 import numpy as np
 
+from seeask.language.expression import Entity
 from seeask.pomdp.questions import Question
 from seeask.pomdp.referring import ReferringExpressionGenerator
 from seeask.vocabulary import COLORS
@@ -90,3 +93,9 @@ def _about(
             if q.kind == kind and q.target == x and i not in asked:
                 return i
     return None
+
+
+def not_followed(entity: Entity | None) -> list[str]:
+    """ "I didn't get 'parallel to'." for each part of ``entity`` that the grounding left out."""
+    ignored = entity.ignored if entity is not None else []
+    return [f"I didn't get {' '.join(p.split())!r}." for p in dict.fromkeys(ignored) if p.strip()]

@@ -28,6 +28,7 @@ from seeask.language.replies import Naming, word_forms
 from seeask.pomdp.belief import description_likelihood, update
 from seeask.pomdp.questions import YES_NO, Question
 from seeask.pomdp.referring import UNIQUE_LANDMARK
+from seeask.pomdp.repairs import not_followed
 from seeask.scene import UNKNOWN
 
 
@@ -86,7 +87,7 @@ class Nouns:
         entity, belief = self.grounder.settle(entity, text)
         self.without_noun = replace(entity, phrase=None) if kin is not None else None
         notices += [f"I can't see {with_article(p)}." for p in entity.unseen]
-        notices += [f"I didn't get {' '.join(p.split())!r}." for p in entity.ignored if p.strip()]
+        notices += not_followed(entity)
         return belief, notices
 
     def start(self, entity: Entity) -> None:
