@@ -48,6 +48,7 @@ NATURAL_LEXNAMES = frozenset([13, 20])  # WordNet's lexicographer files noun.foo
 KIN_COSINE = 0.45  # MiniLM cosine at which a WordNet sibling is also close enough to stand in
 KNOWN_APART = 0.82  # scale of the cosine of two nouns WordNet knows as different kinds
 CONTENT_LEXNAMES = frozenset([13, 27])  # WordNet's noun.food and noun.substance: what a container holds
+MIN_PART = 3  # letters of the shorter noun a closed compound is read as ("nightstand": night stand)
 KIND_DEPTH = (
     3  # WordNet steps within which a noun still names a kind of another: orange, citrus, edible fruit, fruit
 )
@@ -129,8 +130,13 @@ class NounMatcher:
 
     @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
     def _both_known(self, query: str, name: str) -> bool:
-        q, n = tokens(query), tokens(name)
+        q, n = (self._head_of_compound(tokens(t)) for t in (query, name))
         return bool(q and n and self.wordnet.synsets(" ".join(q)) and self.wordnet.synsets(" ".join(n)))
+
+    def _head_of_compound(self, words: list[str]) -> list[str]:
+        """The words, or of a closed compound WordNet lacks its head noun ("stand" of "nightstand")."""
+        opened = self._open_compound(words)
+        return opened[-1:] if opened != words else words
 
     @lru_cache(maxsize=65536)  # noqa: B019 - matchers live as long as the process (see default_matcher)
     def lexical(self, query: str, name: str, spelling: bool = True) -> float:
@@ -141,7 +147,7 @@ class NounMatcher:
         the head ("tennis ball" and "baseball" are both balls). ``spelling=False`` leaves typos out, to
         measure WordNet alone.
         """
-        q, n = tokens(query), tokens(name)
+        q, n = self._open_compound(tokens(query)), self._open_compound(tokens(name))
         if not q or not n:
             return 0.0
         if "".join(q) == "".join(n):
@@ -182,6 +188,7 @@ class NounMatcher:
         if any(name in self.synonyms.get(form, ()) for form in (query, *q_lemmas)):
             return NEAR_SYNONYM, "exact"
         sibling = False
+        leading = {s.lexname: s.offset for s in reversed(q_senses)}  # each file's commonest sense
         for qs in q_senses:
             if any("_" in lemma and lemma.rsplit("_", 1)[1] in n_lemmas for lemma in qs.lemmas):
                 return KIND_OF, "specific"  # a felt-tip pen is also called a "magic marker": a marker
@@ -191,7 +198,11 @@ class NounMatcher:
                     return KIND_OF, "general"
                 if ns.offset in q_up:
                     return KIND_OF, "specific"
-                sibling = sibling or bool(set(qs.hypernyms) & set(ns.hypernyms))
+                # a rarer sense of the same file makes false siblings (the third "light", a lighter:
+                # not a remote's sibling); the commonest one is what a person means (a light, a lamp's)
+                sibling = sibling or (
+                    leading[qs.lexname] == qs.offset and bool(set(qs.hypernyms) & set(ns.hypernyms))
+                )
         if sibling:
             return SIBLING, "sibling"
         if any(name in NOUN_STAND_INS.get(form, ()) for form in (query, *q_lemmas)):
@@ -199,6 +210,18 @@ class NounMatcher:
         if spelling and " " not in query and self._typo(query, name, known=bool(q_senses)):
             return TYPO, "typo"
         return 0.0, None
+
+    def _open_compound(self, words: list[str]) -> list[str]:
+        """A closed compound WordNet lacks, read as its two nouns ("nightstand": a night stand, a kind
+        of stand, which WordNet files as a small table); other words as they are."""
+        wn = self.wordnet
+        if len(words) != 1 or wn.knows(words[0]):
+            return words
+        word = words[0]
+        for cut in range(MIN_PART, len(word) - MIN_PART + 1):
+            if wn.knows(word[:cut]) and wn.knows(word[cut:]):
+                return [word[:cut], word[cut:]]
+        return words
 
     @lru_cache(maxsize=4096)  # noqa: B019 - matchers live as long as the process (see default_matcher)
     def contents(self, noun: str) -> frozenset[str]:
