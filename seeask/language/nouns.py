@@ -145,9 +145,17 @@ class NounMatcher:
         A relation through the head of a compound counts fully when the head is the other noun or a kind
         of it ("coffee mug" is a mug, a vessel), but only as SIBLING when the other noun is a kind of
         the head ("tennis ball" and "baseball" are both balls). ``spelling=False`` leaves typos out, to
-        measure WordNet alone.
+        measure WordNet alone. A closed compound WordNet lacks is read as its two nouns only where the
+        word as said relates to nothing ("remtoe" is a slip of "remote" before it is a toe).
         """
-        q, n = self._open_compound(tokens(query)), self._open_compound(tokens(name))
+        q, n = tokens(query), tokens(name)
+        best = self._lexical_words(q, n, spelling)
+        opened = self._open_compound(q), self._open_compound(n)
+        if best == 0.0 and opened != (q, n):
+            best = self._lexical_words(*opened, spelling)
+        return best
+
+    def _lexical_words(self, q: list[str], n: list[str], spelling: bool) -> float:
         if not q or not n:
             return 0.0
         if "".join(q) == "".join(n):
