@@ -265,7 +265,7 @@ class Agent:
         said = [t.color for t in (described.colors if described is not None else []) if not t.negated]
         said += [parsed.response] if question.kind == "what_color" and parsed.response in COLORS else []
         color_yes, candidate = self.grounder.concepts.color_yes, self.config.candidate_belief
-        heard = self.nouns.hear_kin(question, parsed.response, self._belief)  # the kin ruled in or out
+        heard = self.nouns.hear(question, parsed.response, self._belief)  # the kin, the word ruled out
         self._remarks += not_followed(described) + unseen_colours(said, color_yes, heard, candidate)
         self._belief = update(heard, *likelihoods)
         self._hear(question, parsed, described)

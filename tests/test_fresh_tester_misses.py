@@ -5,28 +5,10 @@ looking at the scene, not by running the grounder."""
 from __future__ import annotations
 
 import pytest
+from test_phrasings_of_other_tasks import IMAGE, best, scene_of
 
 import seeask
 from seeask.grounding import Grounder, NothingMatchesError
-
-IMAGE = {"width": 1200, "height": 800}
-
-
-def scene_of(objects):
-    """objects: (id, label, box) or (id, label, box, colour)."""
-    out = []
-    for oid, label, box, *colour in objects:
-        obj = {"id": oid, "label": label, "box": list(box)}
-        if colour:
-            obj["attributes"] = {"color": colour[0]}
-        out.append(obj)
-    return seeask.Scene.from_dict({"image": IMAGE, "objects": out})
-
-
-def best(scene, text):
-    probs = seeask.ground(scene, text)
-    return max(probs, key=probs.get), probs
-
 
 # a pantry shelf: a tin, a jar of honey, three plates, a kettle, a sponge, a ladle
 PANTRY = scene_of(
@@ -168,3 +150,32 @@ def test_a_rarer_sense_of_a_word_makes_no_false_kin():
     """ "light" is also WordNet's lighter, a device as a remote is; a person saying "light" means a lamp."""
     probs = seeask.ground(BEDROOM, "the light")
     assert probs["remote"] <= probs["mug"] + 1e-9 < probs["lamp-small"]
+
+
+# a detector-style desk: label distributions, and one detection no class explains well
+DETECTED = seeask.Scene.from_dict(
+    {
+        "image": IMAGE,
+        "objects": [
+            {"id": "mug", "labels": {"mug": 0.85, "cup": 0.15}, "box": [100, 300, 180, 420]},
+            {"id": "blob", "labels": {"unknown": 0.7, "box": 0.3}, "box": [400, 300, 520, 420]},
+            {"id": "book", "labels": {"book": 0.75, "laptop": 0.25}, "box": [700, 300, 900, 420]},
+            {"id": "phone", "labels": {"cell phone": 0.6, "remote": 0.4}, "box": [1000, 380, 1080, 420]},
+        ],
+    }
+)
+
+
+def test_a_no_to_pointing_while_learning_a_word_moves_the_belief_off_the_object():
+    agent = seeask.Agent(DETECTED)
+    first = agent.instruct("could you pass me the eraser")
+    assert first.kind == "point" and first.target == "blob"
+    after = agent.answer("no")
+    assert agent.belief["blob"] < 0.05
+    assert after.target != "blob"
+    seen = [after.target]
+    while seen[-1] != "phone":  # the person wants the phone: no to the others, yes to it
+        seen.append(agent.answer("no").target)
+    assert "blob" not in seen
+    grasp = agent.answer("yes")
+    assert grasp.kind == "grasp" and grasp.target == "phone"

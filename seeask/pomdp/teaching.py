@@ -104,6 +104,18 @@ class Nouns:
         unknown = kin is None and phrase is not None and self.grounder.unnamed_fit(phrase) is not None
         self.learning = self.noun if unknown else None
 
+    def hear(self, question: Question, response: str | None, belief: np.ndarray) -> np.ndarray:
+        """The belief an answer is heard against, before its evidence: ``hear_kin`` for the kin question,
+        and while a word is being learned a no to a question about one object ("Is it this one?", "Do
+        you mean the box?") rules that object out as the word's thing, as a no to the kin does. Heard
+        only as evidence, the no could not move a belief the word put on the one object that may be a
+        thing the detector has no name for (the only one with "unknown" mass): the robot asked about it
+        again and then grasped it."""
+        x = question.target
+        if self.learning is not None and x is not None and response == YES_NO[1]:
+            return update(belief, np.arange(len(belief)) != x)
+        return self.hear_kin(question, response, belief)
+
     def hear_kin(self, question: Question, response: str | None, belief: np.ndarray) -> np.ndarray:
         """The belief the answer to the kin question is heard against, before its evidence: a yes
         settles on the kin ("Do you mean the black pen?" names one object); a no rules it out, and where
