@@ -94,6 +94,15 @@ def test_a_gif_is_a_415_naming_what_is_accepted(client):
     assert response.json()["error"] == "GIF images are not accepted; send JPEG, PNG or WebP"
 
 
+def test_a_photo_perceived_smaller_says_so_and_in_which_frame(client):
+    wide = Image.fromarray(table_picture()).resize((3200, 480))
+    session = post_photo(client, encoded(wide, "PNG"), "wide.png", "image/png").json()
+    assert (session["image"]["width"], session["image"]["height"]) == (1280, 192)
+    assert any("3200x480" in w and "1280x192" in w for w in session["warnings"]), session["warnings"]
+    small = post_photo(client, encoded(Image.fromarray(table_picture()), "PNG"), "small.png", "image/png")
+    assert small.json()["warnings"] == []
+
+
 @pytest.mark.parametrize("make", [cmyk_jpeg, grey16_png], ids=["cmyk-jpeg", "16-bit-png"])
 def test_cmyk_and_16_bit_photos_are_perceived(client, make):
     response = post_photo(client, make())

@@ -91,7 +91,8 @@ class SessionOut(BaseModel):
     session_id: str
     source: str
     warnings: list[str] = Field(
-        default_factory=list, description="what in the request was kept but not used (e.g. a misspelt key)"
+        default_factory=list,
+        description="what in the request was kept but not used (a misspelt key), or how a photo was scaled",
     )
     image: dict[str, Any] | None
     objects: list[ObjectOut]

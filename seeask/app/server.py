@@ -81,6 +81,23 @@ DEFAULT_EXAMPLE = "three_cups"  # the table the page draws before its first requ
 PHOTO_SIDE = 1280  # OWLv2 sees 960 px and CLIP 224; more pixels would only cost memory per proposal
 
 
+def scaled_note(data: bytes, size: tuple[int, int]) -> str | None:
+    """Says that a photo larger than PHOTO_SIDE was perceived smaller, so a client reading the boxes
+    knows their frame (the CLI perceives at full size); None when it was not scaled."""
+    from PIL import Image
+
+    with Image.open(io.BytesIO(data)) as original:
+        w, h = original.size
+    if (w > h) != (size[0] > size[1]):  # EXIF turned it upright
+        w, h = h, w
+    if (w, h) == tuple(size):
+        return None
+    return (
+        f"the photo ({w}x{h}) was perceived at {size[0]}x{size[1]}, at most {PHOTO_SIDE} px on its long "
+        "side: boxes and the image are in that frame"
+    )
+
+
 IdempotencyKey = Annotated[
     str | None,
     Header(max_length=200, description="a client's id for this turn: a retry with it is applied once"),
@@ -251,6 +268,7 @@ def create_app(
         from seeask.perception.image_input import decode_image
 
         picture = decode_image(data, max_side=PHOTO_SIDE)
+        scaled = scaled_note(data, picture.size)
         perceiver = _perceiver()
         if rgbd is None:
             perception = perceiver.perceive(picture)
@@ -269,7 +287,9 @@ def create_app(
         session = app.state.store.create(
             perception.scene, buffer.getvalue(), source, config, scorer=perception.scorer
         )
-        return session_out(session)
+        out = session_out(session)
+        out.warnings.extend([scaled] if scaled else [])
+        return out
 
     app.state.store.scorer_for = photo_scorer(_perceiver)
 
