@@ -154,7 +154,9 @@ def test_each_depth_format_reads_as_the_same_metres(tmp_path):
 
 def test_depth_that_cannot_be_read_right_is_refused(tmp_path):
     Image.fromarray(np.full((H, W), 800, np.uint16)).save(tmp_path / "mm.png")
-    with pytest.raises(ImageError, match=r"no depth_scale: set it .*0\.001 for millimetres"):
+    with pytest.raises(
+        ImageError, match=r"no depth_scale: set it \(--depth-scale mm, or depth_scale 0\.001, for millimetres"
+    ):
         read_depth(tmp_path / "mm.png", load_camera(camera_info()))
     Image.fromarray(np.full((H, W, 3), 80, np.uint8)).save(tmp_path / "rgb.png")
     with pytest.raises(ImageError, match="a RGB image is no depth image"):

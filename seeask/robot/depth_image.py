@@ -47,7 +47,8 @@ def read_depth(source, camera: CameraModel) -> np.ndarray:
         if camera.depth_scale is None:
             raise ImageError(
                 f"{where} holds integer depth, and the camera model gives no depth_scale: set it "
-                "(0.001 for millimetres as RealSense writes them, 0.0002 for TUM RGB-D's 5000 per metre)"
+                "(--depth-scale mm, or depth_scale 0.001, for millimetres as RealSense writes them; tum, "
+                "0.0002, for TUM RGB-D's 5000 per metre)"
             )
         metres = raw.astype(np.float64) * camera.depth_scale
     elif np.issubdtype(raw.dtype, np.floating):
