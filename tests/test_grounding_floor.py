@@ -4,7 +4,7 @@ label the text names, and never refuses a text that names a kind of object in it
 The reference is computed here from the suite's raw scene JSON and the words of the text (a label, or
 its plural, said as words of the text), sharing nothing with SeeAsk's parser, matcher or grounder; the
 grounder's side comes from the suite's evaluator (``seeask.ground``). Every block of lines is held to
-the floor on its own: the main suite's rounds and the two fresh testers' blocks of round 4.
+the floor on its own: the main suite's rounds, the two fresh testers' blocks of round 4, and rounds 5-7.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from human_phrasing.evaluate import HERE, Expression, Outcome, ground_all, load_
 
 import seeask
 
-ROUND4 = HERE / "round4"
+ROUND4, ROUND5, ROUND6, ROUND7 = (HERE / f"round{n}" for n in (4, 5, 6, 7))
 # (name, data folder, first line, last line) of every block of people's phrasings
 BLOCKS = [
     ("main 1-461 (issue 8)", HERE, 1, 461),
@@ -25,7 +25,11 @@ BLOCKS = [
     ("main 579-702 (round 3)", HERE, 579, 702),
     ("round 4 1-162 (household)", ROUND4, 1, 162),
     ("round 4 163-332 (shades and sizes)", ROUND4, 163, 332),
+    ("round 5 (fresh tester)", ROUND5, 1, 10_000),
+    ("round 6 (fresh tester)", ROUND6, 1, 10_000),
+    ("round 7 (fresh tester)", ROUND7, 1, 10_000),
 ]
+FOLDERS = tuple(dict.fromkeys(folder for _, folder, _, _ in BLOCKS))
 _WORD = re.compile(r"[a-z0-9]+")
 
 
@@ -74,7 +78,7 @@ def reference_top1(scene: dict, expression: Expression) -> float:
 @pytest.fixture(scope="module")
 def blocks() -> dict[str, tuple[dict[str, dict], list[Outcome]]]:
     out = {}
-    for data in {HERE, ROUND4}:
+    for data in FOLDERS:
         scenes = load_scene_dicts(data)
         expressions = load_expressions(data, scenes)
         outcomes = ground_all(data, expressions)
@@ -126,7 +130,7 @@ def test_no_text_naming_a_kind_in_its_scene_is_refused(blocks, block):
 
 
 def test_the_blocks_cover_every_line():
-    for data in (HERE, ROUND4):
+    for data in FOLDERS:
         lines = {e.line for e in load_expressions(data, load_scene_dicts(data))}
         covered = {n for _, folder, first, last in BLOCKS if folder == data for n in range(first, last + 1)}
         assert lines <= covered, sorted(lines - covered)[:5]
