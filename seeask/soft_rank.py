@@ -37,7 +37,7 @@ def at_end(value: np.ndarray, candidates: np.ndarray, share: float) -> np.ndarra
     strong = candidates >= 0.5 * float(candidates.max())
     lo, hi = float(value[strong].min()), float(value[strong].max())
     from_top = (hi - value) / max(hi - lo, 1e-9)
-    return 1.0 / (1.0 + np.exp(-(share - from_top) / SCALE_SOFTNESS))
+    return 0.5 * (1.0 + np.tanh((share - from_top) / (2 * SCALE_SOFTNESS)))  # the logistic, without overflow
 
 
 def centred(value: np.ndarray, candidates: np.ndarray) -> np.ndarray:
