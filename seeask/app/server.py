@@ -84,12 +84,9 @@ PHOTO_SIDE = 1280  # OWLv2 sees 960 px and CLIP 224; more pixels would only cost
 def scaled_note(data: bytes, size: tuple[int, int]) -> str | None:
     """Says that a photo larger than PHOTO_SIDE was perceived smaller, so a client reading the boxes
     knows their frame (the CLI perceives at full size); None when it was not scaled."""
-    from PIL import Image
+    from seeask.perception.image_input import upright_size
 
-    with Image.open(io.BytesIO(data)) as original:
-        w, h = original.size
-    if (w > h) != (size[0] > size[1]):  # EXIF turned it upright
-        w, h = h, w
+    w, h = upright_size(data)
     if (w, h) == tuple(size):
         return None
     return (

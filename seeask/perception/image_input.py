@@ -144,18 +144,27 @@ def _to_rgb(img: Image.Image, max_side: int | None) -> Image.Image:
         img.draft("RGB", (max_side, max_side))  # DCT scaling: decode at 1/2, 1/4 or 1/8 when that suffices
     img.load()
     icc = img.info.get("icc_profile")
-    upright = ImageOps.exif_transpose(img) if _has_orientation(img) else img
+    upright = ImageOps.exif_transpose(img) if _orientation(img) != 1 else img
     rgb = _color_managed(_flatten(upright), icc)
     if max_side is not None and max(rgb.size) > max_side:
         rgb.thumbnail((max_side, max_side), Image.Resampling.LANCZOS)
     return rgb
 
 
-def _has_orientation(img: Image.Image) -> bool:
+def upright_size(data: bytes) -> tuple[int, int]:
+    """(width, height) of a photo as ``decode_image`` turns it upright, before any shrinking, from its
+    header: EXIF orientations 5 to 8 turn it by a quarter."""
+    with Image.open(io.BytesIO(data)) as img:
+        width, height = img.size
+        return (height, width) if _orientation(img) in (5, 6, 7, 8) else (width, height)
+
+
+def _orientation(img: Image.Image) -> int:
+    """The EXIF orientation (1: as stored), 1 for a hostile EXIF: the pixels are left as they are."""
     try:
-        return img.getexif().get(0x0112, 1) not in (1, None)
+        return img.getexif().get(0x0112, 1) or 1
     except (OSError, ValueError, SyntaxError, TypeError, KeyError):
-        return False  # hostile EXIF: leave the pixels as they are
+        return 1
 
 
 def _flatten(img: Image.Image) -> Image.Image:
